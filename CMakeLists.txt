@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(mambosim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAMBOSIM_WERROR "Treat warnings as errors" OFF)
+option(MAMBOSIM_BUILD_TESTS "Build the test suite" ON)
+option(MAMBOSIM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint sunnonlinsolnewton)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/MambosimHelpers.cmake)
+
+add_subdirectory(lib)
+add_subdirectory(apps/mambosim)
+
+if(MAMBOSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAMBOSIM_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+include(cmake/MambosimInstall.cmake)

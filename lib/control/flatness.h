@@ -1,0 +1,47 @@
+#pragma once
+/// Differential-flatness map from flat outputs (p, v, a, j, ψ, ψ̇) to the full reference state
+/// (DESIGN.md §5.2, the paper's Eqs 1–7 corrected).
+
+#include <stdexcept>
+
+#include "math/so3.h"
+#include "trajectory/reference.h"
+
+namespace mambosim {
+
+/// How the reference attitude is built from the thrust direction.
+enum class AttitudeMode {
+  kHeading,     // ZYX heading ψ: x_b in the plane of x_c and z_B (general yaw)
+  kMinimumTilt  // the paper's zero-yaw minimum-tilt rotation Exp(θ (e3 × z_B)/|e3 × z_B|)
+};
+
+/// The full reference state and input of a quadrotor at one instant.
+struct FlatState {
+  Vector3d p_I = Vector3d::Zero();     // m
+  Vector3d v_I = Vector3d::Zero();     // m/s
+  Vector3d v_B = Vector3d::Zero();     // m/s, R_IBᵀ v_I
+  Quaterniond q_IB = Quaterniond::Identity();
+  Vector3d w_B = Vector3d::Zero();     // rad/s
+  double thrust = 0.0;                 // N
+};
+
+/// Raised when the commanded acceleration leaves no thrust direction (‖g e3 − a‖ ≈ 0: free fall).
+class FlatnessError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Flat outputs → reference state for a vehicle of mass m (kg) under gravity g (m/s²).
+/// Throws FlatnessError when ‖g e3 − a‖ < kMinSpecificThrust.
+FlatState FlatToState(const FlatOutput& f, double mass, double gravity,
+                      AttitudeMode mode = AttitudeMode::kHeading);
+
+/// Below this specific thrust (m/s²) the attitude is undefined.
+inline constexpr double kMinSpecificThrust = 1e-3;
+
+/// Body angular acceleration of the flat state, by central differences of FlatToState over the
+/// reference (used only to set initial rotor speeds; s ≈ 1e-5 s gives ~1e-9 rad/s² accuracy).
+Vector3d FlatAngularAcceleration(const Reference& ref, double t, double mass, double gravity,
+                                 AttitudeMode mode = AttitudeMode::kHeading);
+
+}  // namespace mambosim

@@ -1,0 +1,788 @@
+#include "io/config.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "control/pid.h"
+#include "math/so3.h"
+#include "model/mixer.h"
+
+namespace mambosim {
+namespace fs = std::filesystem;
+
+ConfigError::ConfigError(std::string file, int line, std::string key, const std::string& what)
+    : std::runtime_error(fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : "",
+                                     key.empty() ? "" : key + ": ", what)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+
+/// Allowed interval for a number; open or closed at each end.
+struct Bounds {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  std::string Describe() const {
+    if (lo == -kInf && hi == kInf) return "a finite number";
+    if (hi == kInf) return fmt::format("a number {} {}", lo_open ? ">" : "≥", lo);
+    if (lo == -kInf) return fmt::format("a number {} {}", hi_open ? "<" : "≤", hi);
+    return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+  }
+  bool Contains(double v) const {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+};
+const Bounds kAny{};
+const Bounds kPositive{0.0, kInf, true, false};
+const Bounds kNonNegative{0.0, kInf, false, false};
+Bounds Range(double lo, double hi) { return Bounds{lo, hi, false, false}; }
+
+/// Where each part of the composed tree came from (longest key-path prefix wins), and which key
+/// paths were set on the command line.
+struct Provenance {
+  std::map<std::string, std::string> files;      // key-path prefix ("" = root) → file
+  std::map<std::string, std::string> overrides;  // key path → "--set k=v"
+
+  std::pair<std::string, bool> Origin(const std::string& path) const {
+    for (std::string p = path;; ) {
+      if (auto it = overrides.find(p); it != overrides.end()) return {it->second, true};
+      const auto dot = p.rfind('.');
+      if (p.empty()) break;
+      p = dot == std::string::npos ? "" : p.substr(0, dot);
+    }
+    std::string best;
+    std::string file = files.at("");
+    for (const auto& [prefix, f] : files) {
+      if (prefix.empty()) continue;
+      if ((path == prefix || path.rfind(prefix + ".", 0) == 0) && prefix.size() > best.size()) {
+        best = prefix;
+        file = f;
+      }
+    }
+    return {file, false};
+  }
+};
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+/// Reads a YAML map into a struct, recording the keys it knows; Finish() rejects the rest.
+class Reader {
+ public:
+  static constexpr bool kReading = true;
+
+  Reader(YAML::Node node, std::string path, const Provenance& prov)
+      : node_(std::move(node)), path_(std::move(path)), prov_(prov) {
+    if (!node_.IsMap()) Fail(path_, node_, "expected a mapping of keys");
+  }
+
+  [[noreturn]] void Fail(const std::string& key_path, const YAML::Node& at, const std::string& msg) const {
+    const auto [origin, is_override] = prov_.Origin(key_path);
+    const int line = (!is_override && at.IsDefined() && at.Mark().line >= 0) ? at.Mark().line + 1 : 0;
+    throw ConfigError(origin, line, key_path, msg);
+  }
+
+  bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+
+  void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    v = ParseNumber(n, Join(path_, key), b);
+  }
+  void Int(const char* key, int& v, int lo, int hi, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    const double d = ParseNumber(n, Join(path_, key), Range(lo, hi));
+    if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
+    v = static_cast<int>(d);
+  }
+  void Long(const char* key, long& v, long lo, long hi, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    const double d = ParseNumber(n, Join(path_, key), Range(static_cast<double>(lo), static_cast<double>(hi)));
+    if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
+    v = static_cast<long>(d);
+  }
+  void U64(const char* key, std::uint64_t& v, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+      v = n.as<std::uint64_t>();
+    } catch (const YAML::Exception&) {
+      Fail(Join(path_, key), n, "expected a non-negative integer");
+    }
+  }
+  /// An angle stored in rad, configured in degrees under `key` (which ends in _deg).
+  void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true) {
+    double d = v_rad / kDeg;
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    d = ParseNumber(n, Join(path_, key), b_deg);
+    v_rad = d * kDeg;
+  }
+  void Bool(const char* key, bool& v, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+      v = n.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(Join(path_, key), n, fmt::format("expected true or false, got {}", Show(n)));
+    }
+  }
+  void Str(const char* key, std::string& v, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    if (!n.IsScalar()) Fail(Join(path_, key), n, fmt::format("expected a string, got {}", Show(n)));
+    v = n.Scalar();
+  }
+  template <class E>
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    std::string all;
+    for (const auto& [name, value] : names) {
+      if (n.IsScalar() && n.Scalar() == name) {
+        v = value;
+        return;
+      }
+      all += (all.empty() ? "" : ", ") + std::string(name);
+    }
+    Fail(Join(path_, key), n, fmt::format("expected one of {}, got {}", all, Show(n)));
+  }
+  void Vec3(const char* key, Vector3d& v, const Bounds& b = kAny, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    v = ParseVec3(n, Join(path_, key), b, 1.0);
+  }
+  void Vec3Deg(const char* key, Vector3d& v_rad, const Bounds& b = kAny, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    v_rad = ParseVec3(n, Join(path_, key), b, kDeg);
+  }
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    const auto list = ParseList(n, Join(path_, key), b, 1.0);
+    if (list.size() != 4) Fail(Join(path_, key), n, fmt::format("expected a list of 4 numbers, got {}", list.size()));
+    std::copy(list.begin(), list.end(), v.begin());
+  }
+  void List(const char* key, std::vector<double>& v, const Bounds& b = kAny, bool required = true, double scale = 1.0) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    v = ParseList(n, Join(path_, key), b, scale);
+  }
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    const std::string p = Join(path_, key);
+    if (!n.IsSequence()) Fail(p, n, fmt::format("expected a list of [x, y, z] points, got {}", Show(n)));
+    v.clear();
+    for (std::size_t i = 0; i < n.size(); ++i) v.push_back(ParseVec3(n[i], fmt::format("{}[{}]", p, i), kAny, 1.0));
+  }
+  /// A number or null (absent = keep the default).
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny) {
+    known_.insert(key);
+    const YAML::Node n = node_[key];
+    if (!n.IsDefined()) return;
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
+    v = ParseNumber(n, Join(path_, key), b);
+  }
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny) {
+    known_.insert(key);
+    const YAML::Node n = node_[key];
+    if (!n.IsDefined()) return;
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
+    v = ParseVec3(n, Join(path_, key), b, 1.0);
+  }
+  template <class T, class F>
+  void Section(const char* key, T& value, F&& visit, bool required = true) {
+    const YAML::Node n = Take(key, required);
+    if (!n) return;
+    Reader sub(n, Join(path_, key), prov_);
+    visit(sub, value);
+    sub.Finish();
+  }
+  /// Reject keys nobody asked for.
+  void Finish() const {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.Scalar();
+      if (!known_.count(k)) {
+        std::string all;
+        for (const auto& s : known_) all += (all.empty() ? "" : ", ") + s;
+        Fail(Join(path_, k), kv.first, fmt::format("unknown key (known here: {})", all));
+      }
+    }
+  }
+
+ private:
+  YAML::Node Take(const char* key, bool required) {
+    known_.insert(key);
+    YAML::Node n = node_[key];
+    if (!n.IsDefined() || n.IsNull()) {
+      if (required) Fail(Join(path_, key), node_, "missing required key");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    return n;
+  }
+  static std::string Show(const YAML::Node& n) {
+    if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a mapping";
+    return "nothing";
+  }
+  double ParseNumber(const YAML::Node& n, const std::string& p, const Bounds& b) const {
+    double v = 0.0;
+    bool ok = n.IsScalar();
+    if (ok) {
+      const std::string& s = n.Scalar();
+      char* end = nullptr;
+      v = std::strtod(s.c_str(), &end);
+      ok = !s.empty() && end == s.c_str() + s.size();
+      if (!ok) {
+        // YAML spellings of infinity and NaN parse but are rejected as non-finite below.
+        static const std::set<std::string> kSpecial{".inf", "+.inf", "-.inf", ".Inf", "-.Inf", ".nan", ".NaN", ".NAN"};
+        if (kSpecial.count(s)) {
+          ok = true;
+          v = s.find("nan") != std::string::npos || s.find("NaN") != std::string::npos || s.find("NAN") != std::string::npos
+                  ? std::nan("") : (s[0] == '-' ? -kInf : kInf);
+        }
+      }
+    }
+    if (!ok) Fail(p, n, fmt::format("expected {}, got {}", b.Describe(), Show(n)));
+    if (!b.Contains(v)) Fail(p, n, fmt::format("expected {}, got {}", b.Describe(), n.Scalar()));
+    return v;
+  }
+  std::vector<double> ParseList(const YAML::Node& n, const std::string& p, const Bounds& b, double scale) const {
+    if (!n.IsSequence()) Fail(p, n, fmt::format("expected a list of numbers, got {}", Show(n)));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(scale * ParseNumber(n[i], fmt::format("{}[{}]", p, i), b));
+    return out;
+  }
+  Vector3d ParseVec3(const YAML::Node& n, const std::string& p, const Bounds& b, double scale) const {
+    const auto list = ParseList(n, p, b, scale);
+    if (list.size() != 3) Fail(p, n, fmt::format("expected a list of 3 numbers, got {}", list.size()));
+    return Vector3d(list[0], list[1], list[2]);
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const Provenance& prov_;
+  std::set<std::string> known_;
+};
+
+/// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form.
+class Writer {
+ public:
+  static constexpr bool kReading = false;
+  explicit Writer(YAML::Emitter& out) : out_(out) {}
+
+  bool Has(const char*) const { return true; }
+  void Num(const char* key, double& v, const Bounds& = kAny, bool = true) { Put(key, Fmt(v)); }
+  void Int(const char* key, int& v, int, int, bool = true) { Put(key, fmt::format("{}", v)); }
+  void Long(const char* key, long& v, long, long, bool = true) { Put(key, fmt::format("{}", v)); }
+  void U64(const char* key, std::uint64_t& v, bool = true) { Put(key, fmt::format("{}", v)); }
+  void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true) { Put(key, Fmt(ToDegrees(v_rad))); }
+  void Bool(const char* key, bool& v, bool = true) { Put(key, v ? "true" : "false"); }
+  void Str(const char* key, std::string& v, bool = true) {
+    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
+  }
+  template <class E>
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true) {
+    for (const auto& [name, value] : names)
+      if (value == v) Put(key, name);
+  }
+  void Vec3(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) { PutList(key, {v.x(), v.y(), v.z()}, 1.0); }
+  void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) {
+    PutDegList(key, {v.x(), v.y(), v.z()});
+  }
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& = kAny, bool = true) {
+    PutList(key, std::vector<double>(v.begin(), v.end()), 1.0);
+  }
+  void List(const char* key, std::vector<double>& v, const Bounds& = kAny, bool = true, double scale = 1.0) {
+    if (scale == kDeg) PutDegList(key, v);
+    else PutList(key, v, 1.0 / scale);
+  }
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : v) {
+      out_ << YAML::Flow << YAML::BeginSeq << Fmt(p.x()) << Fmt(p.y()) << Fmt(p.z()) << YAML::EndSeq;
+    }
+    out_ << YAML::EndSeq;
+  }
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny) {
+    if (v) Put(key, Fmt(*v));
+    else out_ << YAML::Key << key << YAML::Value << YAML::Null;
+  }
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny) {
+    if (v) Vec3(key, *v);
+    else out_ << YAML::Key << key << YAML::Value << YAML::Null;
+  }
+  template <class T, class F>
+  void Section(const char* key, T& value, F&& visit, bool = true) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    visit(*this, value);
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  static std::string Fmt(double v) { return fmt::format("{}", v); }
+  /// The degree value whose conversion (deg · π/180) gives back exactly v_rad, so resolved.yaml
+  /// reproduces runs bit for bit: v/kDeg can be 1 ulp off the value read from the file.
+  static double ToDegrees(double v_rad) {
+    double up = v_rad / kDeg, down = up;
+    for (int i = 0; i < 8; ++i) {
+      if (up * kDeg == v_rad) return up;
+      if (down * kDeg == v_rad) return down;
+      up = std::nextafter(up, kInf);
+      down = std::nextafter(down, -kInf);
+    }
+    return v_rad / kDeg;
+  }
+  void PutDegList(const char* key, const std::vector<double>& v) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) out_ << Fmt(ToDegrees(x));
+    out_ << YAML::EndSeq;
+  }
+  void Put(const char* key, const std::string& s) { out_ << YAML::Key << key << YAML::Value << s; }
+  void PutList(const char* key, const std::vector<double>& v, double scale) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) out_ << Fmt(x * scale);
+    out_ << YAML::EndSeq;
+  }
+  YAML::Emitter& out_;
+};
+
+// ---- The schema: one visitor per struct serves both reading and writing. ----
+
+template <class A>
+void VisitVehicle(A& a, VehicleConfig& c) {
+  a.Str("name", c.name, false);
+  a.Num("mass", c.mass, kPositive);
+  a.Vec3("inertia", c.inertia_diag, kPositive);
+  a.Num("arm_length", c.arm_length, kPositive);
+  a.Num("rotor_height", c.rotor_height);
+  a.Num("rotor_radius", c.rotor_radius, kPositive);
+  a.Num("air_density", c.air_density, kPositive);
+  a.Num("thrust_coefficient", c.thrust_coefficient, kPositive);
+  a.Num("torque_coefficient", c.torque_coefficient, kPositive);
+  a.Array4("spin", c.spin, Range(-1, 1));
+  a.Num("command_to_speed_sq", c.command_to_speed_sq, kPositive);
+  a.Num("command_min", c.command_min, kNonNegative);
+  a.Num("command_max", c.command_max, kPositive);
+  a.Num("motor_time_constant", c.motor_time_constant, Range(0.0, 1.0));
+  a.Num("gravity", c.gravity, kPositive);
+}
+
+template <class A>
+void VisitPid(A& a, PidParams& c) {
+  a.Section("xy", c, [](auto& s, PidParams& p) {
+    s.Num("p", p.xy_p);
+    s.Num("d", p.xy_d);
+    s.Num("error_limit", p.xy_error_limit, kPositive);
+  });
+  a.Section("pitch", c, [](auto& s, PidParams& p) {
+    s.Num("p", p.pitch_p);
+    s.Num("i", p.pitch_i);
+    s.Num("d", p.pitch_d);
+  });
+  a.Section("roll", c, [](auto& s, PidParams& p) {
+    s.Num("p", p.roll_p);
+    s.Num("i", p.roll_i);
+    s.Num("d", p.roll_d);
+  });
+  a.Section("integrator", c, [](auto& s, PidParams& p) {
+    s.Num("limit", p.integrator_limit, kPositive);
+    s.Num("anti_windup_gain", p.anti_windup_gain, kNonNegative);
+  });
+  a.Section("yaw", c, [](auto& s, PidParams& p) {
+    s.Num("p", p.yaw_p);
+    s.Num("d", p.yaw_d);
+    s.Bool("wrap_error", p.wrap_yaw_error);
+  });
+  a.Section("altitude", c, [](auto& s, PidParams& p) {
+    s.Num("p", p.z_p);
+    s.Num("d", p.z_d);
+    s.Num("thrust_limit_fraction", p.thrust_limit_fraction, Bounds{0.0, 1.0, true, false});
+  });
+}
+
+template <class A>
+void VisitModelOverride(A& a, ModelOverride& m) {
+  a.OptNum("mass", m.mass, kPositive);
+  a.OptVec3("inertia", m.inertia_diag, kPositive);
+  a.OptNum("thrust_scale", m.thrust_scale, kPositive);
+}
+
+const std::vector<std::pair<const char*, ControllerType>> kControllerTypes = {
+    {"pid", ControllerType::kPid}, {"tgelqr", ControllerType::kTgElqr}};
+
+template <class A>
+void VisitController(A& a, ControllerConfig& c) {
+  a.Enum("type", c.type, kControllerTypes);
+  a.Str("name", c.name, false);
+  a.Section("model", c.model, [](auto& s, ModelOverride& m) { VisitModelOverride(s, m); }, false);
+  if (c.type == ControllerType::kPid) {
+    a.Section("gains", c.pid, [](auto& s, PidParams& p) { VisitPid(s, p); });
+  }
+}
+
+const std::vector<std::pair<const char*, ReferenceType>> kReferenceTypes = {
+    {"hover", ReferenceType::kHover}, {"step", ReferenceType::kStep},
+    {"lemniscate", ReferenceType::kLemniscate}, {"circle", ReferenceType::kCircle},
+    {"waypoints", ReferenceType::kWaypoints}};
+
+template <class A>
+void VisitReference(A& a, ReferenceConfig& c) {
+  a.Enum("type", c.type, kReferenceTypes);
+  switch (c.type) {
+    case ReferenceType::kHover:
+      a.Vec3("position", c.position_I);
+      a.Deg("yaw_deg", c.yaw, kAny, false);
+      break;
+    case ReferenceType::kStep:
+      a.Vec3("position", c.position_I);
+      a.Deg("yaw_deg", c.yaw, kAny, false);
+      a.Vec3("step", c.step_I, kAny, false);
+      a.Deg("step_yaw_deg", c.step_yaw, kAny, false);
+      a.Num("step_time", c.step_time, kNonNegative);
+      break;
+    case ReferenceType::kLemniscate: {
+      auto& l = c.lemniscate;
+      a.Vec3("center", l.center_I);
+      a.Num("amplitude", l.amplitude, kNonNegative);
+      a.Num("frequency", l.frequency, kNonNegative);
+      a.Num("z_amplitude", l.z_amplitude, kNonNegative);
+      a.Num("z_frequency", l.z_frequency, kNonNegative);
+      a.Deg("yaw_deg", l.yaw, kAny, false);
+      break;
+    }
+    case ReferenceType::kCircle: {
+      auto& ci = c.circle;
+      a.Vec3("center", ci.center_I);
+      a.Num("radius", ci.radius, kNonNegative);
+      a.Num("frequency", ci.frequency);
+      a.Deg("phase_deg", ci.phase, kAny, false);
+      a.Deg("yaw_deg", ci.yaw, kAny, false);
+      a.Deg("yaw_rate_deg", ci.yaw_rate, kAny, false);
+      break;
+    }
+    case ReferenceType::kWaypoints: {
+      auto& w = c.waypoints;
+      a.Vec3List("waypoints", w.waypoints_I);
+      a.List("yaw_deg", w.yaw, kAny, false, kDeg);
+      a.List("times", w.times, kNonNegative, false);
+      a.Num("max_speed", w.max_speed, kPositive, false);
+      a.Num("max_acceleration", w.max_acceleration, kPositive, false);
+      break;
+    }
+  }
+}
+
+template <class A>
+void VisitInitialState(A& a, InitialStateConfig& c) {
+  std::string mode = c.on_reference ? "on_reference" : "level_hover";
+  if constexpr (A::kReading) {
+    a.Enum("mode", c.on_reference, std::vector<std::pair<const char*, bool>>{{"on_reference", true}, {"level_hover", false}}, false);
+  } else {
+    a.Str("mode", mode);
+  }
+  a.Vec3("position_offset", c.position_offset, kAny, false);
+  a.Vec3("velocity_offset", c.velocity_offset, kAny, false);
+  a.Vec3Deg("attitude_offset_deg", c.attitude_offset, kAny, false);
+  a.Vec3("rate_offset", c.rate_offset, kAny, false);
+}
+
+const std::vector<std::pair<const char*, CvodeMethod>> kMethods = {{"adams", CvodeMethod::kAdams}, {"bdf", CvodeMethod::kBdf}};
+const std::vector<std::pair<const char*, CvodeRestart>> kRestarts = {{"reinit", CvodeRestart::kReinit}, {"continue", CvodeRestart::kContinue}};
+const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
+
+template <class A>
+void VisitIntegrator(A& a, CvodeOptions& c) {
+  a.Enum("method", c.method, kMethods, false);
+  a.Enum("restart", c.restart, kRestarts, false);
+  a.Num("rtol", c.rtol, Range(1e-14, 1e-1), false);
+  a.Num("atol", c.atol, Bounds{0.0, 1.0, true, false}, false);
+  a.Num("max_step", c.max_step, kNonNegative, false);
+  a.Long("max_steps", c.max_steps, 1, 100000000, false);
+  a.Bool("initial_step_hint", c.initial_step_hint, false);
+}
+
+template <class A>
+void VisitTermination(A& a, TerminationBounds& c) {
+  a.Num("max_position", c.max_position, kPositive, false);
+  a.Num("max_speed", c.max_speed, kPositive, false);
+  a.Num("max_rate", c.max_rate, kPositive, false);
+  a.OptNum("ground_z", c.ground_z);
+}
+
+template <class A>
+void VisitSensor(A& a, SensorOptions& c) {
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false);
+  a.Num("position_noise", c.position_noise, kNonNegative, false);
+  a.Num("velocity_noise", c.velocity_noise, kNonNegative, false);
+  a.Num("attitude_noise", c.attitude_noise, kNonNegative, false);
+  a.Num("rate_noise", c.rate_noise, kNonNegative, false);
+  a.U64("seed", c.seed, false);
+}
+
+template <class A>
+void VisitDisturbance(A& a, DisturbanceOptions& c) {
+  a.Vec3("force", c.force_I, kAny, false);
+  a.Vec3("torque", c.torque_B, kAny, false);
+  a.Vec3("wind", c.wind_I, kAny, false);
+  a.Num("drag_coefficient", c.drag_coefficient, kNonNegative, false);
+}
+
+template <class A>
+void VisitScenario(A& a, ScenarioConfig& c) {
+  a.Str("name", c.name, false);
+  a.Num("duration", c.sim.duration, kPositive);
+  a.Num("control_period", c.sim.ts, Range(1e-5, 1.0), false);
+  a.Section("vehicle", c.vehicle, [](auto& s, VehicleConfig& v) { VisitVehicle(s, v); });
+  a.Section("controller", c.controller, [](auto& s, ControllerConfig& v) { VisitController(s, v); });
+  a.Section("reference", c.reference, [](auto& s, ReferenceConfig& v) { VisitReference(s, v); });
+  a.Enum("reference_attitude", c.sim.reference_attitude, kAttitudeModes, false);
+  a.Section("initial_state", c.initial_state, [](auto& s, InitialStateConfig& v) { VisitInitialState(s, v); }, false);
+  a.Section("integrator", c.sim.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false);
+  a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false);
+  a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false);
+  a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false);
+  a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false);
+  a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
+    s.Num("start", w.start, kNonNegative, false);
+    std::optional<double> end;
+    if (std::isfinite(w.end)) end = w.end;
+    s.OptNum("end", end, kNonNegative);
+    w.end = end ? *end : kInf;
+  }, false);
+  a.Section("output", c.output, [](auto& s, OutputConfig& o) { s.Int("decimation", o.decimation, 1, 1000000, false); }, false);
+}
+
+// ---- Composition: files, --controller, --set. ----
+
+YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_from, const std::string& key) {
+  std::ifstream in(path);
+  if (!in) {
+    if (referenced_from.empty()) throw ConfigError(path, 0, "", "cannot open file");
+    throw ConfigError(referenced_from, 0, key, fmt::format("cannot open file '{}'", path));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return YAML::Load(ss.str());
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path, e.mark.line + 1, "", fmt::format("YAML syntax error: {}", e.msg));
+  }
+}
+
+/// If tree[key] is a string, replace it by the file it names (relative to `base_dir`).
+void InlineFile(YAML::Node tree, const std::string& key, const fs::path& base_dir, const std::string& scenario_file,
+                Provenance& prov) {
+  YAML::Node n = tree[key];
+  if (!n.IsDefined() || !n.IsScalar()) return;
+  const fs::path file = (base_dir / n.Scalar()).lexically_normal();
+  const YAML::Node loaded = LoadYamlFile(file.string(), scenario_file, key);
+  if (!loaded.IsMap()) throw ConfigError(file.string(), 1, "", "expected a mapping of keys");
+  tree[key] = loaded;
+  prov.files[key] = file.string();
+}
+
+std::string FindControllerFile(const std::string& name, const fs::path& scenario_dir, const std::vector<std::string>& dirs) {
+  if (name.find('/') != std::string::npos || (name.size() > 5 && name.substr(name.size() - 5) == ".yaml")) return name;
+  std::vector<fs::path> roots;
+  for (fs::path p = fs::absolute(scenario_dir); !p.empty(); p = p.parent_path()) {
+    roots.push_back(p);
+    if (p == p.root_path()) break;
+  }
+  roots.push_back(fs::current_path());
+  for (const auto& d : dirs) roots.push_back(d);
+  for (const auto& r : roots) {
+    const fs::path f = r / "configs" / "controllers" / (name + ".yaml");
+    if (fs::exists(f)) return f.lexically_normal().string();
+  }
+  throw ConfigError("--controller", 0, "", fmt::format("no configs/controllers/{}.yaml found near the scenario, in the "
+                                                       "current directory or in the installed data", name));
+}
+
+void ApplyOverride(YAML::Node root, const std::string& spec, Provenance& prov) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set", 0, "", fmt::format("expected KEY=VALUE, got '{}'", spec));
+  const std::string key = spec.substr(0, eq);
+  const std::string value = spec.substr(eq + 1);
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + spec, 0, key, fmt::format("value is not valid YAML: {}", e.msg));
+  }
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  // Walk with fresh handles (yaml-cpp's operator= on a Node rebinds identity): build the path.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node child = chain.back()[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child = chain.back()[parts[i]];
+    } else if (!child.IsMap()) {
+      throw ConfigError("--set " + spec, 0, key, fmt::format("'{}' is not a section", parts[i]));
+    }
+    chain.push_back(child);
+  }
+  chain.back()[parts.back()] = parsed;
+  prov.overrides[key] = "--set " + spec;
+}
+
+}  // namespace
+
+ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options) {
+  Provenance prov;
+  prov.files[""] = path;
+  YAML::Node root = LoadYamlFile(path, "", "");
+  if (!root.IsMap()) throw ConfigError(path, 1, "", "expected a mapping of keys");
+  const fs::path base = fs::path(path).parent_path();
+  InlineFile(root, "vehicle", base, path, prov);
+  if (!options.controller.empty()) {
+    const std::string file = FindControllerFile(options.controller, base, options.search_dirs);
+    const YAML::Node loaded = LoadYamlFile(file, "--controller", "");
+    if (!loaded.IsMap()) throw ConfigError(file, 1, "", "expected a mapping of keys");
+    root["controller"] = loaded;
+    prov.files["controller"] = file;
+  } else {
+    InlineFile(root, "controller", base, path, prov);
+  }
+  for (const auto& spec : options.overrides) ApplyOverride(root, spec, prov);
+
+  ScenarioConfig c;
+  c.source_file = path;
+  Reader reader(root, "", prov);
+  VisitScenario(reader, c);
+  reader.Finish();
+  if (c.name.empty()) c.name = fs::path(path).stem().string();
+  if (c.controller.name.empty()) {
+    const auto it = prov.files.find("controller");
+    c.controller.name = it != prov.files.end() ? fs::path(it->second).stem().string()
+                                               : (c.controller.type == ControllerType::kPid ? "pid" : "tgelqr");
+  }
+  if (c.vehicle.command_min >= c.vehicle.command_max)
+    reader.Fail("vehicle.command_max", root["vehicle"]["command_max"], "must exceed vehicle.command_min");
+  if (c.metrics.end < c.metrics.start)
+    reader.Fail("metrics.end", root["metrics"]["end"], "must not be before metrics.start");
+  // Build the reference now so bad waypoint data is reported as a configuration error.
+  try {
+    BuildReference(c.reference);
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("reference", root["reference"], e.what());
+  }
+  return c;
+}
+
+std::string ResolvedYaml(const ScenarioConfig& config) {
+  ScenarioConfig c = config;
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  Writer w(out);
+  VisitScenario(w, c);
+  out << YAML::EndMap;
+  return std::string("# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n") +
+         out.c_str() + "\n";
+}
+
+VehicleParams BuildVehicle(const VehicleConfig& c) {
+  VehicleParams v;
+  v.mass = c.mass;
+  v.inertia = c.inertia_diag.asDiagonal();
+  const double xy = c.arm_length * std::sqrt(0.5);
+  // X layout, FRD: 1 front-left, 2 front-right, 3 rear-right, 4 rear-left (DESIGN.md §2 table;
+  // the table's "front-left" is +x, −y).
+  v.rotor_position_B = {Vector3d(xy, -xy, c.rotor_height), Vector3d(xy, xy, c.rotor_height),
+                        Vector3d(-xy, xy, c.rotor_height), Vector3d(-xy, -xy, c.rotor_height)};
+  v.spin = c.spin;
+  // Simulink asbQuadcopter: b = Ct ρ A r², k = Cq ρ A r³ with A = π r².
+  const double area = M_PI * c.rotor_radius * c.rotor_radius;
+  v.thrust_coefficient = c.thrust_coefficient * c.air_density * area * c.rotor_radius * c.rotor_radius;
+  v.torque_coefficient = c.torque_coefficient * c.air_density * area * std::pow(c.rotor_radius, 3);
+  v.command_to_speed_sq = c.command_to_speed_sq;
+  v.command_min = c.command_min;
+  v.command_max = c.command_max;
+  v.motor_time_constant = c.motor_time_constant;
+  v.gravity = c.gravity;
+  return v;
+}
+
+VehicleParams BuildControllerModel(const VehicleParams& plant, const ModelOverride& o) {
+  VehicleParams m = plant;
+  if (o.mass) m.mass = *o.mass;
+  if (o.inertia_diag) m.inertia = o.inertia_diag->asDiagonal();
+  if (o.thrust_scale) {
+    m.thrust_coefficient *= *o.thrust_scale;
+    m.torque_coefficient *= *o.thrust_scale;
+  }
+  return m;
+}
+
+std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
+  switch (c.type) {
+    case ReferenceType::kHover: return std::make_unique<HoverReference>(c.position_I, c.yaw);
+    case ReferenceType::kStep:
+      return std::make_unique<StepReference>(c.position_I, c.yaw, c.step_I, c.step_yaw, c.step_time);
+    case ReferenceType::kLemniscate: return std::make_unique<LemniscateReference>(c.lemniscate);
+    case ReferenceType::kCircle: return std::make_unique<CircleReference>(c.circle);
+    case ReferenceType::kWaypoints:
+      throw std::invalid_argument("waypoint references are not available in this build");
+  }
+  throw std::invalid_argument("unknown reference type");
+}
+
+std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
+  switch (c.type) {
+    case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
+    case ControllerType::kTgElqr: break;
+  }
+  throw std::invalid_argument("controller type tgelqr is not available in this build");
+}
+
+State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref) {
+  const InitialStateConfig& ic = c.initial_state;
+  State x;
+  if (ic.on_reference) {
+    x = InitialStateOnReference(plant, ref, 0.0, c.sim.reference_attitude);
+  } else {
+    const FlatOutput f = ref.Evaluate(0.0);
+    x.p_I = f.p_I;
+    x.q_IB = QuaternionFromEulerZyx(0.0, 0.0, f.yaw);
+    x.rotor_speed.setConstant(Hover(plant).rotor_speed);
+  }
+  x.p_I += ic.position_offset;
+  x.v_I += ic.velocity_offset;
+  x.q_IB = (x.q_IB * QuaternionFromEulerZyx(ic.attitude_offset.x(), ic.attitude_offset.y(), ic.attitude_offset.z())).normalized();
+  x.w_B += ic.rate_offset;
+  return x;
+}
+
+}  // namespace mambosim

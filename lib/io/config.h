@@ -1,0 +1,142 @@
+#pragma once
+/// Scenario configuration: YAML → config structs with strict validation (DESIGN.md §7). The only
+/// user of yaml-cpp. Every error names the file, the key path and the line.
+
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "control/pid.h"
+#include "sim/engine.h"
+#include "trajectory/reference.h"
+
+namespace mambosim {
+
+/// Bad user input: file, line (0 if none), dotted key path and what was expected.
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string file, int line, std::string key, const std::string& what);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+/// Vehicle as configured (configs/vehicles/*.yaml); BuildVehicle derives b, k and D_i.
+struct VehicleConfig {
+  std::string name;
+  double mass = 0.0;                        // kg
+  Vector3d inertia_diag = Vector3d::Zero(); // kg·m²
+  double arm_length = 0.0;                  // m, hub to rotor; rotors at ±45° (X layout)
+  double rotor_height = 0.0;                // m, z_B of the rotor plane (negative: above)
+  double rotor_radius = 0.0;                // m
+  double air_density = 0.0;                 // kg/m³
+  double thrust_coefficient = 0.0;          // Ct (dimensionless)
+  double torque_coefficient = 0.0;          // Cq (dimensionless)
+  std::array<double, 4> spin{};             // +1 clockwise seen from above
+  double command_to_speed_sq = 0.0;         // (rad/s)² per command unit
+  double command_min = 0.0, command_max = 0.0;
+  double motor_time_constant = 0.0;         // s
+  double gravity = 0.0;                     // m/s²
+};
+
+/// The controller's own model of the vehicle: each unset field is taken from the plant.
+struct ModelOverride {
+  std::optional<double> mass;                 // kg
+  std::optional<Vector3d> inertia_diag;       // kg·m²
+  std::optional<double> thrust_scale;         // multiplies the plant's b (and k)
+};
+
+enum class ReferenceType { kHover, kStep, kLemniscate, kCircle, kWaypoints };
+
+struct WaypointConfig {
+  std::vector<Vector3d> waypoints_I;  // m
+  std::vector<double> yaw;            // rad (config: yaw_deg), empty = 0
+  std::vector<double> times;          // s, empty = allocate
+  double max_speed = 1.0;             // m/s
+  double max_acceleration = 1.0;      // m/s²
+};
+
+struct ReferenceConfig {
+  ReferenceType type = ReferenceType::kHover;
+  Vector3d position_I = Vector3d(0.0, 0.0, -1.0);  // hover / step start, m
+  double yaw = 0.0;                                // rad
+  Vector3d step_I = Vector3d::Zero();              // m
+  double step_yaw = 0.0;                           // rad
+  double step_time = 1.0;                          // s
+  LemniscateReference::Params lemniscate;
+  CircleReference::Params circle;
+  WaypointConfig waypoints;
+};
+
+struct InitialStateConfig {
+  bool on_reference = true;  // else hover at the reference's initial position, level
+  Vector3d position_offset = Vector3d::Zero();  // m
+  Vector3d velocity_offset = Vector3d::Zero();  // m/s
+  Vector3d attitude_offset = Vector3d::Zero();  // rad (roll, pitch, yaw), applied on the right
+  Vector3d rate_offset = Vector3d::Zero();      // rad/s
+};
+
+enum class ControllerType { kPid, kTgElqr };
+
+struct ControllerConfig {
+  ControllerType type = ControllerType::kPid;
+  std::string name;          // file stem or type name, for output directories
+  PidParams pid;
+  ModelOverride model;
+};
+
+struct OutputConfig {
+  int decimation = 1;        // write every n-th control step to timeseries.csv
+};
+
+struct ScenarioConfig {
+  std::string name;
+  std::string source_file;   // where it was loaded from
+  VehicleConfig vehicle;
+  ControllerConfig controller;
+  ReferenceConfig reference;
+  InitialStateConfig initial_state;
+  SimOptions sim;
+  MetricsWindow metrics;
+  OutputConfig output;
+};
+
+/// How the scenario is loaded: --controller NAME (or a path) and --set KEY=VALUE overrides.
+struct LoadOptions {
+  std::string controller;                     // empty: the scenario's own
+  std::vector<std::string> overrides;         // "dotted.key=value"
+  std::vector<std::string> search_dirs;       // where configs/controllers/NAME.yaml is looked for
+};
+
+/// Load, compose (vehicle/controller files relative to the scenario), override and validate.
+ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options = {});
+
+/// The fully resolved configuration as YAML; loading it reproduces the run bit for bit.
+std::string ResolvedYaml(const ScenarioConfig& config);
+
+/// Derived plant parameters from the vehicle config.
+VehicleParams BuildVehicle(const VehicleConfig& c);
+
+/// The controller's model: the plant with the override applied.
+VehicleParams BuildControllerModel(const VehicleParams& plant, const ModelOverride& o);
+
+/// Reference object for the config (throws ConfigError-free std::invalid_argument on bad data).
+std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c);
+
+/// Controller object for the config, using `model` as its view of the vehicle.
+std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model);
+
+/// The initial state for the scenario.
+State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref);
+
+}  // namespace mambosim

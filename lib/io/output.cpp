@@ -1,0 +1,138 @@
+#include "io/output.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "math/so3.h"
+
+namespace mambosim {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& TimeseriesColumns() {
+  static const std::vector<std::string> kColumns = {
+      "t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "p", "q", "r",
+      "roll", "pitch", "yaw", "w1", "w2", "w3", "w4", "cmd1", "cmd2", "cmd3", "cmd4",
+      "ref_x", "ref_y", "ref_z", "ref_vx", "ref_vy", "ref_vz", "ref_ax", "ref_ay", "ref_az", "ref_yaw",
+      "thrust_cmd", "tau_x", "tau_y", "tau_z", "ex", "ey", "ez"};
+  return kColumns;
+}
+
+std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
+  fmt::memory_buffer buf;
+  const auto& cols = TimeseriesColumns();
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    fmt::format_to(std::back_inserter(buf), "{}{}", i ? "," : "", cols[i]);
+  }
+  buf.push_back('\n');
+  auto out = std::back_inserter(buf);
+  for (std::size_t k = 0; k < log.size(); k += static_cast<std::size_t>(decimation)) {
+    const Sample& s = log[k];
+    const State& x = s.x;
+    const Vector3d e = EulerZyxFromQuaternion(x.q_IB);
+    const Vector3d err = x.p_I - s.ref.p_I;
+    // fmt's {} is the shortest representation that parses back to the same double.
+    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.t, x.p_I.x(), x.p_I.y(), x.p_I.z(),
+                   x.v_I.x(), x.v_I.y(), x.v_I.z(), x.q_IB.w(), x.q_IB.x(), x.q_IB.y(), x.q_IB.z(),
+                   x.w_B.x(), x.w_B.y(), x.w_B.z());
+    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},{},", e.x(), e.y(), e.z(), x.rotor_speed[0],
+                   x.rotor_speed[1], x.rotor_speed[2], x.rotor_speed[3], s.u.motor_cmd[0], s.u.motor_cmd[1],
+                   s.u.motor_cmd[2], s.u.motor_cmd[3]);
+    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},", s.ref.p_I.x(), s.ref.p_I.y(), s.ref.p_I.z(),
+                   s.ref.v_I.x(), s.ref.v_I.y(), s.ref.v_I.z(), s.ref.a_I.x(), s.ref.a_I.y(), s.ref.a_I.z(),
+                   s.ref.yaw);
+    fmt::format_to(out, "{},{},{},{},{},{},{}\n", s.u.thrust, s.u.tau_B.x(), s.u.tau_B.y(), s.u.tau_B.z(),
+                   err.x(), err.y(), err.z());
+  }
+  return std::string(buf.data(), buf.size());
+}
+
+std::string MetricsJson(const RunReport& r) {
+  const Metrics& m = r.metrics;
+  // nlohmann writes doubles in shortest round-trip form; non-finite values become null.
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  nlohmann::ordered_json j;
+  j["scenario"] = r.scenario;
+  j["controller"] = r.controller;
+  j["status"] = ToString(r.status);
+  j["message"] = r.message;
+  j["wall_time_s"] = num(r.wall_time);
+  j["simulated_time_s"] = num(r.simulated_time);
+  j["window"] = {{"start_s", num(r.window.start)}, {"end_s", num(r.window.end)}};
+  j["samples"] = m.samples;
+  j["rmse_position_m"] = {{"x", num(m.rmse_position.x())}, {"y", num(m.rmse_position.y())},
+                          {"z", num(m.rmse_position.z())}, {"3d", num(m.rmse_position_3d)}};
+  j["max_position_error_m"] = num(m.max_position_error);
+  j["final_position_error_m"] = num(m.final_position_error);
+  j["rmse_velocity_mps"] = num(m.rmse_velocity_3d);
+  j["rms_attitude_error_deg"] = num(m.rms_attitude_error_deg);
+  j["rms_thrust_n"] = num(m.rms_thrust);
+  j["rms_torque_nm"] = num(m.rms_torque);
+  j["saturation_fraction"] = num(m.saturation_fraction);
+  j["cvode"] = {{"steps", r.cvode.steps}, {"rhs_evals", r.cvode.rhs_evals},
+                {"error_test_failures", r.cvode.error_test_failures},
+                {"nonlinear_failures", r.cvode.nonlinear_failures}, {"reinits", r.cvode.reinits}};
+  return j.dump(2) + "\n";
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
+    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    const bool closed = std::fclose(f) == 0;
+    if (!ok || !closed) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(fmt::format("cannot write {}", tmp));
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, ec.message()));
+  }
+}
+
+RunResult RunScenario(const ScenarioConfig& config) {
+  const VehicleParams plant = BuildVehicle(config.vehicle);
+  const VehicleParams model = BuildControllerModel(plant, config.controller.model);
+  const std::unique_ptr<Reference> ref = BuildReference(config.reference);
+  const std::unique_ptr<Controller> controller = BuildController(config.controller, model);
+  RunResult r;
+  const auto start = std::chrono::steady_clock::now();
+  const State x0 = BuildInitialState(config, plant, *ref);
+  r.sim = Simulate(plant, *controller, *ref, x0, config.sim);
+  r.report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.report.scenario = config.name;
+  r.report.controller = config.controller.name;
+  r.report.status = r.sim.status;
+  r.report.message = r.sim.message;
+  r.report.simulated_time = r.sim.end_time;
+  r.report.window = config.metrics;
+  r.report.metrics = ComputeMetrics(r.sim.log, config.metrics);
+  r.report.cvode = r.sim.cvode;
+  return r;
+}
+
+void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
+                     bool write_timeseries) {
+  fs::create_directories(dir);
+  if (write_timeseries) {
+    WriteFileAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesCsv(result.sim.log, config.output.decimation));
+  }
+  WriteFileAtomic((fs::path(dir) / "resolved.yaml").string(), ResolvedYaml(config));
+  WriteFileAtomic((fs::path(dir) / "metrics.json").string(), MetricsJson(result.report));
+}
+
+}  // namespace mambosim

@@ -1,0 +1,44 @@
+#pragma once
+/// Tracking-error metrics over an evaluation window (DESIGN.md §8).
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "math/so3.h"
+
+namespace mambosim {
+
+/// One logged control instant: the plant state at t, what was asked, what was commanded.
+struct Sample {
+  double t = 0.0;                       // s
+  State x;                              // true plant state at t
+  FlatOutput ref;                       // reference at t
+  Quaterniond q_ref = Quaterniond::Identity();  // reference attitude (flatness, heading mode)
+  ControlOutput u;                      // command computed at t, held over [t, t + Ts)
+  bool saturated = false;               // any motor command at its limit
+};
+
+struct MetricsWindow {
+  double start = 0.0;                                      // s
+  double end = std::numeric_limits<double>::infinity();    // s
+};
+
+struct Metrics {
+  int samples = 0;                    // samples inside the window
+  Vector3d rmse_position = Vector3d::Zero();  // m, per axis
+  double rmse_position_3d = 0.0;      // m
+  double max_position_error = 0.0;    // m (3-D)
+  double rmse_velocity_3d = 0.0;      // m/s
+  double rms_attitude_error_deg = 0.0;  // deg, angle of q_ref* ⊗ q
+  double rms_thrust = 0.0;            // N, RMS of the commanded thrust
+  double rms_torque = 0.0;            // N·m, RMS of |τ_cmd|
+  double saturation_fraction = 0.0;   // fraction of samples with any motor command saturated
+  double final_position_error = 0.0;  // m, at the last sample in the window
+};
+
+/// Metrics over the samples with window.start ≤ t ≤ window.end.
+Metrics ComputeMetrics(const std::vector<Sample>& log, const MetricsWindow& window);
+
+}  // namespace mambosim

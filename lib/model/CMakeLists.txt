@@ -1,0 +1,1 @@
+mambosim_add_library(model SOURCES vehicle.cpp mixer.cpp DEPS mambosim::math)

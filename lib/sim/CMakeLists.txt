@@ -1,0 +1,1 @@
+mambosim_add_library(sim SOURCES engine.cpp DEPS mambosim::integrate mambosim::control mambosim::metrics PRIVATE_DEPS fmt::fmt)

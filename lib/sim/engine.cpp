@@ -1,0 +1,187 @@
+#include "sim/engine.h"
+
+#include <cmath>
+#include <deque>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "model/mixer.h"
+
+namespace mambosim {
+
+std::string ToString(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kCrashed: return "crashed";
+    case RunStatus::kIntegratorFailed: return "integrator_failed";
+    case RunStatus::kControllerFailed: return "controller_failed";
+  }
+  return "unknown";
+}
+
+Eigen::VectorXd PackState(const State& x, bool with_rotors) {
+  Eigen::VectorXd y(with_rotors ? layout::kFullSize : layout::kRigidSize);
+  y.segment<3>(layout::kP) = x.p_I;
+  y.segment<3>(layout::kV) = x.v_I;
+  y.segment<4>(layout::kQ) << x.q_IB.w(), x.q_IB.x(), x.q_IB.y(), x.q_IB.z();
+  y.segment<3>(layout::kW) = x.w_B;
+  if (with_rotors) y.segment<4>(layout::kRotor) = x.rotor_speed;
+  return y;
+}
+
+State UnpackState(const double* y, bool with_rotors) {
+  State x;
+  x.p_I = Eigen::Map<const Vector3d>(y + layout::kP);
+  x.v_I = Eigen::Map<const Vector3d>(y + layout::kV);
+  x.q_IB = Quaterniond(y[layout::kQ], y[layout::kQ + 1], y[layout::kQ + 2], y[layout::kQ + 3]);
+  x.w_B = Eigen::Map<const Vector3d>(y + layout::kW);
+  if (with_rotors) x.rotor_speed = Eigen::Map<const Vector4d>(y + layout::kRotor);
+  return x;
+}
+
+State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,
+                              AttitudeMode mode) {
+  const FlatState fs = FlatToState(ref.Evaluate(t), plant.mass, plant.gravity, mode);
+  State x;
+  x.p_I = fs.p_I;
+  x.v_I = fs.v_I;
+  x.q_IB = fs.q_IB;
+  x.w_B = fs.w_B;
+  const Vector3d w_dot = FlatAngularAcceleration(ref, t, plant.mass, plant.gravity, mode);
+  const Vector3d tau_B = plant.inertia * w_dot + fs.w_B.cross(plant.inertia * fs.w_B);
+  const Vector4d thrusts = Mixer(plant).RotorThrusts(fs.thrust, tau_B).cwiseMax(0.0);
+  x.rotor_speed = (thrusts / plant.thrust_coefficient).cwiseSqrt();
+  return x;
+}
+
+namespace {
+
+// Sensor model: delay line plus seeded Gaussian noise.
+class Sensor {
+ public:
+  explicit Sensor(const SensorOptions& o) : o_(o), rng_(o.seed) {}
+
+  State Measure(const State& truth) {
+    history_.push_back(truth);
+    while (static_cast<int>(history_.size()) > o_.delay_steps + 1) history_.pop_front();
+    State m = history_.front();
+    if (o_.position_noise > 0) m.p_I += o_.position_noise * Noise3();
+    if (o_.velocity_noise > 0) m.v_I += o_.velocity_noise * Noise3();
+    if (o_.attitude_noise > 0) m.q_IB = Plus(m.q_IB, o_.attitude_noise * Noise3());
+    if (o_.rate_noise > 0) m.w_B += o_.rate_noise * Noise3();
+    return m;
+  }
+
+ private:
+  Vector3d Noise3() { return Vector3d(normal_(rng_), normal_(rng_), normal_(rng_)); }
+  SensorOptions o_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::deque<State> history_;
+};
+
+// Why a state ends the run, if it does.
+std::optional<std::pair<RunStatus, std::string>> CheckState(const State& x, const TerminationBounds& b) {
+  const bool finite = x.p_I.allFinite() && x.v_I.allFinite() && x.q_IB.coeffs().allFinite() &&
+                      x.w_B.allFinite() && x.rotor_speed.allFinite();
+  if (!finite) return std::make_pair(RunStatus::kDiverged, std::string("non-finite state"));
+  if (x.p_I.norm() > b.max_position)
+    return std::make_pair(RunStatus::kDiverged, fmt::format("|p| = {:.3g} m > {:.3g} m", x.p_I.norm(), b.max_position));
+  if (x.v_I.norm() > b.max_speed)
+    return std::make_pair(RunStatus::kDiverged, fmt::format("|v| = {:.3g} m/s > {:.3g} m/s", x.v_I.norm(), b.max_speed));
+  if (x.w_B.norm() > b.max_rate)
+    return std::make_pair(RunStatus::kDiverged, fmt::format("|w| = {:.3g} rad/s > {:.3g} rad/s", x.w_B.norm(), b.max_rate));
+  if (b.ground_z && x.p_I.z() > *b.ground_z)
+    return std::make_pair(RunStatus::kCrashed, fmt::format("ground strike: z = {:.4g} m > {:.4g} m", x.p_I.z(), *b.ground_z));
+  return std::nullopt;
+}
+
+}  // namespace
+
+SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
+                   const State& x0, const SimOptions& options) {
+  SimResult result;
+  const bool with_rotors = plant.motor_time_constant > 0.0;
+  const auto n_steps = static_cast<long>(std::llround(options.duration / options.ts));
+  result.log.reserve(static_cast<size_t>(n_steps + 1));
+
+  Vector4d held_cmd = Vector4d::Zero();
+  const DisturbanceOptions& dist = options.disturbance;
+  auto rhs = [&](double /*t*/, const double* y, double* ydot) {
+    const State x = UnpackState(y, with_rotors);
+    Disturbance d;
+    d.force_I = dist.force_I - dist.drag_coefficient * (x.v_I - dist.wind_I);
+    d.torque_B = dist.torque_B;
+    const StateDerivative xd = CalcTimeDerivatives(plant, x, held_cmd, d);
+    Eigen::Map<Vector3d>(ydot + layout::kP) = xd.p_I_dot;
+    Eigen::Map<Vector3d>(ydot + layout::kV) = xd.v_I_dot;
+    Eigen::Map<Vector4d>(ydot + layout::kQ) = xd.q_IB_dot;
+    Eigen::Map<Vector3d>(ydot + layout::kW) = xd.w_B_dot;
+    if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = xd.rotor_speed_dot;
+  };
+
+  Eigen::VectorXd y = PackState(x0, with_rotors);
+  CvodeIntegrator integrator(static_cast<int>(y.size()), rhs, options.cvode);
+  integrator.Reset(0.0, y);
+  Sensor sensor(options.sensor);
+  controller.Reset();
+
+  State x = x0;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * options.ts;
+    if (!with_rotors) x.rotor_speed = RotorSpeedFromCommand(plant, held_cmd);
+    Sample s;
+    s.t = t;
+    s.x = x;
+    s.ref = ref.Evaluate(t);
+    try {
+      s.q_ref = FlatToState(s.ref, plant.mass, plant.gravity, options.reference_attitude).q_IB;
+      s.u = controller.Step(t, sensor.Measure(x), s.ref);
+    } catch (const std::exception& e) {
+      result.status = RunStatus::kControllerFailed;
+      result.message = fmt::format("t = {:.4f} s: {}", t, e.what());
+      break;
+    }
+    s.saturated = (s.u.motor_cmd.array() <= plant.command_min).any() ||
+                  (s.u.motor_cmd.array() >= plant.command_max).any();
+    result.log.push_back(s);
+    result.end_time = t;
+    if (k == n_steps) break;
+
+    held_cmd = SaturateCommands(plant, s.u.motor_cmd);
+    const double t_next = static_cast<double>(k + 1) * options.ts;
+    bool modified = false;
+    const double q_norm = y.segment<4>(layout::kQ).norm();
+    if (options.cvode.restart == CvodeRestart::kReinit ||
+        std::abs(q_norm - 1.0) > options.quaternion_tolerance) {
+      y.segment<4>(layout::kQ) /= q_norm;
+      modified = options.cvode.restart != CvodeRestart::kReinit;  // kReinit restarts anyway
+    }
+    const CvodeOutcome outcome = integrator.Advance(t_next, y, modified);
+    if (!outcome.ok) {
+      result.status = RunStatus::kIntegratorFailed;
+      result.message = fmt::format("CVODE failed in [{:.4f}, {:.4f}] s: {}", t, t_next, outcome.message);
+      break;
+    }
+    x = UnpackState(y.data(), with_rotors);
+    x.q_IB.normalize();
+    if (const auto end = CheckState(x, options.bounds)) {
+      result.status = end->first;
+      result.message = fmt::format("t = {:.4f} s: {}", t_next, end->second);
+      // Log the offending state so the CSV shows where the run ended.
+      Sample last = s;
+      last.t = t_next;
+      last.x = x;
+      last.ref = ref.Evaluate(t_next);
+      result.log.push_back(last);
+      result.end_time = t_next;
+      break;
+    }
+  }
+  result.cvode = integrator.stats();
+  return result;
+}
+
+}  // namespace mambosim

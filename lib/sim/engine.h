@@ -1,0 +1,86 @@
+#pragma once
+/// Closed-loop engine: a discrete controller at Ts with zero-order hold on the motor commands, the
+/// plant integrated by CVODE exactly to each control instant (DESIGN.md §3).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "control/flatness.h"
+#include "integrate/cvode_integrator.h"
+#include "metrics/metrics.h"
+#include "model/vehicle.h"
+#include "trajectory/reference.h"
+
+namespace mambosim {
+
+/// Run ends: bounds beyond which a run is "diverged", and the ground plane for "crashed".
+struct TerminationBounds {
+  double max_position = 100.0;         // m, |p_I|
+  double max_speed = 50.0;             // m/s, |v_I|
+  double max_rate = 200.0;             // rad/s, |w_B|
+  std::optional<double> ground_z = 0.0;  // m (NED): z > ground_z is a ground strike; none = off
+};
+
+/// What the controller sees: the true state, optionally delayed by whole control periods and
+/// with white Gaussian noise (seeded; the same seed gives the same run).
+struct SensorOptions {
+  int delay_steps = 0;           // control periods (Simulink's model has one)
+  double position_noise = 0.0;   // m, 1σ per axis
+  double velocity_noise = 0.0;   // m/s
+  double attitude_noise = 0.0;   // rad, 1σ of a body-frame rotation vector
+  double rate_noise = 0.0;       // rad/s
+  std::uint64_t seed = 1;
+};
+
+/// External loads: constant force and torque, and linear body drag relative to a constant wind.
+struct DisturbanceOptions {
+  Vector3d force_I = Vector3d::Zero();    // N
+  Vector3d torque_B = Vector3d::Zero();   // N·m
+  Vector3d wind_I = Vector3d::Zero();     // m/s
+  double drag_coefficient = 0.0;          // N/(m/s), f = −c (v_I − wind_I)
+};
+
+struct SimOptions {
+  double ts = 0.005;          // s, control period (200 Hz)
+  double duration = 10.0;     // s
+  CvodeOptions cvode;
+  // |q| drift beyond which the quaternion is renormalised (always renormalised on kReinit).
+  double quaternion_tolerance = 1e-9;
+  TerminationBounds bounds;
+  SensorOptions sensor;
+  DisturbanceOptions disturbance;
+  AttitudeMode reference_attitude = AttitudeMode::kHeading;  // for the logged q_ref
+};
+
+enum class RunStatus { kCompleted, kDiverged, kCrashed, kIntegratorFailed, kControllerFailed };
+std::string ToString(RunStatus status);
+
+struct SimResult {
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;        // why the run ended early
+  double end_time = 0.0;      // s, last logged instant
+  std::vector<Sample> log;    // one sample per control instant t_k = k Ts, k = 0..N
+  CvodeStats cvode;
+};
+
+/// Initial state on the reference at time t: the full flat state, rotors spinning at the speeds
+/// that produce the reference thrust and torque (τ = J ẇ + w × J w).
+State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,
+                              AttitudeMode mode = AttitudeMode::kHeading);
+
+/// Integrator state layout: p(3) v(3) q(4: w x y z) w(3) [rotor speeds(4) when τ_m > 0].
+namespace layout {
+inline constexpr int kP = 0, kV = 3, kQ = 6, kW = 10, kRotor = 13;
+inline constexpr int kRigidSize = 13, kFullSize = 17;
+}  // namespace layout
+Eigen::VectorXd PackState(const State& x, bool with_rotors);
+State UnpackState(const double* y, bool with_rotors);
+
+/// Fly `controller` along `ref` from x0 for options.duration on the plant.
+SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
+                   const State& x0, const SimOptions& options);
+
+}  // namespace mambosim

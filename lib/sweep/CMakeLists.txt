@@ -1,0 +1,1 @@
+# sweep: grid / random expansion, parallel runner, shards, resume (issue 5).

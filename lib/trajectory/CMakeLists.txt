@@ -1,0 +1,3 @@
+mambosim_add_library(trajectory
+  SOURCES reference.cpp
+  DEPS mambosim::math)

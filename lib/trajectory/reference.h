@@ -1,0 +1,99 @@
+#pragma once
+/// References: what a controller is asked to follow (DESIGN.md §4). Each returns the flat outputs
+/// analytically at any t.
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace mambosim {
+
+using Eigen::Vector3d;
+
+/// Flat outputs of a quadrotor at one instant: position and its derivatives in I, yaw and yaw rate.
+struct FlatOutput {
+  Vector3d p_I = Vector3d::Zero();  // m
+  Vector3d v_I = Vector3d::Zero();  // m/s
+  Vector3d a_I = Vector3d::Zero();  // m/s²
+  Vector3d j_I = Vector3d::Zero();  // m/s³
+  Vector3d s_I = Vector3d::Zero();  // m/s⁴
+  double yaw = 0.0;                 // rad
+  double yaw_rate = 0.0;            // rad/s
+  double yaw_accel = 0.0;           // rad/s²
+};
+
+/// A time-parameterised reference trajectory.
+class Reference {
+ public:
+  virtual ~Reference() = default;
+  /// Flat outputs at time t (s); t before 0 or past the end holds the boundary value.
+  virtual FlatOutput Evaluate(double t) const = 0;
+  /// A short name for logs ("hover", "lemniscate", ...).
+  virtual std::string Name() const = 0;
+};
+
+/// A fixed point with fixed yaw.
+class HoverReference final : public Reference {
+ public:
+  HoverReference(const Vector3d& p_I, double yaw);
+  FlatOutput Evaluate(double t) const override;
+  std::string Name() const override { return "hover"; }
+
+ private:
+  Vector3d p_I_;
+  double yaw_;
+};
+
+/// Hover at `from`, then jump to `from + delta` (and yaw + yaw_delta) at t ≥ step_time.
+class StepReference final : public Reference {
+ public:
+  StepReference(const Vector3d& p_I, double yaw, const Vector3d& delta_p_I, double delta_yaw,
+                double step_time);
+  FlatOutput Evaluate(double t) const override;
+  std::string Name() const override { return "step"; }
+
+ private:
+  Vector3d p_I_, delta_p_I_;
+  double yaw_, delta_yaw_, step_time_;
+};
+
+/// The paper's benchmark: x = cx + A sin(ωt), y = cy + A sin(ωt) cos(ωt), z = z0 + Az sin(ωz t).
+class LemniscateReference final : public Reference {
+ public:
+  struct Params {
+    Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m; center_I.z() is z0
+    double amplitude = 1.5;         // A, m
+    double frequency = 0.5;         // ω, rad/s
+    double z_amplitude = 0.3;       // Az, m
+    double z_frequency = 0.6;       // ωz, rad/s
+    double yaw = 0.0;               // rad, constant heading
+  };
+  explicit LemniscateReference(const Params& p) : p_(p) {}
+  FlatOutput Evaluate(double t) const override;
+  std::string Name() const override { return "lemniscate"; }
+
+ private:
+  Params p_;
+};
+
+/// A horizontal circle x = cx + R cos(ωt+φ), y = cy + R sin(ωt+φ), with yaw = ψ0 + ψ̇ t.
+class CircleReference final : public Reference {
+ public:
+  struct Params {
+    Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m
+    double radius = 1.0;            // m
+    double frequency = 0.5;         // rad/s (positive: clockwise seen from above in NED)
+    double phase = 0.0;             // rad
+    double yaw = 0.0;               // rad, initial heading
+    double yaw_rate = 0.0;          // rad/s, constant yaw rate
+  };
+  explicit CircleReference(const Params& p) : p_(p) {}
+  FlatOutput Evaluate(double t) const override;
+  std::string Name() const override { return "circle"; }
+
+ private:
+  Params p_;
+};
+
+}  // namespace mambosim

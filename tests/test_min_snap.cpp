@@ -1,0 +1,671 @@
+// Minimum-snap planner (DESIGN.md §6): closed forms, continuity, optimality against an
+// independent KKT solve and null-space perturbations, allocation, errors, yaw, feasibility.
+
+#include "trajectory/min_snap.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+namespace mambosim {
+namespace {
+
+// Round-off of a well-conditioned dense solve on O(1) data (ε ≈ 2.2e-16 times a modest
+// condition number and the ~10³ size of the endpoint-derivative map's entries).
+constexpr double kSolveTol = 1e-9;
+// Pure polynomial evaluation of O(1) coefficients: a few ulps times the degree.
+constexpr double kEvalTol = 1e-12;
+
+double FallingFactorial(int j, int k) {
+  if (k > j) return 0.0;
+  double f = 1.0;
+  for (int i = 0; i < k; ++i) f *= j - i;
+  return f;
+}
+
+std::vector<double> Breaks(const std::vector<double>& durations) {
+  std::vector<double> b{0.0};
+  for (double d : durations) b.push_back(b.back() + d);
+  return b;
+}
+
+// ----- an independent formulation: the equality-constrained QP on stacked τ-coefficients -----
+
+// Stacked coefficients x = [c_0; …; c_{N−1}] of a spline.
+Eigen::VectorXd Stack(const PiecewisePolynomial& pp) {
+  const int n = pp.Degree() + 1;
+  Eigen::VectorXd x(n * pp.NumSegments());
+  for (int i = 0; i < pp.NumSegments(); ++i) x.segment(i * n, n) = pp.Coefficients(i);
+  return x;
+}
+
+// Cost Hessian of ∫ snap² dt in x, from ∫₀¹ τ^a τ^b = 1/(a+b+1) written out here again.
+Eigen::MatrixXd TestHessian(const std::vector<double>& durations, int degree) {
+  const int n = degree + 1, ns = static_cast<int>(durations.size());
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n * ns, n * ns);
+  for (int s = 0; s < ns; ++s) {
+    for (int i = 4; i < n; ++i) {
+      for (int j = 4; j < n; ++j) {
+        h(s * n + i, s * n + j) = FallingFactorial(i, 4) * FallingFactorial(j, 4) /
+                                  (i + j - 7) / std::pow(durations[s], 7);
+      }
+    }
+  }
+  return h;
+}
+
+// A x = b: knots at both ends of each segment, derivatives 1–4 continuous at interior knots,
+// v = a = j = 0 at both ends (snap free).
+void TestConstraints(const std::vector<double>& knots, const std::vector<double>& durations,
+                     int degree, Eigen::MatrixXd* a, Eigen::VectorXd* b) {
+  const int n = degree + 1, ns = static_cast<int>(durations.size());
+  const int rows = 2 * ns + 4 * (ns - 1) + 6;
+  *a = Eigen::MatrixXd::Zero(rows, n * ns);
+  *b = Eigen::VectorXd::Zero(rows);
+  // d^k/dt^k of segment s at τ ∈ {0, 1} as a row over its coefficients.
+  const auto deriv_row = [&](int s, int tau, int k) {
+    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n * ns);
+    for (int j = k; j < n; ++j) {
+      if (tau == 1 || j == k) r(s * n + j) = FallingFactorial(j, k) / std::pow(durations[s], k);
+    }
+    return r;
+  };
+  int row = 0;
+  for (int s = 0; s < ns; ++s) {
+    a->row(row) = deriv_row(s, 0, 0);
+    (*b)(row++) = knots[s];
+    a->row(row) = deriv_row(s, 1, 0);
+    (*b)(row++) = knots[s + 1];
+  }
+  for (int s = 0; s + 1 < ns; ++s) {
+    for (int k = 1; k <= 4; ++k) a->row(row++) = deriv_row(s, 1, k) - deriv_row(s + 1, 0, k);
+  }
+  for (int k = 1; k <= 3; ++k) {
+    a->row(row++) = deriv_row(0, 0, k);
+    a->row(row++) = deriv_row(ns - 1, 1, k);
+  }
+}
+
+// Orthonormal basis of the null space of A (right singular vectors of zero singular values).
+Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& a) {
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
+  return svd.matrixV().rightCols(a.cols() - rank);
+}
+
+struct Problem {
+  std::vector<double> knots, durations;
+};
+
+// Random knots in [−2, 2] m and durations in [0.5, 2] s, fixed seed per segment count.
+Problem RandomProblem(int segments, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-2.0, 2.0), dur(0.5, 2.0);
+  Problem p;
+  for (int i = 0; i <= segments; ++i) p.knots.push_back(pos(rng));
+  for (int i = 0; i < segments; ++i) p.durations.push_back(dur(rng));
+  return p;
+}
+
+// Gauss–Legendre nodes and weights on [0, 1] (Golub–Welsch), n points: exact to degree 2n − 1.
+void GaussLegendre01(int n, Eigen::VectorXd* nodes, Eigen::VectorXd* weights) {
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 1; k < n; ++k) jac(k, k - 1) = jac(k - 1, k) = k / std::sqrt(4.0 * k * k - 1.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(jac);
+  *nodes = (es.eigenvalues().array() + 1.0) / 2.0;
+  *weights = es.eigenvectors().row(0).transpose().array().square();  // sums to 1 on [0, 1]
+}
+
+// ∫ snap² dt by quadrature of the library's own evaluation.
+double QuadratureSnapCost(const PiecewisePolynomial& pp) {
+  Eigen::VectorXd x, w;
+  GaussLegendre01(8, &x, &w);  // snap² has degree 10 ≤ 15
+  double cost = 0.0;
+  for (int s = 0; s < pp.NumSegments(); ++s) {
+    const double dur = pp.Breaks()[s + 1] - pp.Breaks()[s];
+    for (int q = 0; q < x.size(); ++q) cost += w(q) * dur * std::pow(pp.EvaluateSegment(s, x(q), 4), 2);
+  }
+  return cost;
+}
+
+// ============================================ closed forms ======================================
+
+TEST(MinSnap, SingleRestToRestSegmentIsTheSeventhOrderClosedForm) {
+  // GIVEN one segment p0 → p1 in T, v = a = j = 0 at both ends, snap free (DESIGN.md §6).
+  // THEN p(τ) = p0 + (p1 − p0)(35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷): Euler–Lagrange gives p⁽⁸⁾ = 0, and
+  // the 8 end conditions fix the septic; the 9th-order space contains it, so c8 = c9 = 0.
+  const double p0 = 0.3, p1 = -1.7, t = 2.5;
+  const PiecewisePolynomial pp = PlanMinimumSnap({p0, p1}, {t});
+  ASSERT_EQ(pp.Degree(), 9);
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(10);
+  expected << p0, 0, 0, 0, 35 * (p1 - p0), -84 * (p1 - p0), 70 * (p1 - p0), -20 * (p1 - p0), 0, 0;
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(pp.Coefficients(0)(j), expected(j), kSolveTol) << j;
+  // Peak speed 35/16 of the mean speed at τ = ½ (the allocation rule's number).
+  EXPECT_NEAR(pp.Evaluate(0.5 * t, 1), 35.0 / 16.0 * (p1 - p0) / t, kSolveTol);
+}
+
+TEST(MinSnap, PinnedEndSnapGivesTheNinthOrderClosedForm) {
+  // GIVEN snap also fixed to 0 at both ends. THEN the unique 9th-order polynomial with
+  // derivatives 1–4 zero at both ends: p0 + Δ(126τ⁵ − 420τ⁶ + 540τ⁷ − 315τ⁸ + 70τ⁹),
+  // and it costs more than the free-snap optimum (the extra constraint is active).
+  const double p0 = 1.0, p1 = 3.0, t = 1.5, delta = p1 - p0;
+  EndDerivatives rest_pinned;
+  rest_pinned.snap = 0.0;
+  const PiecewisePolynomial pinned = PlanMinimumSnap({p0, p1}, {t}, rest_pinned, rest_pinned);
+  Eigen::VectorXd expected(10);
+  expected << p0, 0, 0, 0, 0, 126 * delta, -420 * delta, 540 * delta, -315 * delta, 70 * delta;
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(pinned.Coefficients(0)(j), expected(j), kSolveTol) << j;
+
+  const PiecewisePolynomial free_snap = PlanMinimumSnap({p0, p1}, {t});
+  // ∫₀¹ of the squared snap in τ: septic 100800·δ²/... computed from the closed forms:
+  // septic: 4!·35, … — compare exactly through the Hessian, then check the ordering.
+  EXPECT_GT(pinned.IntegratedSquaredDerivative(4), 1.5 * free_snap.IntegratedSquaredDerivative(4));
+}
+
+TEST(MinSnap, CostFromHessianMatchesQuadrature) {
+  // The exact Hessian cost and 8-point Gauss–Legendre quadrature (exact for snap², degree 10)
+  // agree to round-off relative to the cost.
+  for (int segments : {1, 2, 10}) {
+    const Problem p = RandomProblem(segments, 11u + static_cast<unsigned>(segments));
+    const PiecewisePolynomial pp = PlanMinimumSnap(p.knots, p.durations);
+    const double hessian_cost = pp.IntegratedSquaredDerivative(4);
+    EXPECT_NEAR(hessian_cost, QuadratureSnapCost(pp), kSolveTol * hessian_cost) << segments;
+    EXPECT_NEAR(hessian_cost, Stack(pp).dot(TestHessian(p.durations, 9) * Stack(pp)),
+                kSolveTol * hessian_cost);
+  }
+  // Closed form of the single septic segment: ∫ (p'''')² dt = Δ² · 100800/7·… = Δ²/T⁷ · ∫₀¹ s²,
+  // s(τ) = 840 − 10080 τ + 25200 τ² − 16800 τ³ (d⁴/dτ⁴ of the septic, Δ = 1); ∫₀¹ s² = 201600/7?
+  // Evaluate it with quadrature of that explicit cubic instead of trusting a hand integral.
+  Eigen::VectorXd x, w;
+  GaussLegendre01(4, &x, &w);
+  double s2 = 0.0;
+  for (int q = 0; q < 4; ++q) {
+    const double tau = x(q);
+    s2 += w(q) * std::pow(840 - 10080 * tau + 25200 * tau * tau - 16800 * tau * tau * tau, 2);
+  }
+  const double delta = 2.0, t = 1.3;
+  const double closed = delta * delta * s2 / std::pow(t, 7);
+  EXPECT_NEAR(PlanMinimumSnap({0.0, delta}, {t}).IntegratedSquaredDerivative(4), closed,
+              kSolveTol * closed);
+}
+
+// ===================================== constraints and optimality ===============================
+
+class MinSnapSegments : public ::testing::TestWithParam<int> {};
+
+TEST_P(MinSnapSegments, HitsKnotsContinuousThroughSnapAndAtRest) {
+  const int segments = GetParam();
+  const Problem p = RandomProblem(segments, 100u + static_cast<unsigned>(segments));
+  const PiecewisePolynomial pp = PlanMinimumSnap(p.knots, p.durations);
+  ASSERT_EQ(pp.NumSegments(), segments);
+  const std::vector<double> b = Breaks(p.durations);
+  for (int i = 0; i <= segments; ++i) EXPECT_NEAR(pp.Evaluate(b[i]), p.knots[i], kSolveTol) << i;
+  // Interior knots: the two neighbouring polynomials agree in derivatives 0–4. Scale per order:
+  // |d^k p| ~ 4 m / T^k with T ≥ 0.5 s, so compare relative to that size.
+  for (int i = 1; i < segments; ++i) {
+    for (int k = 0; k <= 4; ++k) {
+      const double left = pp.EvaluateSegment(i - 1, 1.0, k);
+      const double right = pp.EvaluateSegment(i, 0.0, k);
+      EXPECT_NEAR(left, right, kSolveTol * std::pow(2.0, k) * 4.0) << "knot " << i << " d" << k;
+    }
+  }
+  // Ends at rest: v = a = j = 0.
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_NEAR(pp.EvaluateSegment(0, 0.0, k), 0.0, kSolveTol * std::pow(2.0, k) * 4.0);
+    EXPECT_NEAR(pp.EvaluateSegment(segments - 1, 1.0, k), 0.0, kSolveTol * std::pow(2.0, k) * 4.0);
+  }
+  // The optimum is C⁶ and piecewise septic (Euler–Lagrange), so derivatives 5, 6 are continuous
+  // too and c8, c9 vanish — a property the solver is never told.
+  for (int i = 1; i < segments; ++i) {
+    for (int k = 5; k <= 6; ++k) {
+      EXPECT_NEAR(pp.EvaluateSegment(i - 1, 1.0, k), pp.EvaluateSegment(i, 0.0, k),
+                  1e-7 * std::pow(2.0, k) * 4.0)
+          << "knot " << i << " d" << k;
+    }
+  }
+  for (int i = 0; i < segments; ++i) {
+    EXPECT_NEAR(pp.Coefficients(i)(8), 0.0, 1e-7 * pp.Coefficients(i).norm());
+    EXPECT_NEAR(pp.Coefficients(i)(9), 0.0, 1e-7 * pp.Coefficients(i).norm());
+  }
+}
+
+TEST_P(MinSnapSegments, EqualsIndependentKktSolution) {
+  // GIVEN the same problem written as the equality-constrained QP min xᵀHx s.t. Ax = b on
+  // stacked coefficients. THEN its null-space solution x = x_p + Z y*, y* = −(ZᵀHZ)⁻¹ZᵀH x_p,
+  // equals the planner's (Richter closed form) to round-off.
+  const int segments = GetParam();
+  const Problem p = RandomProblem(segments, 200u + static_cast<unsigned>(segments));
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b;
+  TestConstraints(p.knots, p.durations, 9, &a, &b);
+  const Eigen::MatrixXd h = TestHessian(p.durations, 9);
+  const Eigen::MatrixXd z = NullSpace(a);
+  ASSERT_EQ(z.cols(), 4 * segments - 2);  // 10N unknowns − (2N + 4(N−1) + 6) constraints
+  const Eigen::VectorXd xp = a.completeOrthogonalDecomposition().solve(b);
+  const Eigen::VectorXd y = (z.transpose() * h * z).ldlt().solve(-z.transpose() * h * xp);
+  const Eigen::VectorXd x_kkt = xp + z * y;
+
+  const Eigen::VectorXd x = Stack(PlanMinimumSnap(p.knots, p.durations));
+  EXPECT_LT((x - x_kkt).norm(), kSolveTol * x_kkt.norm()) << "segments " << segments;
+  EXPECT_LT((a * x - b).norm(), kSolveTol * (1.0 + b.norm()));  // feasible
+}
+
+TEST_P(MinSnapSegments, NullSpacePerturbationsNeverLowerTheCost) {
+  // GIVEN the planner's x and random feasible perturbations δ = Z ξ (A δ = 0) of sizes from
+  // 1e-4 to 1 relative to ‖x‖. THEN J(x + δ) ≥ J(x), and the projected gradient ZᵀHx
+  // (first-order optimality on the feasible set) vanishes to round-off.
+  const int segments = GetParam();
+  const Problem p = RandomProblem(segments, 300u + static_cast<unsigned>(segments));
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b;
+  TestConstraints(p.knots, p.durations, 9, &a, &b);
+  const Eigen::MatrixXd h = TestHessian(p.durations, 9);
+  const Eigen::MatrixXd z = NullSpace(a);
+  const Eigen::VectorXd x = Stack(PlanMinimumSnap(p.knots, p.durations));
+  const double cost = x.dot(h * x);
+  ASSERT_GT(cost, 0.0);
+
+  // Round-off of ZᵀHx relative to ‖Hx‖ (Hx itself is the constraint force, not small).
+  constexpr double kGradientTol = 1e-9;
+  EXPECT_LT((z.transpose() * h * x).norm(), kGradientTol * (h * x).norm());
+
+  // J is evaluated directly (not as 2xᵀHδ + δᵀHδ), so allow round-off of one evaluation.
+  constexpr double kCostRoundOff = 1e-12;
+  std::mt19937 rng(400u + static_cast<unsigned>(segments));
+  std::normal_distribution<double> normal;
+  int trials = 0;
+  for (double scale : {1e-4, 1e-3, 1e-2, 1e-1, 1.0}) {
+    for (int trial = 0; trial < 40; ++trial, ++trials) {
+      Eigen::VectorXd xi(z.cols());
+      for (int i = 0; i < xi.size(); ++i) xi(i) = normal(rng);
+      const Eigen::VectorXd delta = z * xi * (scale * x.norm() / xi.norm());
+      ASSERT_LT((a * delta).norm(), 1e-9 * delta.norm());  // stays feasible
+      const Eigen::VectorXd xd = x + delta;
+      EXPECT_GE(xd.dot(h * xd), cost * (1.0 - kCostRoundOff)) << "scale " << scale;
+    }
+  }
+  EXPECT_EQ(trials, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Segments, MinSnapSegments, ::testing::Values(1, 2, 10));
+
+TEST(MinSnap, GivenEndDerivativesAreHonoured) {
+  EndDerivatives start, end;
+  start.velocity = 0.5;
+  start.acceleration = -0.2;
+  start.jerk = 0.1;
+  end.velocity = -1.0;
+  end.acceleration = 0.3;
+  end.jerk = -0.4;
+  end.snap = 2.0;
+  const PiecewisePolynomial pp = PlanMinimumSnap({0.0, 1.0, 0.5}, {1.0, 2.0}, start, end);
+  EXPECT_NEAR(pp.EvaluateSegment(0, 0.0, 1), 0.5, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(0, 0.0, 2), -0.2, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(0, 0.0, 3), 0.1, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(1, 1.0, 1), -1.0, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(1, 1.0, 2), 0.3, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(1, 1.0, 3), -0.4, kSolveTol);
+  EXPECT_NEAR(pp.EvaluateSegment(1, 1.0, 4), 2.0, kSolveTol);
+}
+
+TEST(MinSnap, TimeScalingCovarianceAndWideDurations) {
+  // Scaling every duration by α gives p_α(t) = p(t/α): the solver's time normalisation must make
+  // the solution independent of the time unit, from 10 ms to 1000 s segments.
+  const std::vector<double> knots{0.0, 1.0, -0.5, 2.0, 2.5};
+  const std::vector<double> base{1.0, 0.3, 2.0, 0.7};
+  const PiecewisePolynomial ref = PlanMinimumSnap(knots, base);
+  for (double alpha : {1e-2, 1e3}) {
+    std::vector<double> scaled;
+    for (double d : base) scaled.push_back(alpha * d);
+    const PiecewisePolynomial pp = PlanMinimumSnap(knots, scaled);
+    for (int i = 0; i < pp.NumSegments(); ++i) {
+      // τ-coefficients are dimensionless in time: identical.
+      EXPECT_LT((pp.Coefficients(i) - ref.Coefficients(i)).norm(),
+                kSolveTol * ref.Coefficients(i).norm())
+          << "alpha " << alpha << " segment " << i;
+    }
+  }
+  // Durations spanning three decades in one plan: still continuous through snap, to round-off
+  // relative to each derivative's size at the knot.
+  const std::vector<double> wide{0.02, 5.0, 0.1, 20.0};
+  const PiecewisePolynomial pp = PlanMinimumSnap(knots, wide);
+  for (int i = 1; i < pp.NumSegments(); ++i) {
+    for (int k = 0; k <= 4; ++k) {
+      const double left = pp.EvaluateSegment(i - 1, 1.0, k);
+      const double right = pp.EvaluateSegment(i, 0.0, k);
+      EXPECT_NEAR(left, right, 1e-8 * (std::abs(left) + std::abs(right) + 1.0))
+          << "knot " << i << " d" << k;
+    }
+  }
+}
+
+// ============================================ allocation ========================================
+
+TEST(MinSnap, AllocationRuleGivesTheDocumentedTimes) {
+  // Triangle branch (L < v²/a): 2√(L/a); trapezoid branch: L/v + v/a; both 2v/a at L = v²/a.
+  EXPECT_NEAR(RestToRestTime(0.25, 1.0, 1.0), 1.0, kEvalTol);
+  EXPECT_NEAR(RestToRestTime(3.0, 1.0, 1.0), 4.0, kEvalTol);
+  EXPECT_NEAR(RestToRestTime(2.0, 0.5, 2.0), 4.25, kEvalTol);
+  EXPECT_NEAR(RestToRestTime(1.0 - 1e-12, 1.0, 1.0), 2.0, 1e-9);
+  EXPECT_NEAR(RestToRestTime(1.0, 1.0, 1.0), 2.0, kEvalTol);
+
+  WaypointParams params;
+  params.waypoints_I = {{0, 0, -1}, {3, 0, -1}, {3, 0.25, -1}, {3, 0.25, -1.001}};
+  params.max_speed = 1.0;
+  params.max_acceleration = 1.0;
+  params.time_factor = 1.75;
+  params.min_segment_time = 0.2;
+  const std::vector<double> times = AllocateArrivalTimes(params);
+  ASSERT_EQ(times.size(), 4u);
+  EXPECT_EQ(times[0], 0.0);
+  EXPECT_NEAR(times[1] - times[0], 1.75 * 4.0, kEvalTol);                 // trapezoid
+  EXPECT_NEAR(times[2] - times[1], 1.75 * 1.0, kEvalTol);                 // triangle
+  EXPECT_NEAR(times[3] - times[2], 0.2, kEvalTol);                        // floor: 1.75·0.063 s
+  const WaypointReference ref(params);
+  EXPECT_EQ(ref.ArrivalTimes(), times);
+  EXPECT_EQ(ref.Waypoints(), params.waypoints_I);
+}
+
+TEST(MinSnap, DefaultTimeFactorBoundsARestToRestHop) {
+  // The header's claim: with time_factor 1.75 a lone rest-to-rest hop peaks at ≤ 35/16 / 1.75
+  // = 1.25 v_max for any length (L/T_trap ≤ v_max), equality in the long-hop limit.
+  for (double length : {0.1, 0.5, 1.0, 2.0, 10.0, 1000.0}) {
+    WaypointParams params;
+    params.waypoints_I = {{0, 0, -1}, {length, 0, -1}};
+    const WaypointReference ref(params);
+    const double peak = ref.Evaluate(0.5 * ref.Duration()).v_I.x();  // septic peaks at τ = ½
+    EXPECT_LE(peak, 1.25 * params.max_speed + kSolveTol) << length;
+    double peak_acc = 0.0;
+    for (int k = 0; k <= 1000; ++k) {
+      peak_acc = std::max(peak_acc, std::abs(ref.Evaluate(k * ref.Duration() / 1000).a_I.x()));
+    }
+    EXPECT_LE(peak_acc, 0.8 * params.max_acceleration) << length;
+  }
+}
+
+// ============================================== errors ==========================================
+
+// Expects std::invalid_argument whose message contains `needle`.
+template <typename F>
+void ExpectInvalid(F&& f, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
+        << "message '" << e.what() << "' lacks '" << needle << "'";
+  }
+}
+
+WaypointParams FourWaypoints() {
+  WaypointParams p;
+  p.waypoints_I = {{0, 0, -1}, {1, 0, -1}, {1, 1, -1.2}, {0, 1, -1}};
+  return p;
+}
+
+TEST(MinSnap, ErrorsNameTheOffendingIndex) {
+  const auto build = [](const WaypointParams& p) { return [p] { WaypointReference r(p); }; };
+  WaypointParams p = FourWaypoints();
+  p.waypoints_I.resize(1);
+  ExpectInvalid(build(p), "at least 2 waypoints, got 1");
+
+  p = FourWaypoints();
+  p.times = {0.0, 1.0, 2.0};
+  ExpectInvalid(build(p), "times has 3 entries for 4 waypoints");
+
+  p = FourWaypoints();
+  p.times = {0.0, 1.0, 2.0, 2.0};
+  ExpectInvalid(build(p), "times[3] = 2 s is not after times[2]");
+
+  p = FourWaypoints();
+  p.times = {0.0, 1.5, 1.0, 3.0};
+  ExpectInvalid(build(p), "times[2]");
+
+  p = FourWaypoints();
+  p.times = {0.5, 1.0, 2.0, 3.0};
+  ExpectInvalid(build(p), "times[0] = 0.5 s, must be 0");
+
+  p = FourWaypoints();
+  p.waypoints_I[3] = p.waypoints_I[2];
+  ExpectInvalid(build(p), "waypoints_I[2] and [3] coincide");
+
+  p = FourWaypoints();
+  p.yaw = {0.0, 1.0};
+  ExpectInvalid(build(p), "yaw has 2 entries for 4 waypoints");
+
+  p = FourWaypoints();
+  p.waypoints_I[1].y() = std::nan("");
+  ExpectInvalid(build(p), "waypoints_I[1]");
+
+  p = FourWaypoints();
+  p.yaw = {0.0, 1.0, INFINITY, 0.0};
+  ExpectInvalid(build(p), "yaw[2] is not finite");
+
+  p = FourWaypoints();
+  p.times = {0.0, 1.0, std::nan(""), 3.0};
+  ExpectInvalid(build(p), "times[2] is not finite");
+
+  p = FourWaypoints();
+  p.max_speed = 0.0;
+  ExpectInvalid(build(p), "max_speed");
+
+  p = FourWaypoints();
+  p.max_acceleration = INFINITY;
+  ExpectInvalid(build(p), "max_acceleration");
+
+  // The 1-D planner's own checks.
+  ExpectInvalid([] { PlanMinimumSnap({1.0}, {}); }, "at least 1 segment");
+  ExpectInvalid([] { PlanMinimumSnap({1.0, 2.0, 3.0}, {1.0}); }, "durations.size() + 1 = 2");
+  ExpectInvalid([] { PlanMinimumSnap({1.0, 2.0, 3.0}, {1.0, -1.0}); }, "duration 1");
+  ExpectInvalid([] { PlanMinimumSnap({1.0, std::nan("")}, {1.0}); }, "knot 1");
+}
+
+// ======================================== the reference =========================================
+
+TEST(MinSnap, ReferenceHoldsEndpointsAndMatchesAxisSplines) {
+  WaypointParams p = FourWaypoints();
+  p.times = {0.0, 1.5, 3.0, 4.0};
+  const WaypointReference ref(p);
+  EXPECT_EQ(ref.Name(), "waypoints");
+  EXPECT_DOUBLE_EQ(ref.Duration(), 4.0);
+  // Waypoints are hit at their arrival times.
+  for (size_t i = 0; i < p.times.size(); ++i) {
+    EXPECT_LT((ref.Evaluate(p.times[i]).p_I - p.waypoints_I[i]).norm(), kSolveTol) << i;
+  }
+  // Before 0 and after the end: the boundary waypoint, at rest.
+  for (double t : {-1.0, 4.0 + 1e-9, 100.0}) {
+    const FlatOutput f = ref.Evaluate(t);
+    EXPECT_EQ(f.p_I, t < 0 ? p.waypoints_I.front() : p.waypoints_I.back()) << t;
+    EXPECT_EQ(f.v_I.norm() + f.a_I.norm() + f.j_I.norm() + f.s_I.norm(), 0.0);
+    EXPECT_EQ(f.yaw_rate, 0.0);
+  }
+  // Continuous into the hold: v = a = j = 0 at the last arrival time.
+  const FlatOutput at_end = ref.Evaluate(4.0);
+  EXPECT_LT(at_end.v_I.norm() + at_end.a_I.norm() + at_end.j_I.norm(), kSolveTol * 10);
+  // Analytic derivatives agree with central differences of the level below (h = 1e-4 s:
+  // truncation h²/6 · |next derivative| ≲ 1e-7 for these O(10–100) derivatives; round-off
+  // ε|f|/h ≈ 1e-11), and the per-axis splines are the ones evaluated.
+  constexpr double kH = 1e-4, kFdTol = 2e-6;
+  for (double t : {0.3, 1.2, 2.2, 3.7}) {
+    const FlatOutput f = ref.Evaluate(t), fp = ref.Evaluate(t + kH), fm = ref.Evaluate(t - kH);
+    EXPECT_LT(((fp.p_I - fm.p_I) / (2 * kH) - f.v_I).norm(), kFdTol) << t;
+    EXPECT_LT(((fp.v_I - fm.v_I) / (2 * kH) - f.a_I).norm(), kFdTol) << t;
+    EXPECT_LT(((fp.a_I - fm.a_I) / (2 * kH) - f.j_I).norm(), kFdTol * 10) << t;
+    EXPECT_LT(((fp.j_I - fm.j_I) / (2 * kH) - f.s_I).norm(), kFdTol * 100) << t;
+    EXPECT_NEAR(f.p_I.y(), ref.Axis(1).Evaluate(t), kEvalTol);
+    EXPECT_NEAR(f.s_I.z(), ref.Axis(2).Evaluate(t, 4), kEvalTol);
+  }
+}
+
+TEST(MinSnap, YawIsSmoothUnwrappedAndHitsWaypointYaws) {
+  WaypointParams p = FourWaypoints();
+  // 3.0 → −3.0 is a +0.283 rad turn the short way (through ±π), not −6 rad.
+  p.yaw = {0.0, 3.0, -3.0, 1.0};
+  p.times = {0.0, 2.0, 3.0, 5.0};
+  const WaypointReference ref(p);
+  const std::vector<double>& uy = ref.UnwrappedYaws();
+  ASSERT_EQ(uy.size(), 4u);
+  EXPECT_NEAR(uy[2], 2 * M_PI - 3.0, kEvalTol);
+  EXPECT_NEAR(uy[3], 1.0 + 2 * M_PI, kEvalTol);  // 1 − (2π − 3) = −1.28: the short way is −1.28
+  for (size_t i = 0; i < uy.size(); ++i) {
+    EXPECT_NEAR(ref.Evaluate(p.times[i]).yaw, uy[i], kSolveTol) << i;
+    EXPECT_NEAR(std::remainder(ref.Evaluate(p.times[i]).yaw - p.yaw[i], 2 * M_PI), 0.0, kSolveTol);
+  }
+  // ψ, ψ̇, ψ̈ (and ψ⃛) continuous at the knots; ψ̇ = ψ̈ = 0 at both ends.
+  const PiecewisePolynomial& yaw = ref.YawSpline();
+  EXPECT_EQ(yaw.Degree(), 7);
+  for (int i = 1; i < yaw.NumSegments(); ++i) {
+    for (int k = 0; k <= 3; ++k) {
+      EXPECT_NEAR(yaw.EvaluateSegment(i - 1, 1.0, k), yaw.EvaluateSegment(i, 0.0, k), kSolveTol * 100)
+          << "knot " << i << " d" << k;
+    }
+  }
+  const FlatOutput f0 = ref.Evaluate(0.0), f1 = ref.Evaluate(5.0);
+  EXPECT_NEAR(f0.yaw_rate, 0.0, kSolveTol);
+  EXPECT_NEAR(f0.yaw_accel, 0.0, kSolveTol);
+  EXPECT_NEAR(f1.yaw_rate, 0.0, kSolveTol);
+  EXPECT_NEAR(f1.yaw_accel, 0.0, kSolveTol);
+  // The rates are the spline's derivatives.
+  EXPECT_NEAR(ref.Evaluate(2.5).yaw_rate, yaw.Evaluate(2.5, 1), kEvalTol);
+
+  // No yaw given: 0 throughout.
+  const WaypointReference no_yaw(FourWaypoints());
+  for (double t = -1.0; t < no_yaw.Duration() + 1.0; t += 0.25) {
+    const FlatOutput f = no_yaw.Evaluate(t);
+    EXPECT_EQ(f.yaw, 0.0);
+    EXPECT_EQ(f.yaw_rate, 0.0);
+    EXPECT_EQ(f.yaw_accel, 0.0);
+  }
+}
+
+TEST(MinSnap, PinnedEndSnapMakesSnapContinuousWithTheHold) {
+  WaypointParams p = FourWaypoints();
+  p.free_end_snap = false;
+  const WaypointReference pinned(p);
+  EXPECT_LT(pinned.Evaluate(0.0).s_I.norm(), kSolveTol);
+  EXPECT_LT(pinned.Evaluate(pinned.Duration()).s_I.norm(), kSolveTol);
+  const WaypointReference free_snap(FourWaypoints());
+  EXPECT_GT(free_snap.Evaluate(0.0).s_I.norm(), 0.1);  // the default optimum starts with snap
+}
+
+// ========================================== feasibility =========================================
+
+constexpr double kMass = 0.063;             // kg, DESIGN.md §2
+constexpr double kGravity = 9.81;           // m/s²
+constexpr double kMaxThrust = 1.3066;       // N, four rotors at full command
+constexpr double kHoverThrust = kMass * kGravity;
+
+TEST(MinSnap, ThrustCheckReportsWhereAndByHowMuch) {
+  // A hover needs exactly m g: below a minimum above it, and above a maximum below it.
+  const HoverReference hover(Vector3d(1.0, 2.0, -1.0), 0.0);
+  const ThrustCheck ok = CheckThrustLimits(hover, 1.0, kMass, kGravity, 0.0, kMaxThrust, 0.01);
+  EXPECT_TRUE(ok.ok) << ok.message;
+  EXPECT_NEAR(ok.max_required_thrust, kHoverThrust, kEvalTol);
+  const ThrustCheck over = CheckThrustLimits(hover, 1.0, kMass, kGravity, 0.0, 0.5, 0.01);
+  EXPECT_FALSE(over.ok);
+  EXPECT_NEAR(over.excess, kHoverThrust - 0.5, kEvalTol);
+  EXPECT_NEAR(over.excess_percent, 100.0 * (kHoverThrust - 0.5) / 0.5, 1e-9);
+  EXPECT_EQ(over.p_I, Vector3d(1.0, 2.0, -1.0));
+  EXPECT_NE(over.message.find("exceeds the maximum 0.5 N"), std::string::npos) << over.message;
+  const ThrustCheck under = CheckThrustLimits(hover, 1.0, kMass, kGravity, 0.7, kMaxThrust, 0.01);
+  EXPECT_FALSE(under.ok);
+  EXPECT_NE(under.message.find("below the minimum 0.7 N"), std::string::npos) << under.message;
+
+  // An aggressive 2 m climb in 1 s: the worst sample is where ‖g e3 − a‖ peaks (climbing in NED
+  // is a < 0 in z), reported with the reference position there.
+  WaypointParams p;
+  p.waypoints_I = {{0, 0, -0.5}, {0, 0, -2.5}};
+  p.times = {0.0, 1.0};
+  const WaypointReference climb(p);
+  const ThrustCheck c = CheckThrustLimits(climb, climb.Duration(), kMass, kGravity, 0.0,
+                                          kMaxThrust, 1e-3);
+  ASSERT_FALSE(c.ok);
+  EXPECT_NEAR(c.limit, kMaxThrust, 0.0);
+  EXPECT_GT(c.t, 0.0);
+  EXPECT_LT(c.t, 0.5);  // the up-thrust peak is in the accelerating half
+  EXPECT_LT((c.p_I - climb.Evaluate(c.t).p_I).norm(), kEvalTol);
+  EXPECT_NEAR(c.required_thrust, kMass * (Vector3d(0, 0, kGravity) - climb.Evaluate(c.t).a_I).norm(),
+              kEvalTol);
+  EXPECT_NEAR(c.excess, c.required_thrust - kMaxThrust, kEvalTol);
+  std::cout << "[ climb ] " << c.message << "\n";
+
+  ExpectInvalid([&] { CheckThrustLimits(hover, 1.0, kMass, kGravity, 0.0, kMaxThrust, 0.0); },
+                "dt");
+}
+
+// The mission documented in min_snap.h.
+WaypointParams IndoorMission() {
+  WaypointParams p;
+  p.waypoints_I = {{0.0, 0.0, -1.0}, {1.0, 0.0, -1.2}, {1.6, 0.8, -1.6}, {0.8, 1.5, -1.4},
+                   {0.0, 1.0, -0.6}, {-0.3, 0.2, -0.8}, {0.0, 0.0, -1.0}};
+  const double deg = M_PI / 180.0;
+  p.yaw = {0.0, 0.0, 90 * deg, 180 * deg, -135 * deg, -45 * deg, 0.0};
+  return p;
+}
+
+TEST(MinSnap, ExampleIndoorMissionIsFeasible) {
+  const WaypointReference ref(IndoorMission());
+  const std::vector<double> documented{0.0, 3.571, 7.060, 10.655, 14.269, 17.568, 20.663};
+  ASSERT_EQ(ref.ArrivalTimes().size(), documented.size());
+  for (size_t i = 0; i < documented.size(); ++i) {
+    EXPECT_NEAR(ref.ArrivalTimes()[i], documented[i], 5e-4) << i;  // printed to 1 ms
+  }
+  double peak_v = 0, peak_a = 0, peak_f = 0, min_f = 1e9, peak_r = 0, min_alt = 1e9, max_alt = 0;
+  for (double t = 0.0; t <= ref.Duration(); t += 1e-3) {
+    const FlatOutput f = ref.Evaluate(t);
+    peak_v = std::max(peak_v, f.v_I.norm());
+    peak_a = std::max(peak_a, f.a_I.norm());
+    const double spec = (Vector3d(0, 0, kGravity) - f.a_I).norm();
+    peak_f = std::max(peak_f, spec);
+    min_f = std::min(min_f, spec);
+    peak_r = std::max(peak_r, std::abs(f.yaw_rate));
+    min_alt = std::min(min_alt, -f.p_I.z());
+    max_alt = std::max(max_alt, -f.p_I.z());
+  }
+  std::cout << "[ mission ] T = " << ref.Duration() << " s, peak |v| = " << peak_v
+            << " m/s, peak |a| = " << peak_a << " m/s², |g e3 − a| in [" << min_f << ", "
+            << peak_f << "] m/s², peak |yaw rate| = " << peak_r << " rad/s, altitude in ["
+            << min_alt << ", " << max_alt << "] m\n";
+  EXPECT_LE(peak_v, 1.0);   // "peak speed ≲ 1 m/s"
+  EXPECT_GE(peak_v, 0.85);  // and the allocation is not needlessly slow
+  EXPECT_LE(peak_a, 1.0);
+  EXPECT_GE(min_alt, 0.55);  // within the 0.6–1.6 m band up to a few cm of overshoot
+  EXPECT_LE(max_alt, 1.65);
+  const ThrustCheck c =
+      CheckThrustLimits(ref, ref.Duration(), kMass, kGravity, 0.0, kMaxThrust, 1e-3);
+  EXPECT_TRUE(c.ok) << c.message;
+  EXPECT_LT(c.max_required_thrust, 0.55 * kMaxThrust);
+  std::cout << "[ mission ] " << c.message << "\n";
+}
+
+TEST(MinSnap, SamplingSpeedIsSane) {
+  // A report, not a timing assertion (STYLE.md: benchmarks are benchmarks).
+  WaypointParams p;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i <= 10; ++i) p.waypoints_I.push_back(Vector3d(u(rng), u(rng), -1.0 + 0.3 * u(rng)));
+  const WaypointReference ref(p);
+  constexpr int kSamples = 200000;
+  double checksum = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < kSamples; ++k) {
+    const FlatOutput f = ref.Evaluate(ref.Duration() * k / kSamples);
+    checksum += f.p_I.sum() + f.s_I.sum() + f.yaw;
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
+                        .count() / kSamples;
+  EXPECT_TRUE(std::isfinite(checksum));
+  std::cout << "[ speed ] " << ns << " ns per Evaluate (10 segments, p..s and yaw)\n";
+}
+
+}  // namespace
+}  // namespace mambosim
