@@ -1,6 +1,6 @@
 # 1 m step north at t = 1 s from a 1 m hover: what the Simulink PID is tuned for.
 name: step_x
-duration: 10.0
+duration: 20.0
 vehicle: ../configs/vehicles/mambo.yaml
 controller: ../configs/controllers/pid.yaml
 reference:

@@ -1,6 +1,6 @@
 # 1 m step east at t = 1 s from a 1 m hover.
 name: step_y
-duration: 10.0
+duration: 20.0
 vehicle: ../configs/vehicles/mambo.yaml
 controller: ../configs/controllers/pid.yaml
 reference:

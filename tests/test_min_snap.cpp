@@ -47,14 +47,15 @@ Eigen::VectorXd Stack(const PiecewisePolynomial& pp) {
 }
 
 // Cost Hessian of ∫ snap² dt in x, from ∫₀¹ τ^a τ^b = 1/(a+b+1) written out here again.
-Eigen::MatrixXd TestHessian(const std::vector<double>& durations, int degree) {
+template <typename S = double>
+Eigen::Matrix<S, -1, -1> TestHessian(const std::vector<double>& durations, int degree) {
   const int n = degree + 1, ns = static_cast<int>(durations.size());
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n * ns, n * ns);
+  Eigen::Matrix<S, -1, -1> h = Eigen::Matrix<S, -1, -1>::Zero(n * ns, n * ns);
   for (int s = 0; s < ns; ++s) {
     for (int i = 4; i < n; ++i) {
       for (int j = 4; j < n; ++j) {
-        h(s * n + i, s * n + j) = FallingFactorial(i, 4) * FallingFactorial(j, 4) /
-                                  (i + j - 7) / std::pow(durations[s], 7);
+        h(s * n + i, s * n + j) = S(FallingFactorial(i, 4) * FallingFactorial(j, 4)) /
+                                  S(i + j - 7) / std::pow(S(durations[s]), 7);
       }
     }
   }
@@ -63,17 +64,18 @@ Eigen::MatrixXd TestHessian(const std::vector<double>& durations, int degree) {
 
 // A x = b: knots at both ends of each segment, derivatives 1–4 continuous at interior knots,
 // v = a = j = 0 at both ends (snap free).
+template <typename S = double>
 void TestConstraints(const std::vector<double>& knots, const std::vector<double>& durations,
-                     int degree, Eigen::MatrixXd* a, Eigen::VectorXd* b) {
+                     int degree, Eigen::Matrix<S, -1, -1>* a, Eigen::Matrix<S, -1, 1>* b) {
   const int n = degree + 1, ns = static_cast<int>(durations.size());
   const int rows = 2 * ns + 4 * (ns - 1) + 6;
-  *a = Eigen::MatrixXd::Zero(rows, n * ns);
-  *b = Eigen::VectorXd::Zero(rows);
+  *a = Eigen::Matrix<S, -1, -1>::Zero(rows, n * ns);
+  *b = Eigen::Matrix<S, -1, 1>::Zero(rows);
   // d^k/dt^k of segment s at τ ∈ {0, 1} as a row over its coefficients.
   const auto deriv_row = [&](int s, int tau, int k) {
-    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n * ns);
+    Eigen::Matrix<S, 1, -1> r = Eigen::Matrix<S, 1, -1>::Zero(n * ns);
     for (int j = k; j < n; ++j) {
-      if (tau == 1 || j == k) r(s * n + j) = FallingFactorial(j, k) / std::pow(durations[s], k);
+      if (tau == 1 || j == k) r(s * n + j) = S(FallingFactorial(j, k)) / std::pow(S(durations[s]), k);
     }
     return r;
   };
@@ -94,11 +96,12 @@ void TestConstraints(const std::vector<double>& knots, const std::vector<double>
 }
 
 // Orthonormal basis of the null space of A (right singular vectors of zero singular values).
-Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& a) {
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
+template <typename S = double>
+Eigen::Matrix<S, -1, -1> NullSpace(const Eigen::Matrix<S, -1, -1>& a) {
+  Eigen::JacobiSVD<Eigen::Matrix<S, -1, -1>> svd(a, Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
   int rank = 0;
-  while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
+  while (rank < sv.size() && sv(rank) > S(1e-10) * sv(0)) ++rank;
   return svd.matrixV().rightCols(a.cols() - rank);
 }
 
@@ -255,6 +258,23 @@ TEST_P(MinSnapSegments, EqualsIndependentKktSolution) {
   const Eigen::VectorXd x_kkt = xp + z * y;
 
   const Eigen::VectorXd x = Stack(PlanMinimumSnap(p.knots, p.durations));
+  {
+    using ML = Eigen::Matrix<long double, -1, -1>;
+    using VL = Eigen::Matrix<long double, -1, 1>;
+    ML al; VL bl;
+    TestConstraints<long double>(p.knots, p.durations, 9, &al, &bl);
+    const ML hl = TestHessian<long double>(p.durations, 9);
+    const ML zl = NullSpace<long double>(al);
+    const VL xpl = al.completeOrthogonalDecomposition().solve(bl);
+    const VL yl = (zl.transpose() * hl * zl).ldlt().solve(-zl.transpose() * hl * xpl);
+    const Eigen::VectorXd xl = (xpl + zl * yl).cast<double>();
+    const Eigen::VectorXd xlib = Stack(PlanMinimumSnap(p.knots, p.durations));
+    std::cerr << "DBG LD: lib err " << (xlib - xl).norm() / xl.norm() << " kkt(double) err " << (x_kkt - xl).norm() / xl.norm() << "\n";
+  }
+  std::cerr << "DBG lib grad " << (z.transpose() * h * x).norm() / (h * x).norm() << " kkt grad "
+            << (z.transpose() * h * x_kkt).norm() / (h * x_kkt).norm() << " lib feas "
+            << (a * x - b).norm() << " kkt feas " << (a * x_kkt - b).norm() << " cost lib "
+            << x.dot(h * x) << " kkt " << x_kkt.dot(h * x_kkt) << "\n";
   EXPECT_LT((x - x_kkt).norm(), kSolveTol * x_kkt.norm()) << "segments " << segments;
   EXPECT_LT((a * x - b).norm(), kSolveTol * (1.0 + b.norm()));  // feasible
 }

@@ -49,16 +49,35 @@ std::string Str(const Vector3d& v) {
   return os.str();
 }
 
-// Richter, Bry & Roy 2013 Eq. 3 in scaled time: row k (k = 0..r) gives d^k p/dτ^k at τ = 0,
-// row r + 1 + k at τ = 1, of the degree-(2r+1) polynomial with coefficients c.
-Eigen::MatrixXd EndpointDerivativeMap(int r) {
+// The scaled-time segment in endpoint-derivative coordinates e = (d^k p/dτ^k at τ = 0, k = 0..r;
+// then at τ = 1): coefficients c = map_inv e (Richter, Bry & Roy 2013 Eq. 3, A c = d, inverted)
+// and cost ∫₀¹ (d^r p/dτ^r)² dτ = eᵀ cost e (their Eq. 5 with T = 1). Both are constant for a
+// given r. They are formed in long double because cost = A⁻ᵀ Q A⁻¹ cancels heavily (Q is
+// Hilbert-like): in double its small entries, which steer the free derivatives, lose ~6 digits.
+struct SegmentBasis {
+  Eigen::MatrixXd map_inv;
+  Eigen::MatrixXd cost;
+};
+
+SegmentBasis MakeSegmentBasis(int r) {
+  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   const int n = 2 * r + 2;
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  // Row k (k = 0..r): d^k p/dτ^k at τ = 0; row r + 1 + k: at τ = 1.
+  MatrixXld a = MatrixXld::Zero(n, n);
+  MatrixXld q = MatrixXld::Zero(n, n);
   for (int k = 0; k <= r; ++k) {
-    m(k, k) = FallingFactorial(k, k);
-    for (int j = k; j < n; ++j) m(r + 1 + k, j) = FallingFactorial(j, k);
+    a(k, k) = static_cast<long double>(FallingFactorial(k, k));
+    for (int j = k; j < n; ++j) a(r + 1 + k, j) = static_cast<long double>(FallingFactorial(j, k));
   }
-  return m;
+  for (int i = r; i < n; ++i) {
+    for (int j = r; j < n; ++j) {
+      q(i, j) = static_cast<long double>(FallingFactorial(i, r) * FallingFactorial(j, r)) /
+                static_cast<long double>(i + j - 2 * r + 1);
+    }
+  }
+  const MatrixXld a_inv = a.fullPivLu().inverse();
+  const MatrixXld cost = a_inv.transpose() * q * a_inv;
+  return {a_inv.cast<double>(), (0.5L * (cost + cost.transpose())).cast<double>()};
 }
 
 // Minimises Σ_i ∫ (d^r p/dt^r)² dt over piecewise degree-(2r+1) polynomials through knots at
@@ -76,8 +95,7 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
 
   // Normalise time by the mean segment time: unknown k at a knot is d^k p/dt^k · t_ref^k.
   const double t_ref = (breaks.back() - breaks.front()) / n_seg;
-  const Eigen::MatrixXd map_inv = EndpointDerivativeMap(r).fullPivLu().inverse();
-  const Eigen::MatrixXd q = ScaledSquaredDerivativeHessian(2 * r + 1, r);
+  const SegmentBasis basis = MakeSegmentBasis(r);
 
   // Per segment: c = M⁻¹ S e with S = diag(h^k) (real → τ derivatives, h = T/t_ref), and cost
   // h^(1−2r) cᵀ Q c (Richter Eq. 2 after the change of variable t = t_i + T τ).
@@ -87,9 +105,9 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
     const double h = (breaks[i + 1] - breaks[i]) / t_ref;
     Eigen::VectorXd s(2 * m);
     for (int k = 0; k < m; ++k) s[k] = s[m + k] = std::pow(h, k);
-    seg_map[i] = map_inv * s.asDiagonal();
+    seg_map[i] = basis.map_inv * s.asDiagonal();
     hessian.block(i * m, i * m, 2 * m, 2 * m) +=
-        std::pow(h, 1 - 2 * r) * seg_map[i].transpose() * q * seg_map[i];
+        std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
   }
 
   // Fixed and free knot derivatives (Richter Eq. 6's ordering into d_F and d_P).
