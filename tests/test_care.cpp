@@ -28,11 +28,17 @@ using Eigen::VectorXd;
 // Closed-form comparisons on O(1) data: the solver ends at backward error ~1e-16, and X enters
 // the closed forms through a square root, so a few hundred ulps is the honest bound.
 constexpr double kClosedFormTol = 1e-12;
-// Header residual ‖Res‖_F / max(1, ‖Q‖_F) on random O(1) systems up to n = 12: round-off in the
-// products A X, X G X with ‖X‖ up to ~1e2 is ~n ε ‖X‖² ‖G‖ ≈ 1e-12; measured ≤ 1e-13.
-constexpr double kRandomResidualTol = 1e-11;
-// The quadrotor model is sparse and well scaled (measured residual ~1e-15).
-constexpr double kQuadResidualTol = 1e-12;
+// Backward error ‖Res‖_F / (2‖A‖‖X‖ + ‖X‖²‖G‖ + ‖Q‖) (Frobenius norms, G = B R⁻¹ Bᵀ): merely
+// forming Res in floating point costs ~n ε relative to those terms, ≈ 3e-15 for n = 12;
+// measured ≤ 3e-16 on every problem here.
+constexpr double kBackwardErrorTol = 1e-14;
+// Header residual ‖Res‖_F / max(1, ‖Q‖_F) on random O(1) systems up to n = 12. It is not scale
+// invariant: its round-off floor is ε ‖X‖² ‖G‖ / ‖Q‖, and single-input n = 12 plants reach
+// ‖X‖ ≈ 2e3 (measured 2.5e-11 there, ≤ 5e-13 elsewhere).
+constexpr double kRandomResidualTol = 1e-9;
+// Well-scaled problems (closed forms, the quadrotor, ‖X‖ ≲ 1e2): the same floor is ≲ 1e-12
+// (measured ~1e-15 for the quadrotor).
+constexpr double kWellScaledResidualTol = 1e-12;
 // Symmetry is exact: the solver symmetrises X as (X + Xᵀ)/2, whose rounding is symmetric.
 constexpr double kSymmetryTol = 0.0;
 // λ_min(X) ≥ −kPsdTol ‖X‖₂: round-off in a symmetric eigensolve of an exactly PSD matrix.
@@ -59,6 +65,13 @@ MatrixXd Residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const
 double NormalisedResidual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
                           const MatrixXd& R, const MatrixXd& X) {
   return Residual(A, B, Q, R, X).norm() / std::max(1.0, Q.norm());
+}
+
+double BackwardError(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                     const MatrixXd& X) {
+  const double g = (B * R.llt().solve(B.transpose())).norm();
+  const double x = X.norm();
+  return Residual(A, B, Q, R, X).norm() / (2.0 * A.norm() * x + x * x * g + Q.norm());
 }
 
 double MaxRealPart(const MatrixXd& F) {
@@ -134,6 +147,7 @@ void ExpectValidSolution(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q
   ASSERT_EQ(care.X.cols(), A.rows());
   const double residual = NormalisedResidual(A, B, Q, R, care.X);
   EXPECT_LE(residual, residual_tol);
+  EXPECT_LE(BackwardError(A, B, Q, R, care.X), kBackwardErrorTol);
   EXPECT_LE(care.residual, residual_tol);
   EXPECT_LE((care.X - care.X.transpose()).norm(), kSymmetryTol);
   EXPECT_GE(MinEigenvalue(care.X), -kPsdTol * care.X.norm());
@@ -227,7 +241,7 @@ TEST(Care, IntegratorChainGivesButterworthPoles) {
 
     // THEN every pole has unit magnitude and the poles are spaced π/n apart in angle
     ASSERT_TRUE(lqr.care.success) << "n=" << n << ": " << lqr.care.message;
-    ExpectValidSolution(A, B, Q, R, lqr.care, kRandomResidualTol);
+    ExpectValidSolution(A, B, Q, R, lqr.care, kWellScaledResidualTol);
     // The LHP roots sit at angles π/2 + π(2k − 1)/(2n), k = 1..n: the pair nearest the
     // imaginary axis at ±(π/2 + π/(2n)).
     double min_abs_angle = kPi;
@@ -254,7 +268,7 @@ TEST(Care, ZeroInputReducesToLyapunov) {
 
   const CareResult care = SolveCare(A, B, Q, R);
 
-  ExpectValidSolution(A, B, Q, R, care, kRandomResidualTol);
+  ExpectValidSolution(A, B, Q, R, care, kWellScaledResidualTol);
   EXPECT_LE((care.X - X_exact).norm(), kClosedFormTol);
 }
 
@@ -356,7 +370,7 @@ TEST(Care, QuadrotorHoverLqr) {
 
   // THEN the residual is at round-off, the loop is stable, and the poles lie in the documented
   // band between about −1 and −2.6 rad/s
-  ExpectValidSolution(model.A, model.B, Q, R, lqr.care, kQuadResidualTol);
+  ExpectValidSolution(model.A, model.B, Q, R, lqr.care, kWellScaledResidualTol);
   ASSERT_TRUE(lqr.stable);
   const Eigen::IOFormat fmt(4, 0, ", ", "\n", "  [", "]");
   std::cout << lqr.care.message << "\nK (4×9) =\n" << lqr.K.format(fmt) << "\nclosed-loop poles:";
@@ -387,7 +401,7 @@ TEST(Care, QuadrotorManoeuvreLqr) {
   const LqrResult lqr = Lqr(model.A, model.B, Q, R);
 
   // THEN it is a valid stabilising solution
-  ExpectValidSolution(model.A, model.B, Q, R, lqr.care, kQuadResidualTol);
+  ExpectValidSolution(model.A, model.B, Q, R, lqr.care, kWellScaledResidualTol);
   EXPECT_TRUE(lqr.stable);
 }
 
@@ -406,8 +420,8 @@ TEST(Care, QuadrotorWarmStartFromHoverGain) {
   const CareResult sign = SolveCare(manoeuvre.A, manoeuvre.B, Q, R);
 
   // THEN the two agree
-  ExpectValidSolution(manoeuvre.A, manoeuvre.B, Q, R, newton, kQuadResidualTol);
-  ExpectValidSolution(manoeuvre.A, manoeuvre.B, Q, R, sign, kQuadResidualTol);
+  ExpectValidSolution(manoeuvre.A, manoeuvre.B, Q, R, newton, kWellScaledResidualTol);
+  ExpectValidSolution(manoeuvre.A, manoeuvre.B, Q, R, sign, kWellScaledResidualTol);
   EXPECT_LE((sign.X - newton.X).norm(), kSolverAgreementTol * sign.X.norm());
   std::cout << "warm start: " << newton.message << "\n";
 }

@@ -1,0 +1,179 @@
+// Strict configuration: every bad input is one clear error naming file, key path and line, and
+// resolved.yaml reproduces a run bit for bit (DESIGN.md §7).
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "io/output.h"
+#include "test_helpers.h"
+
+namespace mambosim {
+namespace {
+namespace fs = std::filesystem;
+using testing::LoadShipped;
+using testing::SourcePath;
+
+class ConfigErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mambosim_config_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A scenario that uses the shipped vehicle and controller, with `body` appended.
+  std::string Write(const std::string& body, const std::string& name = "s.yaml") {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << "vehicle: " << SourcePath("configs/vehicles/mambo.yaml") << "\n"
+                     << "controller: " << SourcePath("configs/controllers/pid.yaml") << "\n"
+                     << body;
+    return p.string();
+  }
+  static constexpr const char* kGood =
+      "duration: 2.0\n"
+      "reference:\n"
+      "  type: hover\n"
+      "  position: [0, 0, -1]\n";
+
+  // The error thrown by loading `path`.
+  static ConfigError ErrorOf(const std::string& path, const LoadOptions& o = {}) {
+    try {
+      LoadScenario(path, o);
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no ConfigError for " << path;
+    return ConfigError("", 0, "", "");
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ConfigErrors, GoodFileLoads) { EXPECT_NO_THROW(LoadScenario(Write(kGood))); }
+
+TEST_F(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
+  const std::string p = Write(std::string(kGood) + "  amplitud: 3\n");
+  const ConfigError e = ErrorOf(p);
+  EXPECT_EQ(e.file(), p);
+  EXPECT_EQ(e.key(), "reference.amplitud");
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("position"), std::string::npos) << "lists the known keys: " << e.what();
+}
+
+TEST_F(ConfigErrors, WrongType) {
+  const ConfigError e = ErrorOf(Write("duration: fast\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  EXPECT_EQ(e.key(), "duration");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_NE(std::string(e.what()).find("'fast'"), std::string::npos) << e.what();
+  const ConfigError v = ErrorOf(Write("duration: 2\nreference: {type: hover, position: [0, -1]}\n"));
+  EXPECT_EQ(v.key(), "reference.position");
+  EXPECT_NE(std::string(v.what()).find("3 numbers"), std::string::npos) << v.what();
+}
+
+TEST_F(ConfigErrors, OutOfRangeAndNonFinite) {
+  const ConfigError e = ErrorOf(Write(std::string(kGood) + "integrator: {rtol: 0.5}\n"));
+  EXPECT_EQ(e.key(), "integrator.rtol");
+  EXPECT_EQ(e.line(), 7);
+  const ConfigError neg = ErrorOf(Write("duration: -1\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  EXPECT_EQ(neg.key(), "duration");
+  const ConfigError inf = ErrorOf(Write("duration: .inf\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  EXPECT_EQ(inf.key(), "duration");
+  const ConfigError nan = ErrorOf(Write("duration: 1\nreference: {type: hover, position: [0, .nan, -1]}\n"));
+  EXPECT_EQ(nan.key(), "reference.position[1]");
+}
+
+TEST_F(ConfigErrors, ErrorsInsideIncludedFilesNameThatFile) {
+  // A vehicle file with a bad mass: the error names the vehicle file and its line.
+  const fs::path vehicle = dir_ / "bad_vehicle.yaml";
+  std::ifstream in(SourcePath("configs/vehicles/mambo.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const auto at = text.find("mass: 0.063");
+  text.replace(at, 11, "mass: -0.063");
+  std::ofstream(vehicle) << text;
+  const fs::path scen = dir_ / "s.yaml";
+  std::ofstream(scen) << "vehicle: bad_vehicle.yaml\ncontroller: " << SourcePath("configs/controllers/pid.yaml") << "\n" << kGood;
+  const ConfigError e = ErrorOf(scen.string());
+  EXPECT_EQ(e.file(), vehicle.string());
+  EXPECT_EQ(e.key(), "vehicle.mass");
+  EXPECT_EQ(e.line(), static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n')) + 1);
+}
+
+TEST_F(ConfigErrors, MissingRequiredKey) {
+  const ConfigError e = ErrorOf(Write("reference: {type: hover, position: [0, 0, -1]}\n"));
+  EXPECT_EQ(e.key(), "duration");
+  EXPECT_NE(std::string(e.what()).find("missing required key"), std::string::npos);
+}
+
+TEST_F(ConfigErrors, YamlSyntaxError) {
+  const ConfigError e = ErrorOf(Write("duration: 2\nreference: {type: hover, position: [0, 0, -1]\n"));
+  EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
+  EXPECT_GT(e.line(), 0);
+}
+
+TEST_F(ConfigErrors, MissingFiles) {
+  const ConfigError e = ErrorOf((dir_ / "nope.yaml").string());
+  EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  const fs::path scen = dir_ / "s.yaml";
+  std::ofstream(scen) << "vehicle: no_such_vehicle.yaml\n" << kGood;
+  const ConfigError v = ErrorOf(scen.string());
+  EXPECT_EQ(v.file(), scen.string());
+  EXPECT_EQ(v.key(), "vehicle");
+  EXPECT_NE(std::string(v.what()).find("no_such_vehicle.yaml"), std::string::npos);
+}
+
+TEST_F(ConfigErrors, BadEnumListsTheChoices) {
+  const ConfigError e = ErrorOf(Write(std::string(kGood) + "integrator: {method: rk4}\n"));
+  EXPECT_EQ(e.key(), "integrator.method");
+  EXPECT_NE(std::string(e.what()).find("adams, bdf"), std::string::npos) << e.what();
+}
+
+TEST_F(ConfigErrors, OverridesAreValidatedAndNamed) {
+  LoadOptions o;
+  o.overrides = {"vehicle.mas=0.07"};
+  const ConfigError e = ErrorOf(Write(kGood), o);
+  EXPECT_EQ(e.key(), "vehicle.mas");
+  EXPECT_EQ(e.file(), "--set vehicle.mas=0.07");
+  o.overrides = {"vehicle.mass=heavy"};
+  EXPECT_EQ(ErrorOf(Write(kGood), o).file(), "--set vehicle.mass=heavy");
+  o.overrides = {"vehicle.mass=0.07"};
+  EXPECT_DOUBLE_EQ(LoadScenario(Write(kGood), o).vehicle.mass, 0.07);
+  o.overrides = {"novalue"};
+  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("KEY=VALUE"), std::string::npos);
+}
+
+TEST_F(ConfigErrors, ControllerSelectionByName) {
+  LoadOptions o;
+  o.controller = "no_such_controller";
+  o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("no_such_controller"), std::string::npos);
+  o.controller = "pid";
+  EXPECT_EQ(LoadScenario(Write(kGood), o).controller.name, "pid");
+}
+
+TEST(Resolved, ReproducesEveryShippedScenarioBitForBit) {
+  const fs::path dir = fs::temp_directory_path() / ("mambosim_resolved_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* name : {"hover", "step_x", "paper_lemniscate"}) {
+    // GIVEN a run with overrides that exercise degrees, optionals and non-default enums
+    ScenarioConfig c = LoadShipped(name, "", {"reference.yaw_deg=33.3", "integrator.method=bdf", "duration=3",
+                                              "controller.model.mass=0.0651", "sensor.position_noise=0.001"});
+    const RunResult a = RunScenario(c);
+    const fs::path file = dir / (std::string(name) + ".yaml");
+    WriteFileAtomic(file.string(), ResolvedYaml(c));
+    // WHEN the resolved file is run
+    const ScenarioConfig again = LoadScenario(file.string());
+    const RunResult b = RunScenario(again);
+    // THEN the time series are identical to the byte, and so is the resolved file itself.
+    EXPECT_EQ(TimeseriesCsv(a.sim.log, 1), TimeseriesCsv(b.sim.log, 1)) << name;
+    EXPECT_EQ(ResolvedYaml(c), ResolvedYaml(again)) << name;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mambosim
