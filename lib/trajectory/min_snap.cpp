@@ -235,7 +235,7 @@ void ValidateWaypointParams(const WaypointParams& p) {
   const std::pair<const char*, double> positive[] = {
       {"max_speed", p.max_speed},
       {"max_acceleration", p.max_acceleration},
-      {"time_factor", p.time_factor},
+      {"time_factor", p.time_factor.value_or(1.0)},
       {"min_segment_time", p.min_segment_time}};
   for (const auto& [name, value] : positive) {
     if (!std::isfinite(value) || !(value > 0.0)) {
@@ -354,21 +354,6 @@ double RestToRestTime(double length, double max_speed, double max_acceleration) 
   return length / max_speed + max_speed / max_acceleration;
 }
 
-std::vector<double> AllocateArrivalTimes(const WaypointParams& params) {
-  ValidateWaypointParams(params);
-  std::vector<double> times(params.waypoints_I.size(), 0.0);
-  for (size_t i = 1; i < times.size(); ++i) {
-    const double length = (params.waypoints_I[i] - params.waypoints_I[i - 1]).norm();
-    const double t_seg =
-        RestToRestTime(length, params.max_speed, params.max_acceleration) * params.time_factor;
-    times[i] = times[i - 1] + std::max(t_seg, params.min_segment_time);
-  }
-  return times;
-}
-
-// ---------------------------------------------------------------------------------------------
-// WaypointReference
-
 namespace {
 
 // Runs after validation; the yaw and time vectors are complete.
@@ -385,6 +370,57 @@ std::vector<PiecewisePolynomial> PlanAxes(const std::vector<Vector3d>& waypoints
   }
   return axes;
 }
+
+// Samples per segment when measuring a plan's peak speed and acceleration: the sampled maximum
+// of a smooth peak is low by ~(π/n)²/2 relative, ≲ 1e-4 for n = 200.
+constexpr int kPeakSamplesPerSegment = 200;
+
+// Peak ‖v_I‖ (m/s) and ‖a_I‖ (m/s²) of a plan, sampled.
+std::pair<double, double> PeakSpeedAndAcceleration(const std::vector<PiecewisePolynomial>& axes) {
+  double peak_v = 0.0, peak_a = 0.0;
+  for (int i = 0; i < axes[0].NumSegments(); ++i) {
+    for (int k = 0; k <= kPeakSamplesPerSegment; ++k) {
+      const double tau = static_cast<double>(k) / kPeakSamplesPerSegment;
+      Vector3d v, a;
+      for (int axis = 0; axis < 3; ++axis) {
+        v[axis] = axes[axis].EvaluateSegment(i, tau, 1);
+        a[axis] = axes[axis].EvaluateSegment(i, tau, 2);
+      }
+      peak_v = std::max(peak_v, v.norm());
+      peak_a = std::max(peak_a, a.norm());
+    }
+  }
+  return {peak_v, peak_a};
+}
+
+}  // namespace
+
+std::vector<double> AllocateArrivalTimes(const WaypointParams& params) {
+  ValidateWaypointParams(params);
+  const double factor = params.time_factor.value_or(1.0);
+  std::vector<double> durations(params.waypoints_I.size() - 1);
+  for (size_t i = 0; i < durations.size(); ++i) {
+    const double length = (params.waypoints_I[i + 1] - params.waypoints_I[i]).norm();
+    durations[i] = std::max(
+        factor * RestToRestTime(length, params.max_speed, params.max_acceleration),
+        params.min_segment_time);
+  }
+  if (params.time_factor) return BreaksFromDurations(durations);
+
+  // Fit to the limits: v scales as 1/α and a as 1/α² under t → α t (the rest-to-rest optimum is
+  // covariant), so one α puts the binding peak exactly on its limit.
+  const auto [peak_v, peak_a] = PeakSpeedAndAcceleration(
+      PlanAxes(params.waypoints_I, BreaksFromDurations(durations), params.free_end_snap));
+  const double alpha =
+      std::max(peak_v / params.max_speed, std::sqrt(peak_a / params.max_acceleration));
+  for (double& d : durations) d = std::max(alpha * d, params.min_segment_time);
+  return BreaksFromDurations(durations);
+}
+
+// ---------------------------------------------------------------------------------------------
+// WaypointReference
+
+namespace {
 
 std::vector<double> UnwrapYaws(const WaypointParams& p) {
   std::vector<double> yaws(p.waypoints_I.size(), 0.0);

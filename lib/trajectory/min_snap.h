@@ -129,7 +129,7 @@ struct WaypointParams {
                                       // empty = allocate with the rule above
   double max_speed = 1.0;             // m/s, v_max of the allocation rule
   double max_acceleration = 1.0;      // m/s², a_max of the allocation rule
-  double time_factor = 1.75;          // stretch of the bang–coast–bang time (see above)
+  std::optional<double> time_factor;  // empty: fit to the limits; else a fixed stretch (above)
   double min_segment_time = 0.2;      // s, floor on an allocated segment time
   bool free_end_snap = true;          // false: snap 0 at both ends, so s_I is continuous with
                                       // the hover before and after (a little more ∫ snap²)

@@ -1,0 +1,36 @@
+#pragma once
+// Subcommand registration. Each command file adds its CLI11 subcommand and a callback; the
+// callback may throw (ConfigError, std::runtime_error), main() turns that into a message and an
+// exit code. Exit codes (README "Exit codes"):
+//   0 success; 1 a run ended early / a regression failed / a sweep had failing runs;
+//   2 bad input (configuration or command line); 3 internal error.
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "io/config.h"
+
+namespace mambosim::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
+
+/// The options every scenario-taking command shares: --controller and --set.
+struct CommonOptions {
+  std::string controller;
+  std::vector<std::string> overrides;
+};
+void AddCommonOptions(CLI::App* cmd, CommonOptions& o);
+LoadOptions MakeLoadOptions(const CommonOptions& o);
+
+/// Set by a subcommand's callback: main() returns it.
+int& ExitCode();
+
+void AddRunCommands(CLI::App& app);       // run, validate, compare  (cmd_run.cpp)
+void AddAnalysisCommands(CLI::App& app);  // gains, reference        (cmd_analysis.cpp)
+
+}  // namespace mambosim::app
