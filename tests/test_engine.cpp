@@ -123,23 +123,25 @@ double MaxPositionGap(const SimResult& a, const SimResult& b) {
 class EngineAccuracy : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
-  // GIVEN the closed-loop benchmark with the default integrator settings (Adams, rtol 1e-6,
-  // atol 1e-8, as in configs) and the same run at rtol = atol = 1e-11 with BDF and with Adams
+  // GIVEN the closed-loop benchmark with the default integrator settings (Adams, continue across
+  // the input jumps, rtol 1e-6, atol 1e-8) and the same run re-initialised every period (each
+  // period then a smooth initial-value problem) at rtol = atol = 1e-11, with BDF and with Adams
   ScenarioConfig c = LoadShipped("paper_lemniscate", GetParam());
   const RunResult nominal = RunScenario(c);
   ScenarioConfig tight = c;
   tight.sim.cvode.rtol = 1e-11;
   tight.sim.cvode.atol = 1e-11;
+  tight.sim.cvode.restart = CvodeRestart::kReinit;
   const RunResult tight_adams = RunScenario(tight);
   tight.sim.cvode.method = CvodeMethod::kBdf;
   const RunResult tight_bdf = RunScenario(tight);
   ScenarioConfig bdf = c;
   bdf.sim.cvode.method = CvodeMethod::kBdf;
   const RunResult nominal_bdf = RunScenario(bdf);
-  ScenarioConfig cont = c;
-  cont.sim.cvode.restart = CvodeRestart::kContinue;
-  const RunResult nominal_continue = RunScenario(cont);
-  for (const RunResult* r : {&nominal, &tight_adams, &tight_bdf, &nominal_bdf, &nominal_continue}) {
+  ScenarioConfig reinit = c;
+  reinit.sim.cvode.restart = CvodeRestart::kReinit;
+  const RunResult nominal_reinit = RunScenario(reinit);
+  for (const RunResult* r : {&nominal, &tight_adams, &tight_bdf, &nominal_bdf, &nominal_reinit}) {
     ASSERT_EQ(r->report.status, RunStatus::kCompleted);
   }
   // THEN tight Adams and tight BDF agree to ~1e-8 m (two independent integrators),
@@ -150,15 +152,15 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
   constexpr double kDefaultGap = 1e-3;
   const double gap_adams = MaxPositionGap(nominal.sim, tight_bdf.sim);
   const double gap_bdf = MaxPositionGap(nominal_bdf.sim, tight_bdf.sim);
-  const double gap_continue = MaxPositionGap(nominal_continue.sim, tight_bdf.sim);
+  const double gap_reinit = MaxPositionGap(nominal_reinit.sim, tight_bdf.sim);
   EXPECT_LT(gap_adams, kDefaultGap);
   EXPECT_LT(gap_bdf, kDefaultGap);
-  EXPECT_LT(gap_continue, kDefaultGap);
+  EXPECT_LT(gap_reinit, kDefaultGap);
   RecordProperty("gap_adams_m", std::to_string(gap_adams));
   RecordProperty("gap_bdf_m", std::to_string(gap_bdf));
-  RecordProperty("gap_continue_m", std::to_string(gap_continue));
-  std::printf("max |Δp| vs tight BDF: adams %.3g m, bdf %.3g m, continue %.3g m; tight adams-bdf %.3g m\n", gap_adams,
-              gap_bdf, gap_continue, MaxPositionGap(tight_adams.sim, tight_bdf.sim));
+  RecordProperty("gap_reinit_m", std::to_string(gap_reinit));
+  std::printf("max |Δp| vs tight BDF: adams %.3g m, bdf %.3g m, adams+reinit %.3g m; tight adams-bdf %.3g m\n",
+              gap_adams, gap_bdf, gap_reinit, MaxPositionGap(tight_adams.sim, tight_bdf.sim));
   // and the metric users read agrees to far better than the regression tolerances.
   EXPECT_NEAR(nominal.report.metrics.rmse_position_3d, tight_bdf.report.metrics.rmse_position_3d, 1e-4);
 }

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -75,7 +76,8 @@ void TestConstraints(const std::vector<double>& knots, const std::vector<double>
   const auto deriv_row = [&](int s, int tau, int k) {
     Eigen::Matrix<S, 1, -1> r = Eigen::Matrix<S, 1, -1>::Zero(n * ns);
     for (int j = k; j < n; ++j) {
-      if (tau == 1 || j == k) r(s * n + j) = S(FallingFactorial(j, k)) / std::pow(S(durations[s]), k);
+      if (tau == 1 || j == k)
+        r(s * n + j) = S(FallingFactorial(j, k)) / std::pow(S(durations[s]), k);
     }
     return r;
   };
@@ -135,7 +137,8 @@ double QuadratureSnapCost(const PiecewisePolynomial& pp) {
   double cost = 0.0;
   for (int s = 0; s < pp.NumSegments(); ++s) {
     const double dur = pp.Breaks()[s + 1] - pp.Breaks()[s];
-    for (int q = 0; q < x.size(); ++q) cost += w(q) * dur * std::pow(pp.EvaluateSegment(s, x(q), 4), 2);
+    for (int q = 0; q < x.size(); ++q)
+      cost += w(q) * dur * std::pow(pp.EvaluateSegment(s, x(q), 4), 2);
   }
   return cost;
 }
@@ -168,15 +171,35 @@ TEST(MinSnap, PinnedEndSnapGivesTheNinthOrderClosedForm) {
   expected << p0, 0, 0, 0, 0, 126 * delta, -420 * delta, 540 * delta, -315 * delta, 70 * delta;
   for (int j = 0; j < 10; ++j) EXPECT_NEAR(pinned.Coefficients(0)(j), expected(j), kSolveTol) << j;
 
-  const PiecewisePolynomial free_snap = PlanMinimumSnap({p0, p1}, {t});
-  // ∫₀¹ of the squared snap in τ: septic 100800·δ²/... computed from the closed forms:
-  // septic: 4!·35, … — compare exactly through the Hessian, then check the ordering.
-  EXPECT_GT(pinned.IntegratedSquaredDerivative(4), 1.5 * free_snap.IntegratedSquaredDerivative(4));
+  // ∫ snap² dt = Δ²/T⁷ ∫₀¹ (d⁴p/dτ⁴)² dτ: 1814400/11 for this polynomial, 100800 for the septic
+  // (exact rational integrals of the closed forms), a ratio of 1.64.
+  const double scale = delta * delta / std::pow(t, 7);
+  const double pinned_cost = pinned.IntegratedSquaredDerivative(4);
+  EXPECT_NEAR(pinned_cost, 1814400.0 / 11.0 * scale, kSolveTol * pinned_cost);
+  const double free_cost = PlanMinimumSnap({p0, p1}, {t}).IntegratedSquaredDerivative(4);
+  EXPECT_NEAR(free_cost, 100800.0 * scale, kSolveTol * free_cost);
+}
+
+TEST(MinSnap, MinimumJerkSegmentIsTheQuinticClosedForm) {
+  // The yaw planner: ψ̇ = ψ̈ = 0 at both ends, ψ⃛ free; Euler–Lagrange gives ψ⁽⁶⁾ = 0, so the
+  // 7th-order space returns the quintic ψ0 + Δ(10τ³ − 15τ⁴ + 6τ⁵).
+  const double y0 = 0.5, y1 = 2.0, t = 3.0, delta = y1 - y0;
+  const PiecewisePolynomial pp = PlanMinimumJerk({y0, y1}, {t});
+  ASSERT_EQ(pp.Degree(), 7);
+  Eigen::VectorXd expected(8);
+  expected << y0, 0, 0, 10 * delta, -15 * delta, 6 * delta, 0, 0;
+  for (int j = 0; j < 8; ++j) EXPECT_NEAR(pp.Coefficients(0)(j), expected(j), kSolveTol) << j;
+  // ∫ jerk² dt = 720 Δ²/T⁵ (exact integral of (60 − 360τ + 360τ²)²).
+  const double cost = pp.IntegratedSquaredDerivative(3);
+  EXPECT_NEAR(cost, 720.0 * delta * delta / std::pow(t, 5), kSolveTol * cost);
+  // Evaluation clamps t to [t_0, t_N].
+  EXPECT_EQ(pp.Evaluate(-1.0), pp.Evaluate(0.0));
+  EXPECT_EQ(pp.Evaluate(t + 1.0, 1), pp.Evaluate(t, 1));
 }
 
 TEST(MinSnap, CostFromHessianMatchesQuadrature) {
-  // The exact Hessian cost and 8-point Gauss–Legendre quadrature (exact for snap², degree 10)
-  // agree to round-off relative to the cost.
+  // The library's exact Hessian cost, this file's own Hessian, and 8-point Gauss–Legendre
+  // quadrature of the evaluated snap (exact for snap², degree 10) agree to round-off.
   for (int segments : {1, 2, 10}) {
     const Problem p = RandomProblem(segments, 11u + static_cast<unsigned>(segments));
     const PiecewisePolynomial pp = PlanMinimumSnap(p.knots, p.durations);
@@ -185,20 +208,6 @@ TEST(MinSnap, CostFromHessianMatchesQuadrature) {
     EXPECT_NEAR(hessian_cost, Stack(pp).dot(TestHessian(p.durations, 9) * Stack(pp)),
                 kSolveTol * hessian_cost);
   }
-  // Closed form of the single septic segment: ∫ (p'''')² dt = Δ² · 100800/7·… = Δ²/T⁷ · ∫₀¹ s²,
-  // s(τ) = 840 − 10080 τ + 25200 τ² − 16800 τ³ (d⁴/dτ⁴ of the septic, Δ = 1); ∫₀¹ s² = 201600/7?
-  // Evaluate it with quadrature of that explicit cubic instead of trusting a hand integral.
-  Eigen::VectorXd x, w;
-  GaussLegendre01(4, &x, &w);
-  double s2 = 0.0;
-  for (int q = 0; q < 4; ++q) {
-    const double tau = x(q);
-    s2 += w(q) * std::pow(840 - 10080 * tau + 25200 * tau * tau - 16800 * tau * tau * tau, 2);
-  }
-  const double delta = 2.0, t = 1.3;
-  const double closed = delta * delta * s2 / std::pow(t, 7);
-  EXPECT_NEAR(PlanMinimumSnap({0.0, delta}, {t}).IntegratedSquaredDerivative(4), closed,
-              kSolveTol * closed);
 }
 
 // ===================================== constraints and optimality ===============================
@@ -242,41 +251,33 @@ TEST_P(MinSnapSegments, HitsKnotsContinuousThroughSnapAndAtRest) {
 }
 
 TEST_P(MinSnapSegments, EqualsIndependentKktSolution) {
-  // GIVEN the same problem written as the equality-constrained QP min xᵀHx s.t. Ax = b on
-  // stacked coefficients. THEN its null-space solution x = x_p + Z y*, y* = −(ZᵀHZ)⁻¹ZᵀH x_p,
-  // equals the planner's (Richter closed form) to round-off.
+  // GIVEN the same problem written as the equality-constrained QP min xᵀHx s.t. Ax = b on the
+  // stacked τ-coefficients, solved by the null-space method x = x_p + Z y*,
+  // y* = −(ZᵀHZ)⁻¹ZᵀH x_p, in long double (64-bit mantissa) as the oracle: in double this
+  // formulation itself loses ~8 digits (the coefficient-space Hessian is Hilbert-like).
+  // THEN the planner (Richter closed form in endpoint-derivative space, double) agrees.
+  using MatrixXld = Eigen::Matrix<long double, -1, -1>;
+  using VectorXld = Eigen::Matrix<long double, -1, 1>;
   const int segments = GetParam();
   const Problem p = RandomProblem(segments, 200u + static_cast<unsigned>(segments));
-  Eigen::MatrixXd a;
-  Eigen::VectorXd b;
-  TestConstraints(p.knots, p.durations, 9, &a, &b);
-  const Eigen::MatrixXd h = TestHessian(p.durations, 9);
-  const Eigen::MatrixXd z = NullSpace(a);
+  MatrixXld a;
+  VectorXld b;
+  TestConstraints<long double>(p.knots, p.durations, 9, &a, &b);
+  const MatrixXld h = TestHessian<long double>(p.durations, 9);
+  const MatrixXld z = NullSpace<long double>(a);
   ASSERT_EQ(z.cols(), 4 * segments - 2);  // 10N unknowns − (2N + 4(N−1) + 6) constraints
-  const Eigen::VectorXd xp = a.completeOrthogonalDecomposition().solve(b);
-  const Eigen::VectorXd y = (z.transpose() * h * z).ldlt().solve(-z.transpose() * h * xp);
-  const Eigen::VectorXd x_kkt = xp + z * y;
+  const VectorXld xp = a.completeOrthogonalDecomposition().solve(b);
+  const VectorXld y = (z.transpose() * h * z).ldlt().solve(-z.transpose() * h * xp);
+  const Eigen::VectorXd x_kkt = (xp + z * y).cast<double>();
 
-  const Eigen::VectorXd x = Stack(PlanMinimumSnap(p.knots, p.durations));
-  {
-    using ML = Eigen::Matrix<long double, -1, -1>;
-    using VL = Eigen::Matrix<long double, -1, 1>;
-    ML al; VL bl;
-    TestConstraints<long double>(p.knots, p.durations, 9, &al, &bl);
-    const ML hl = TestHessian<long double>(p.durations, 9);
-    const ML zl = NullSpace<long double>(al);
-    const VL xpl = al.completeOrthogonalDecomposition().solve(bl);
-    const VL yl = (zl.transpose() * hl * zl).ldlt().solve(-zl.transpose() * hl * xpl);
-    const Eigen::VectorXd xl = (xpl + zl * yl).cast<double>();
-    const Eigen::VectorXd xlib = Stack(PlanMinimumSnap(p.knots, p.durations));
-    std::cerr << "DBG LD: lib err " << (xlib - xl).norm() / xl.norm() << " kkt(double) err " << (x_kkt - xl).norm() / xl.norm() << "\n";
-  }
-  std::cerr << "DBG lib grad " << (z.transpose() * h * x).norm() / (h * x).norm() << " kkt grad "
-            << (z.transpose() * h * x_kkt).norm() / (h * x_kkt).norm() << " lib feas "
-            << (a * x - b).norm() << " kkt feas " << (a * x_kkt - b).norm() << " cost lib "
-            << x.dot(h * x) << " kkt " << x_kkt.dot(h * x_kkt) << "\n";
-  EXPECT_LT((x - x_kkt).norm(), kSolveTol * x_kkt.norm()) << "segments " << segments;
-  EXPECT_LT((a * x - b).norm(), kSolveTol * (1.0 + b.norm()));  // feasible
+  // ε_double times the condition of the planner's free-derivative system (≲ 1e4 here), with
+  // margin: observed 1e-14 (1 segment) to 4e-12 (10 segments).
+  constexpr double kKktTol = 1e-10;
+  const PiecewisePolynomial pp = PlanMinimumSnap(p.knots, p.durations);
+  const Eigen::VectorXd x = Stack(pp);
+  EXPECT_LT((x - x_kkt).norm(), kKktTol * x_kkt.norm()) << "segments " << segments;
+  const double cost_kkt = x_kkt.dot(TestHessian(p.durations, 9) * x_kkt);
+  EXPECT_NEAR(pp.IntegratedSquaredDerivative(4), cost_kkt, kKktTol * cost_kkt);
 }
 
 TEST_P(MinSnapSegments, NullSpacePerturbationsNeverLowerTheCost) {
@@ -354,15 +355,26 @@ TEST(MinSnap, TimeScalingCovarianceAndWideDurations) {
           << "alpha " << alpha << " segment " << i;
     }
   }
-  // Durations spanning three decades in one plan: still continuous through snap, to round-off
-  // relative to each derivative's size at the knot.
+  // Durations spanning three decades in one plan (0.02 s next to 20 s): still continuous through
+  // snap. The short segments force derivatives of 10²–10⁶ in the long ones, whose τ-coefficients
+  // then cancel heavily, so the round-off scale is ε Σⱼ |c_j| j!/(j−k)! / T^k (the evaluation's
+  // own error bound), not |p⁽ᵏ⁾|; the free-derivative system's condition grows with the 1000:1
+  // duration ratio, so allow 1e-9 of that scale (observed ≤ 4e-11; 6e-8 m in position).
   const std::vector<double> wide{0.02, 5.0, 0.1, 20.0};
   const PiecewisePolynomial pp = PlanMinimumSnap(knots, wide);
+  const auto eval_scale = [&](int seg, int k) {
+    double sum = 0.0;
+    for (int j = k; j <= pp.Degree(); ++j) {
+      sum += std::abs(pp.Coefficients(seg)(j)) * FallingFactorial(j, k);
+    }
+    return sum / std::pow(wide[seg], k);
+  };
+  constexpr double kWideTol = 1e-9;
   for (int i = 1; i < pp.NumSegments(); ++i) {
     for (int k = 0; k <= 4; ++k) {
-      const double left = pp.EvaluateSegment(i - 1, 1.0, k);
-      const double right = pp.EvaluateSegment(i, 0.0, k);
-      EXPECT_NEAR(left, right, 1e-8 * (std::abs(left) + std::abs(right) + 1.0))
+      const double scale = std::max(eval_scale(i - 1, k), eval_scale(i, k));
+      EXPECT_NEAR(pp.EvaluateSegment(i - 1, 1.0, k), pp.EvaluateSegment(i, 0.0, k),
+                  kWideTol * scale)
           << "knot " << i << " d" << k;
     }
   }
@@ -387,28 +399,88 @@ TEST(MinSnap, AllocationRuleGivesTheDocumentedTimes) {
   const std::vector<double> times = AllocateArrivalTimes(params);
   ASSERT_EQ(times.size(), 4u);
   EXPECT_EQ(times[0], 0.0);
-  EXPECT_NEAR(times[1] - times[0], 1.75 * 4.0, kEvalTol);                 // trapezoid
-  EXPECT_NEAR(times[2] - times[1], 1.75 * 1.0, kEvalTol);                 // triangle
-  EXPECT_NEAR(times[3] - times[2], 0.2, kEvalTol);                        // floor: 1.75·0.063 s
+  EXPECT_NEAR(times[1] - times[0], 1.75 * 4.0, kEvalTol);  // trapezoid
+  EXPECT_NEAR(times[2] - times[1], 1.75 * 1.0, kEvalTol);  // triangle
+  EXPECT_NEAR(times[3] - times[2], 0.2, kEvalTol);         // floor: 1.75·0.063 s
   const WaypointReference ref(params);
   EXPECT_EQ(ref.ArrivalTimes(), times);
   EXPECT_EQ(ref.Waypoints(), params.waypoints_I);
 }
 
-TEST(MinSnap, DefaultTimeFactorBoundsARestToRestHop) {
-  // The header's claim: with time_factor 1.75 a lone rest-to-rest hop peaks at ≤ 35/16 / 1.75
-  // = 1.25 v_max for any length (L/T_trap ≤ v_max), equality in the long-hop limit.
-  for (double length : {0.1, 0.5, 1.0, 2.0, 10.0, 1000.0}) {
-    WaypointParams params;
-    params.waypoints_I = {{0, 0, -1}, {length, 0, -1}};
-    const WaypointReference ref(params);
-    const double peak = ref.Evaluate(0.5 * ref.Duration()).v_I.x();  // septic peaks at τ = ½
-    EXPECT_LE(peak, 1.25 * params.max_speed + kSolveTol) << length;
-    double peak_acc = 0.0;
-    for (int k = 0; k <= 1000; ++k) {
-      peak_acc = std::max(peak_acc, std::abs(ref.Evaluate(k * ref.Duration() / 1000).a_I.x()));
+TEST(MinSnap, FixedFactor35Over16BoundsALoneHop) {
+  // A lone rest-to-rest hop peaks at 35/16 · L/T (τ = ½). With f = 35/16 and T = f (L/v + v/a)
+  // that is v · L/(L + v²/a): 1000/1001 v_max for L = 1000 m, exactly.
+  WaypointParams params;
+  params.waypoints_I = {{0, 0, -1}, {1000, 0, -1}};
+  params.time_factor = 35.0 / 16.0;
+  const WaypointReference ref(params);
+  EXPECT_NEAR(ref.Evaluate(0.5 * ref.Duration()).v_I.x(), 1000.0 / 1001.0, kSolveTol);
+}
+
+// Peak ‖v‖ and ‖a‖ of a reference sampled every 1 ms (finer than the planner's own 200 samples per
+// segment, so it also sees the fit's sampling error).
+std::pair<double, double> SampledPeaks(const WaypointReference& ref) {
+  double peak_v = 0.0, peak_a = 0.0;
+  const int n = static_cast<int>(ref.Duration() / 1e-3);
+  for (int k = 0; k <= n; ++k) {
+    const FlatOutput f = ref.Evaluate(ref.Duration() * k / n);
+    peak_v = std::max(peak_v, f.v_I.norm());
+    peak_a = std::max(peak_a, f.a_I.norm());
+  }
+  return {peak_v, peak_a};
+}
+
+TEST(MinSnap, FitToLimitsMeetsTheBindingLimit) {
+  // The fit's peaks come from 200 samples per segment: low by ≲ (π/200)²/8 ≈ 3e-5 relative
+  // (observed 4e-5 in acceleration), so the true binding peak is within kFitTol above its limit.
+  constexpr double kFitTol = 2e-4;
+  // A lone 3 m hop: speed binds (at f = 1, T = 4 s: speed 35/16 · 3/4 = 1.64 v_max, acceleration
+  // 7.51 · 3/16 = 1.41 a_max, so α = max(1.64, √1.41)); the speed peak is at τ = ½, one of the
+  // samples, so T = 35 L / (16 v_max) to round-off.
+  WaypointParams hop;
+  hop.waypoints_I = {{0, 0, -1}, {3, 0, -1}};
+  const WaypointReference long_hop(hop);
+  EXPECT_NEAR(long_hop.Duration(), 35.0 * 3.0 / 16.0, kSolveTol);
+  EXPECT_NEAR(SampledPeaks(long_hop).first, 1.0, kSolveTol);
+  // A lone 0.1 m hop: acceleration binds.
+  hop.waypoints_I = {{0, 0, -1}, {0.1, 0, -1}};
+  const auto [hop_v, hop_a] = SampledPeaks(WaypointReference(hop));
+  EXPECT_LT(hop_v, 1.0);
+  EXPECT_GE(hop_a, 1.0 - 1e-9);
+  EXPECT_LE(hop_a, 1.0 + kFitTol);
+
+  // Random 5- and 8-waypoint paths in a 2 m box, altitudes 0.6–1.6 m, v_max 1.2, a_max 0.8:
+  // the binding ratio max(v/v_max, a/a_max) is 1, and the segment times keep the trapezoid shape.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int n : {5, 8}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      WaypointParams p;
+      p.max_speed = 1.2;
+      p.max_acceleration = 0.8;
+      for (int i = 0; i < n; ++i) {
+        p.waypoints_I.push_back(Vector3d(2 * u(rng), 2 * u(rng), -0.6 - u(rng)));
+      }
+      const WaypointReference ref(p);
+      const auto [peak_v, peak_a] = SampledPeaks(ref);
+      const double binding = std::max(peak_v / p.max_speed, peak_a / p.max_acceleration);
+      EXPECT_LE(binding, 1.0 + kFitTol) << n << " " << trial;
+      const std::vector<double>& t = ref.ArrivalTimes();
+      bool floor_binds = false;
+      for (size_t i = 0; i + 1 < t.size(); ++i)
+        floor_binds |= t[i + 1] - t[i] <= p.min_segment_time;
+      if (floor_binds) continue;
+      // The 1 ms grid misses the planner's sample points by ≤ 0.5 ms: low by ≲ 1e-6 relative.
+      EXPECT_GE(binding, 1.0 - 1e-6) << n << " " << trial;
+      const auto trap = [&](size_t i) {
+        return RestToRestTime((p.waypoints_I[i + 1] - p.waypoints_I[i]).norm(), p.max_speed,
+                              p.max_acceleration);
+      };
+      const double alpha = t[1] / trap(0);
+      for (size_t i = 1; i + 1 < t.size(); ++i) {
+        EXPECT_NEAR((t[i + 1] - t[i]) / trap(i), alpha, kSolveTol * alpha) << i;
+      }
     }
-    EXPECT_LE(peak_acc, 0.8 * params.max_acceleration) << length;
   }
 }
 
@@ -535,7 +607,7 @@ TEST(MinSnap, YawIsSmoothUnwrappedAndHitsWaypointYaws) {
   const std::vector<double>& uy = ref.UnwrappedYaws();
   ASSERT_EQ(uy.size(), 4u);
   EXPECT_NEAR(uy[2], 2 * M_PI - 3.0, kEvalTol);
-  EXPECT_NEAR(uy[3], 1.0 + 2 * M_PI, kEvalTol);  // 1 − (2π − 3) = −1.28: the short way is −1.28
+  EXPECT_NEAR(uy[3], 1.0, kEvalTol);  // then 1 − (2π − 3) = −2.28 rad: shorter than +4.0 rad
   for (size_t i = 0; i < uy.size(); ++i) {
     EXPECT_NEAR(ref.Evaluate(p.times[i]).yaw, uy[i], kSolveTol) << i;
     EXPECT_NEAR(std::remainder(ref.Evaluate(p.times[i]).yaw - p.yaw[i], 2 * M_PI), 0.0, kSolveTol);
@@ -545,7 +617,8 @@ TEST(MinSnap, YawIsSmoothUnwrappedAndHitsWaypointYaws) {
   EXPECT_EQ(yaw.Degree(), 7);
   for (int i = 1; i < yaw.NumSegments(); ++i) {
     for (int k = 0; k <= 3; ++k) {
-      EXPECT_NEAR(yaw.EvaluateSegment(i - 1, 1.0, k), yaw.EvaluateSegment(i, 0.0, k), kSolveTol * 100)
+      EXPECT_NEAR(yaw.EvaluateSegment(i - 1, 1.0, k), yaw.EvaluateSegment(i, 0.0, k),
+                  kSolveTol * 100)
           << "knot " << i << " d" << k;
     }
   }
@@ -579,9 +652,9 @@ TEST(MinSnap, PinnedEndSnapMakesSnapContinuousWithTheHold) {
 
 // ========================================== feasibility =========================================
 
-constexpr double kMass = 0.063;             // kg, DESIGN.md §2
-constexpr double kGravity = 9.81;           // m/s²
-constexpr double kMaxThrust = 1.3066;       // N, four rotors at full command
+constexpr double kMass = 0.063;        // kg, DESIGN.md §2
+constexpr double kGravity = 9.81;      // m/s²
+constexpr double kMaxThrust = 1.3066;  // N, four rotors at full command
 constexpr double kHoverThrust = kMass * kGravity;
 
 TEST(MinSnap, ThrustCheckReportsWhereAndByHowMuch) {
@@ -606,15 +679,15 @@ TEST(MinSnap, ThrustCheckReportsWhereAndByHowMuch) {
   p.waypoints_I = {{0, 0, -0.5}, {0, 0, -2.5}};
   p.times = {0.0, 1.0};
   const WaypointReference climb(p);
-  const ThrustCheck c = CheckThrustLimits(climb, climb.Duration(), kMass, kGravity, 0.0,
-                                          kMaxThrust, 1e-3);
+  const ThrustCheck c =
+      CheckThrustLimits(climb, climb.Duration(), kMass, kGravity, 0.0, kMaxThrust, 1e-3);
   ASSERT_FALSE(c.ok);
   EXPECT_NEAR(c.limit, kMaxThrust, 0.0);
   EXPECT_GT(c.t, 0.0);
   EXPECT_LT(c.t, 0.5);  // the up-thrust peak is in the accelerating half
   EXPECT_LT((c.p_I - climb.Evaluate(c.t).p_I).norm(), kEvalTol);
-  EXPECT_NEAR(c.required_thrust, kMass * (Vector3d(0, 0, kGravity) - climb.Evaluate(c.t).a_I).norm(),
-              kEvalTol);
+  EXPECT_NEAR(c.required_thrust,
+              kMass * (Vector3d(0, 0, kGravity) - climb.Evaluate(c.t).a_I).norm(), kEvalTol);
   EXPECT_NEAR(c.excess, c.required_thrust - kMaxThrust, kEvalTol);
   std::cout << "[ climb ] " << c.message << "\n";
 
@@ -625,8 +698,8 @@ TEST(MinSnap, ThrustCheckReportsWhereAndByHowMuch) {
 // The mission documented in min_snap.h.
 WaypointParams IndoorMission() {
   WaypointParams p;
-  p.waypoints_I = {{0.0, 0.0, -1.0}, {1.0, 0.0, -1.2}, {1.6, 0.8, -1.6}, {0.8, 1.5, -1.4},
-                   {0.0, 1.0, -0.6}, {-0.3, 0.2, -0.8}, {0.0, 0.0, -1.0}};
+  p.waypoints_I = {{0.0, 0.0, -1.0},  {1.0, 0.0, -1.2},   {1.6, 0.8, -1.5}, {0.8, 1.5, -1.4},
+                   {0.0, 1.2, -0.75}, {-0.3, 0.4, -0.85}, {0.0, 0.0, -1.0}};
   const double deg = M_PI / 180.0;
   p.yaw = {0.0, 0.0, 90 * deg, 180 * deg, -135 * deg, -45 * deg, 0.0};
   return p;
@@ -634,36 +707,46 @@ WaypointParams IndoorMission() {
 
 TEST(MinSnap, ExampleIndoorMissionIsFeasible) {
   const WaypointReference ref(IndoorMission());
-  const std::vector<double> documented{0.0, 3.571, 7.060, 10.655, 14.269, 17.568, 20.663};
+  const std::vector<double> documented{0.0, 2.092, 4.209, 6.350, 8.498, 10.419, 11.916};
   ASSERT_EQ(ref.ArrivalTimes().size(), documented.size());
   for (size_t i = 0; i < documented.size(); ++i) {
-    EXPECT_NEAR(ref.ArrivalTimes()[i], documented[i], 5e-4) << i;  // printed to 1 ms
+    EXPECT_NEAR(ref.ArrivalTimes()[i], documented[i], 5e-4) << i;  // documented to 1 ms
   }
-  double peak_v = 0, peak_a = 0, peak_f = 0, min_f = 1e9, peak_r = 0, min_alt = 1e9, max_alt = 0;
+  const double deg = M_PI / 180.0;
+  const std::vector<double> unwrapped{0, 0, 90 * deg, 180 * deg, 225 * deg, 315 * deg, 360 * deg};
+  for (size_t i = 0; i < unwrapped.size(); ++i) {
+    EXPECT_NEAR(ref.UnwrappedYaws()[i], unwrapped[i], kEvalTol) << i;
+  }
+  double peak_v = 0, peak_a = 0, peak_f = 0, min_f = 1e9, peak_r = 0, peak_tilt = 0;
+  double min_alt = 1e9, max_alt = 0;
   for (double t = 0.0; t <= ref.Duration(); t += 1e-3) {
     const FlatOutput f = ref.Evaluate(t);
+    const Vector3d thrust_dir = Vector3d(0, 0, kGravity) - f.a_I;  // = (F/m) z_B
     peak_v = std::max(peak_v, f.v_I.norm());
     peak_a = std::max(peak_a, f.a_I.norm());
-    const double spec = (Vector3d(0, 0, kGravity) - f.a_I).norm();
-    peak_f = std::max(peak_f, spec);
-    min_f = std::min(min_f, spec);
+    peak_f = std::max(peak_f, thrust_dir.norm());
+    min_f = std::min(min_f, thrust_dir.norm());
+    peak_tilt = std::max(peak_tilt, std::acos(thrust_dir.z() / thrust_dir.norm()));
     peak_r = std::max(peak_r, std::abs(f.yaw_rate));
     min_alt = std::min(min_alt, -f.p_I.z());
     max_alt = std::max(max_alt, -f.p_I.z());
   }
   std::cout << "[ mission ] T = " << ref.Duration() << " s, peak |v| = " << peak_v
-            << " m/s, peak |a| = " << peak_a << " m/s², |g e3 − a| in [" << min_f << ", "
-            << peak_f << "] m/s², peak |yaw rate| = " << peak_r << " rad/s, altitude in ["
-            << min_alt << ", " << max_alt << "] m\n";
-  EXPECT_LE(peak_v, 1.0);   // "peak speed ≲ 1 m/s"
-  EXPECT_GE(peak_v, 0.85);  // and the allocation is not needlessly slow
-  EXPECT_LE(peak_a, 1.0);
-  EXPECT_GE(min_alt, 0.55);  // within the 0.6–1.6 m band up to a few cm of overshoot
-  EXPECT_LE(max_alt, 1.65);
+            << " m/s, peak |a| = " << peak_a << " m/s², |g e3 − a| in [" << min_f << ", " << peak_f
+            << "] m/s², peak tilt = " << peak_tilt / deg << " deg, peak |yaw rate| = " << peak_r
+            << " rad/s, altitude in [" << min_alt << ", " << max_alt << "] m\n";
+  // Documented numbers, to their printed digits (sampling at 1 ms is finer than that).
+  EXPECT_NEAR(peak_v, 1.000, 5e-4);  // the binding limit
+  EXPECT_NEAR(peak_a, 0.957, 5e-4);
+  EXPECT_NEAR(min_f, 9.59, 5e-3);
+  EXPECT_NEAR(peak_f, 10.18, 5e-3);
+  EXPECT_NEAR(peak_r, 1.03, 5e-3);
+  EXPECT_GE(min_alt, 0.6);  // the flown path, overshoot included, stays in the 0.6–1.6 m band
+  EXPECT_LE(max_alt, 1.6);
   const ThrustCheck c =
       CheckThrustLimits(ref, ref.Duration(), kMass, kGravity, 0.0, kMaxThrust, 1e-3);
   EXPECT_TRUE(c.ok) << c.message;
-  EXPECT_LT(c.max_required_thrust, 0.55 * kMaxThrust);
+  EXPECT_LT(c.max_required_thrust, 0.5 * kMaxThrust);
   std::cout << "[ mission ] " << c.message << "\n";
 }
 
@@ -672,7 +755,8 @@ TEST(MinSnap, SamplingSpeedIsSane) {
   WaypointParams p;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i <= 10; ++i) p.waypoints_I.push_back(Vector3d(u(rng), u(rng), -1.0 + 0.3 * u(rng)));
+  for (int i = 0; i <= 10; ++i)
+    p.waypoints_I.push_back(Vector3d(u(rng), u(rng), -1.0 + 0.3 * u(rng)));
   const WaypointReference ref(p);
   constexpr int kSamples = 200000;
   double checksum = 0.0;
@@ -681,8 +765,9 @@ TEST(MinSnap, SamplingSpeedIsSane) {
     const FlatOutput f = ref.Evaluate(ref.Duration() * k / kSamples);
     checksum += f.p_I.sum() + f.s_I.sum() + f.yaw;
   }
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-                        .count() / kSamples;
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+      kSamples;
   EXPECT_TRUE(std::isfinite(checksum));
   std::cout << "[ speed ] " << ns << " ns per Evaluate (10 segments, p..s and yaw)\n";
 }

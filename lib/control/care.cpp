@@ -35,9 +35,11 @@ constexpr int kMaxSignIterations = 100;
 constexpr double kSignScalingOff = 1e-2;
 constexpr double kSignTol = 1e-13;
 constexpr double kSignStagnation = 1e-6;
-// An iterate this close to singular means an eigenvalue of H on the imaginary axis: no
-// stabilising solution (an uncontrollable or unobservable mode on the axis).
-constexpr double kSignMinRcond = 1e-14;
+// Only an iterate singular to working precision stops the iteration: an eigenvalue of H exactly
+// on the imaginary axis (an uncontrollable or unobservable mode there, e.g. an unactuated
+// integrator). Merely ill-conditioned iterates (rcond ~1e-18 occurs for badly weighted but
+// solvable problems) go on, and the final checks judge the answer.
+constexpr double kSignMinRcond = kEps * kEps;
 // The stable subspace must be a graph [I; X]; its least-squares matrix losing rank (relative
 // pivot below this) means an unstable uncontrollable mode. 1e-12 still admits ‖X‖ up to ~1e12.
 constexpr double kGraphRankTol = 1e-12;
@@ -241,8 +243,15 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
   // that rounding would otherwise erode. The Newton step Z ← (c Z + Z⁻¹/c)/2 becomes
   //   W ← (c W + J W⁻¹ J / c)/2,   J V J = [[−V22, V21], [V12, −V11]],
   // with Byers' determinant scaling c = |det Z|^(−1/2n) = |det W|^(−1/2n) (det J = 1).
+  //
+  // Scaling X = s X̃ turns the CARE into Aᵀ X̃ + X̃ A − X̃ (s G) X̃ + Q/s = 0; s = √(‖Q‖/‖G‖)
+  // balances the two off-diagonal blocks, without which a large ‖G‖/‖Q‖ (cheap control, small
+  // weights) makes W look singular long before H has an eigenvalue near the imaginary axis.
+  const double q_norm = p.Q.norm();
+  const double g_norm = p.G.norm();
+  const double s = (q_norm > 0.0 && g_norm > 0.0) ? std::sqrt(q_norm / g_norm) : 1.0;
   MatrixXd W(n2, n2);
-  W << -p.Q, -p.A.transpose(), -p.A, p.G;
+  W << -p.Q / s, -p.A.transpose(), -p.A, s * p.G;
   bool scaling = true;
   bool converged = false;
   double prev_step = std::numeric_limits<double>::infinity();
@@ -251,9 +260,10 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
     const Eigen::PartialPivLU<MatrixXd> lu(W);
     if (!(lu.rcond() > kSignMinRcond)) {
       out.message =
-          "sign function: Hamiltonian is singular to working precision (an eigenvalue on the "
-          "imaginary axis): an uncontrollable or unobservable mode of (A, B, Q) lies on it, so "
-          "no stabilising solution exists";
+          "sign function: iterate " + std::to_string(sign_iterations) +
+          " is singular (rcond " + Num(lu.rcond()) +
+          "): the Hamiltonian has an eigenvalue on the imaginary axis, i.e. a mode of A there is "
+          "uncontrollable or unobserved by Q, so no stabilising solution exists";
       out.iterations = sign_iterations;
       return out;
     }
@@ -304,7 +314,7 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
         "): (A, B) is not stabilisable (an unstable mode is uncontrollable)";
     return out;
   }
-  MatrixXd X = Symmetrised(qr.solve(rhs));
+  MatrixXd X = Symmetrised(s * qr.solve(rhs));
   if (!X.allFinite()) {
     out.message = "sign function: least-squares solve for X produced non-finite entries";
     return out;

@@ -28,6 +28,7 @@ struct CvodeIntegrator::Impl {
   SUNLinearSolver ls = nullptr;
   SUNNonlinearSolver nls = nullptr;
   long reinits = 0;
+  long fallback_reinits = 0;
   CvodeStats banked;  // counters from before the last CVodeReInit (which zeroes CVODE's own)
   bool initialised = false;
   std::string last_error;
@@ -85,6 +86,9 @@ CvodeIntegrator::CvodeIntegrator(int n, Rhs rhs, const CvodeOptions& options)
   s.y = N_VNew_Serial(n, s.ctx);
   MAMBOSIM_CHECK(s.y != nullptr, "N_VNew_Serial");
   N_VConst(0.0, s.y);
+  // Fused vector operations: one pass for the Nordsieck prediction/correction linear
+  // combinations instead of one N_VLinearSum call per term.
+  s.Check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   s.mem = CVodeCreate(options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF, s.ctx);
   MAMBOSIM_CHECK(s.mem != nullptr, "CVodeCreate");
   s.Check(CVodeSetErrHandlerFn(s.mem, &Impl::ErrorHandler, &s), "CVodeSetErrHandlerFn");
@@ -92,6 +96,7 @@ CvodeIntegrator::CvodeIntegrator(int n, Rhs rhs, const CvodeOptions& options)
   s.Check(CVodeSetUserData(s.mem, &s), "CVodeSetUserData");
   s.Check(CVodeSStolerances(s.mem, options.rtol, options.atol), "CVodeSStolerances");
   s.Check(CVodeSetMaxNumSteps(s.mem, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.max_order > 0) s.Check(CVodeSetMaxOrd(s.mem, options.max_order), "CVodeSetMaxOrd");
   if (options.max_step > 0.0) s.Check(CVodeSetMaxStep(s.mem, options.max_step), "CVodeSetMaxStep");
   if (options.method == CvodeMethod::kAdams) {
     s.nls = SUNNonlinSol_FixedPoint(s.y, 0, s.ctx);
@@ -139,7 +144,18 @@ CvodeOutcome CvodeIntegrator::Advance(double t_target, Eigen::VectorXd& y, bool 
   s.Check(CVodeSetStopTime(s.mem, t_target), "CVodeSetStopTime");
   realtype t_reached = t_;
   s.last_error.clear();
-  const int flag = CVode(s.mem, t_target, s.y, &t_reached, CV_NORMAL);
+  int flag = CVode(s.mem, t_target, s.y, &t_reached, CV_NORMAL);
+  if ((flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) && !restart) {
+    // Carrying the history across the input jump failed (tight tolerances can demand h → hmin
+    // there): restart this period from its initial state, as kReinit would have.
+    std::memcpy(N_VGetArrayPointer(s.y), y.data(), sizeof(double) * static_cast<size_t>(s.n));
+    s.ReInit(t_);
+    ++s.reinits;
+    ++s.fallback_reinits;
+    s.Check(CVodeSetStopTime(s.mem, t_target), "CVodeSetStopTime");
+    s.last_error.clear();
+    flag = CVode(s.mem, t_target, s.y, &t_reached, CV_NORMAL);
+  }
   std::memcpy(y.data(), N_VGetArrayPointer(s.y), sizeof(double) * static_cast<size_t>(s.n));
   CvodeOutcome out;
   out.flag = flag;
@@ -160,6 +176,7 @@ CvodeStats CvodeIntegrator::stats() const {
   st.error_test_failures += impl_->banked.error_test_failures;
   st.nonlinear_failures += impl_->banked.nonlinear_failures;
   st.reinits = impl_->reinits;
+  st.fallback_reinits = impl_->fallback_reinits;
   return st;
 }
 

@@ -20,16 +20,18 @@ enum class CvodeMethod {
 /// What happens at a control instant, where the held input jumps.
 enum class CvodeRestart {
   kReinit,   // CVodeReInit every period: history dropped, order 1 restart at the discontinuity
-  kContinue  // keep the Nordsieck history across the jump (stop time only); error control copes
+  kContinue  // keep the Nordsieck history across the jump (stop time only); error control copes,
+             // and a period whose step fails there is retried once from a re-init
 };
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::kAdams;
-  CvodeRestart restart = CvodeRestart::kReinit;
+  CvodeRestart restart = CvodeRestart::kContinue;  // chosen by measurement: README "Performance"
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;        // s; 0 = no limit
   long max_steps = 5000;        // per Advance call
+  int max_order = 0;            // 0 = CVODE's default (Adams 12, BDF 5)
   bool initial_step_hint = true;  // kReinit: start each period with the last accepted step size
 };
 
@@ -39,7 +41,8 @@ struct CvodeStats {
   long rhs_evals = 0;
   long error_test_failures = 0;
   long nonlinear_failures = 0;
-  long reinits = 0;
+  long reinits = 0;           // CVodeReInit calls (kReinit: one per period)
+  long fallback_reinits = 0;  // kContinue periods that failed across the jump and were restarted
 };
 
 /// Outcome of one Advance call.

@@ -523,6 +523,7 @@ void VisitIntegrator(A& a, CvodeOptions& c) {
   a.Num("atol", c.atol, Bounds{0.0, 1.0, true, false}, false);
   a.Num("max_step", c.max_step, kNonNegative, false);
   a.Long("max_steps", c.max_steps, 1, 100000000, false);
+  a.Int("max_order", c.max_order, 0, 12, false);
   a.Bool("initial_step_hint", c.initial_step_hint, false);
 }
 

@@ -1,6 +1,7 @@
 #include "io/output.h"
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -27,33 +28,55 @@ const std::vector<std::string>& TimeseriesColumns() {
   return kColumns;
 }
 
+namespace {
+
+// Appends doubles in shortest round-trip form (std::to_chars, like fmt's "{}" but without the
+// format-string machinery: the CSV writer's hot loop).
+class CsvRow {
+ public:
+  explicit CsvRow(std::string& out) : out_(out) {}
+  CsvRow& operator<<(double v) {
+    char buf[32];
+    const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+    if (!first_) out_.push_back(',');
+    first_ = false;
+    out_.append(buf, res.ptr);
+    return *this;
+  }
+  CsvRow& operator<<(const Vector3d& v) { return *this << v.x() << v.y() << v.z(); }
+  CsvRow& operator<<(const Vector4d& v) { return *this << v[0] << v[1] << v[2] << v[3]; }
+  void End() {
+    out_.push_back('\n');
+    first_ = true;
+  }
+
+ private:
+  std::string& out_;
+  bool first_ = true;
+};
+
+}  // namespace
+
 std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
-  fmt::memory_buffer buf;
+  std::string out;
+  out.reserve(64 + log.size() / static_cast<std::size_t>(decimation) * 42 * 20);
   const auto& cols = TimeseriesColumns();
   for (std::size_t i = 0; i < cols.size(); ++i) {
-    fmt::format_to(std::back_inserter(buf), "{}{}", i ? "," : "", cols[i]);
+    if (i) out.push_back(',');
+    out += cols[i];
   }
-  buf.push_back('\n');
-  auto out = std::back_inserter(buf);
+  out.push_back('\n');
+  CsvRow row(out);
   for (std::size_t k = 0; k < log.size(); k += static_cast<std::size_t>(decimation)) {
     const Sample& s = log[k];
     const State& x = s.x;
-    const Vector3d e = EulerZyxFromQuaternion(x.q_IB);
-    const Vector3d err = x.p_I - s.ref.p_I;
-    // fmt's {} is the shortest representation that parses back to the same double.
-    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.t, x.p_I.x(), x.p_I.y(), x.p_I.z(),
-                   x.v_I.x(), x.v_I.y(), x.v_I.z(), x.q_IB.w(), x.q_IB.x(), x.q_IB.y(), x.q_IB.z(),
-                   x.w_B.x(), x.w_B.y(), x.w_B.z());
-    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},{},", e.x(), e.y(), e.z(), x.rotor_speed[0],
-                   x.rotor_speed[1], x.rotor_speed[2], x.rotor_speed[3], s.u.motor_cmd[0], s.u.motor_cmd[1],
-                   s.u.motor_cmd[2], s.u.motor_cmd[3]);
-    fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},", s.ref.p_I.x(), s.ref.p_I.y(), s.ref.p_I.z(),
-                   s.ref.v_I.x(), s.ref.v_I.y(), s.ref.v_I.z(), s.ref.a_I.x(), s.ref.a_I.y(), s.ref.a_I.z(),
-                   s.ref.yaw);
-    fmt::format_to(out, "{},{},{},{},{},{},{}\n", s.u.thrust, s.u.tau_B.x(), s.u.tau_B.y(), s.u.tau_B.z(),
-                   err.x(), err.y(), err.z());
+    // Column order: TimeseriesColumns().
+    row << s.t << x.p_I << x.v_I << x.q_IB.w() << x.q_IB.x() << x.q_IB.y() << x.q_IB.z() << x.w_B
+        << EulerZyxFromQuaternion(x.q_IB) << x.rotor_speed << s.u.motor_cmd << s.ref.p_I << s.ref.v_I << s.ref.a_I
+        << s.ref.yaw << s.u.thrust << s.u.tau_B << Vector3d(x.p_I - s.ref.p_I);
+    row.End();
   }
-  return std::string(buf.data(), buf.size());
+  return out;
 }
 
 std::string MetricsJson(const RunReport& r) {
@@ -80,7 +103,7 @@ std::string MetricsJson(const RunReport& r) {
   j["saturation_fraction"] = num(m.saturation_fraction);
   j["cvode"] = {{"steps", r.cvode.steps}, {"rhs_evals", r.cvode.rhs_evals},
                 {"error_test_failures", r.cvode.error_test_failures},
-                {"nonlinear_failures", r.cvode.nonlinear_failures}, {"reinits", r.cvode.reinits}};
+                {"nonlinear_failures", r.cvode.nonlinear_failures}, {"reinits", r.cvode.reinits}, {"fallback_reinits", r.cvode.fallback_reinits}};
   return j.dump(2) + "\n";
 }
 

@@ -50,8 +50,8 @@ std::string Str(const Vector3d& v) {
 }
 
 // The scaled-time segment in endpoint-derivative coordinates e = (d^k p/dτ^k at τ = 0, k = 0..r;
-// then at τ = 1): coefficients c = map_inv e (Richter, Bry & Roy 2013 Eq. 3, A c = d, inverted)
-// and cost ∫₀¹ (d^r p/dτ^r)² dτ = eᵀ cost e (their Eq. 5 with T = 1). Both are constant for a
+// then at τ = 1): coefficients c = map_inv e (Richter, Bry & Roy 2013's A c = d, inverted)
+// and cost ∫₀¹ (d^r p/dτ^r)² dτ = eᵀ cost e (their A⁻ᵀ Q A⁻¹ with T = 1). Both are constant for a
 // given r. They are formed in long double because cost = A⁻ᵀ Q A⁻¹ cancels heavily (Q is
 // Hilbert-like): in double its small entries, which steer the free derivatives, lose ~6 digits.
 struct SegmentBasis {
@@ -98,7 +98,7 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
   const SegmentBasis basis = MakeSegmentBasis(r);
 
   // Per segment: c = M⁻¹ S e with S = diag(h^k) (real → τ derivatives, h = T/t_ref), and cost
-  // h^(1−2r) cᵀ Q c (Richter Eq. 2 after the change of variable t = t_i + T τ).
+  // h^(1−2r) cᵀ Q c (Richter et al.'s cᵀ Q c after the change of variable t = t_i + T τ).
   std::vector<Eigen::MatrixXd> seg_map(n_seg);
   Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n_d, n_d);
   for (int i = 0; i < n_seg; ++i) {
@@ -110,7 +110,7 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
         std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
   }
 
-  // Fixed and free knot derivatives (Richter Eq. 6's ordering into d_F and d_P).
+  // Fixed and free knot derivatives (Richter et al.'s reordering into d_F and d_P).
   Eigen::VectorXd d = Eigen::VectorXd::Zero(n_d);
   std::vector<bool> fixed(n_d, false);
   for (int i = 0; i <= n_seg; ++i) {
@@ -132,7 +132,7 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
   for (int i = 0; i < n_d; ++i) (fixed[i] ? fixed_idx : free_idx).push_back(i);
 
   if (!free_idx.empty()) {
-    // Richter Eq. 8: d_P* = −R_PP⁻¹ R_FPᵀ d_F. R_PP is SPD (the cost is strictly convex on the
+    // Richter et al.: d_P* = −R_PP⁻¹ R_FPᵀ d_F. R_PP is SPD (the cost is strictly convex on the
     // feasible set), so Cholesky applies; LDLᵀ keeps it robust to a near-singular pivot.
     const Eigen::MatrixXd h_pp = hessian(free_idx, free_idx);
     const Eigen::VectorXd rhs = -hessian(free_idx, fixed_idx) * d(fixed_idx);
@@ -155,9 +155,9 @@ void CheckKnotsAndDurations(const std::vector<double>& knots,
                                 std::to_string(knots.size()) + " knots");
   }
   if (knots.size() != durations.size() + 1) {
-    throw std::invalid_argument("spline needs durations.size() + 1 = " +
-                                std::to_string(durations.size() + 1) + " knots, got " +
-                                std::to_string(knots.size()));
+    throw std::invalid_argument(
+        "spline needs durations.size() + 1 = " + std::to_string(durations.size() + 1) +
+        " knots, got " + std::to_string(knots.size()));
   }
   for (size_t i = 0; i < knots.size(); ++i) {
     if (!std::isfinite(knots[i])) {
@@ -186,15 +186,15 @@ void ValidateWaypointParams(const WaypointParams& p) {
   }
   for (size_t i = 0; i < n; ++i) {
     if (!p.waypoints_I[i].allFinite()) {
-      throw std::invalid_argument(where + "waypoints_I[" + std::to_string(i) + "] = " +
-                                  Str(p.waypoints_I[i]) + " is not finite");
+      throw std::invalid_argument(where + "waypoints_I[" + std::to_string(i) +
+                                  "] = " + Str(p.waypoints_I[i]) + " is not finite");
     }
   }
   for (size_t i = 0; i + 1 < n; ++i) {
     if ((p.waypoints_I[i + 1] - p.waypoints_I[i]).norm() <= kDuplicateWaypointDistance) {
       throw std::invalid_argument(where + "waypoints_I[" + std::to_string(i) + "] and [" +
-                                  std::to_string(i + 1) + "] coincide at " +
-                                  Str(p.waypoints_I[i]) + " (a zero-length segment)");
+                                  std::to_string(i + 1) + "] coincide at " + Str(p.waypoints_I[i]) +
+                                  " (a zero-length segment)");
     }
   }
   if (!p.yaw.empty()) {
@@ -232,15 +232,13 @@ void ValidateWaypointParams(const WaypointParams& p) {
       }
     }
   }
-  const std::pair<const char*, double> positive[] = {
-      {"max_speed", p.max_speed},
-      {"max_acceleration", p.max_acceleration},
-      {"time_factor", p.time_factor.value_or(1.0)},
-      {"min_segment_time", p.min_segment_time}};
+  const std::pair<const char*, double> positive[] = {{"max_speed", p.max_speed},
+                                                     {"max_acceleration", p.max_acceleration},
+                                                     {"time_factor", p.time_factor.value_or(1.0)},
+                                                     {"min_segment_time", p.min_segment_time}};
   for (const auto& [name, value] : positive) {
     if (!std::isfinite(value) || !(value > 0.0)) {
-      throw std::invalid_argument(where + name + " = " + Str(value) +
-                                  " must be finite and > 0");
+      throw std::invalid_argument(where + name + " = " + Str(value) + " must be finite and > 0");
     }
   }
 }
@@ -261,8 +259,7 @@ PiecewisePolynomial::PiecewisePolynomial(std::vector<double> breaks,
       throw std::invalid_argument("PiecewisePolynomial: breaks must increase (at index " +
                                   std::to_string(i + 1) + ")");
     }
-    if (coefficients_[i].size() != coefficients_.front().size() ||
-        coefficients_[i].size() == 0) {
+    if (coefficients_[i].size() != coefficients_.front().size() || coefficients_[i].size() == 0) {
       throw std::invalid_argument("PiecewisePolynomial: segments need one common degree");
     }
   }
@@ -326,8 +323,8 @@ PiecewisePolynomial PlanMinimumSnap(const std::vector<double>& knots,
                                     const EndDerivatives& start, const EndDerivatives& end) {
   CheckKnotsAndDurations(knots, durations);
   for (const auto* e : {&start, &end}) {
-    if (!std::isfinite(e->velocity) || !std::isfinite(e->acceleration) ||
-        !std::isfinite(e->jerk) || (e->snap && !std::isfinite(*e->snap))) {
+    if (!std::isfinite(e->velocity) || !std::isfinite(e->acceleration) || !std::isfinite(e->jerk) ||
+        (e->snap && !std::isfinite(*e->snap))) {
       throw std::invalid_argument(std::string(e == &start ? "start" : "end") +
                                   " derivatives must be finite");
     }
@@ -335,8 +332,7 @@ PiecewisePolynomial PlanMinimumSnap(const std::vector<double>& knots,
   const auto fixed = [](const EndDerivatives& e) {
     return std::vector<std::optional<double>>{e.velocity, e.acceleration, e.jerk, e.snap};
   };
-  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 4, fixed(start),
-                                fixed(end));
+  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 4, fixed(start), fixed(end));
 }
 
 PiecewisePolynomial PlanMinimumJerk(const std::vector<double>& knots,
@@ -372,7 +368,7 @@ std::vector<PiecewisePolynomial> PlanAxes(const std::vector<Vector3d>& waypoints
 }
 
 // Samples per segment when measuring a plan's peak speed and acceleration: the sampled maximum
-// of a smooth peak is low by ~(π/n)²/2 relative, ≲ 1e-4 for n = 200.
+// of a smooth peak is low by ≲ (π/n)²/8 relative, ≈ 3e-5 for n = 200.
 constexpr int kPeakSamplesPerSegment = 200;
 
 // Peak ‖v_I‖ (m/s) and ‖a_I‖ (m/s²) of a plan, sampled.
@@ -401,9 +397,9 @@ std::vector<double> AllocateArrivalTimes(const WaypointParams& params) {
   std::vector<double> durations(params.waypoints_I.size() - 1);
   for (size_t i = 0; i < durations.size(); ++i) {
     const double length = (params.waypoints_I[i + 1] - params.waypoints_I[i]).norm();
-    durations[i] = std::max(
-        factor * RestToRestTime(length, params.max_speed, params.max_acceleration),
-        params.min_segment_time);
+    durations[i] =
+        std::max(factor * RestToRestTime(length, params.max_speed, params.max_acceleration),
+                 params.min_segment_time);
   }
   if (params.time_factor) return BreaksFromDurations(durations);
 
@@ -427,7 +423,8 @@ std::vector<double> UnwrapYaws(const WaypointParams& p) {
   if (p.yaw.empty()) return yaws;
   yaws[0] = p.yaw[0];
   // Each turn is the wrapped difference, in [−π, π): the shorter way round.
-  for (size_t i = 1; i < yaws.size(); ++i) yaws[i] = yaws[i - 1] + WrapAngle(p.yaw[i] - yaws[i - 1]);
+  for (size_t i = 1; i < yaws.size(); ++i)
+    yaws[i] = yaws[i - 1] + WrapAngle(p.yaw[i] - yaws[i - 1]);
   return yaws;
 }
 
@@ -522,14 +519,14 @@ ThrustCheck CheckThrustLimits(const Reference& ref, double duration, double mass
   msg << std::setprecision(4);
   if (out.ok) {
     msg << "thrust within limits: required " << out.min_required_thrust << " to "
-        << out.max_required_thrust << " N, limits [" << min_total_thrust << ", "
-        << max_total_thrust << "] N";
+        << out.max_required_thrust << " N, limits [" << min_total_thrust << ", " << max_total_thrust
+        << "] N";
   } else {
     const bool over = out.required_thrust > out.limit;
-    msg << "required thrust " << out.required_thrust << " N at t = " << out.t << " s (p_I = "
-        << Str(out.p_I) << " m) " << (over ? "exceeds the maximum " : "is below the minimum ")
-        << out.limit << " N by " << out.excess << " N (" << std::setprecision(3)
-        << out.excess_percent << "%)";
+    msg << "required thrust " << out.required_thrust << " N at t = " << out.t
+        << " s (p_I = " << Str(out.p_I) << " m) "
+        << (over ? "exceeds the maximum " : "is below the minimum ") << out.limit << " N by "
+        << out.excess << " N (" << std::setprecision(3) << out.excess_percent << "%)";
   }
   out.message = msg.str();
   return out;

@@ -1,53 +1,64 @@
 #pragma once
 /// Minimum-snap waypoint trajectories (DESIGN.md §6): per-axis piecewise 9th-order polynomials
 /// minimising ∫ snap² dt, continuous through snap at interior waypoints, solved exactly with the
-/// closed-form unconstrained QP of Richter, Bry & Roy 2013 (§3 and §4, "Trajectory Generation in
-/// Nonlinear Systems... Aggressive Flight"); the cost is Mellinger & Kumar 2011's ∫ ‖snap‖² dt.
+/// closed-form unconstrained QP of Richter, Bry & Roy 2013 ("Polynomial Trajectory Planning for
+/// Aggressive Quadrotor Flight in Dense Indoor Environments", ISRR); the cost is Mellinger &
+/// Kumar 2011's ∫ ‖snap‖² dt ("Minimum Snap Trajectory Generation and Control for Quadrotors").
 /// Yaw is planned separately with minimum jerk (7th order, continuous through ψ⃛).
 ///
 /// Method, one axis, N segments, derivative order r (r = 4 snap, r = 3 jerk), degree 2r + 1:
 ///  * Each segment is a polynomial in scaled time τ = (t − t_i)/T_i ∈ [0, 1] (conditioning), so
 ///    d^k p/dt^k = T_i^−k d^k p/dτ^k and ∫ (d^r p/dt^r)² dt = T_i^(1−2r) cᵀ Q c.
 ///  * Its 2r + 2 coefficients are an invertible linear map of the derivatives 0..r at its two
-///    ends (Richter Eq. 3, A c = d), so sharing one derivative vector per knot makes derivatives
+///    ends (Richter et al.'s A c = d), so sharing one derivative vector per knot makes derivatives
 ///    0..r continuous by construction.
 ///  * Knot derivatives are fixed (waypoint positions; the end derivatives 1..r−1, and the end
-///    snap if asked) or free (all the rest, including the end snap by default). The cost is
-///    a quadratic form in them; the free ones solve R_PP d_P = −R_PF d_F (Richter Eq. 8) with a
-///    dense Cholesky (LDLᵀ) factorisation: exact, not iterative.
-///  * Times are divided by their mean before the solve (the optimum is covariant under a time
-///    scaling), so 1 ms and 100 s segments give the same well-scaled system.
+///    snap if asked) or free (all the rest, including the end snap by default). The cost is a
+///    quadratic form in them; the free ones solve R_PP d_P = −R_PF d_F (Richter et al.'s d_P*)
+///    by a dense Cholesky (LDLᵀ) factorisation: exact, not iterative.
+///  * The per-segment constants A⁻¹ and A⁻ᵀ Q A⁻¹ are formed in long double (in double the
+///    cancellation in A⁻ᵀ Q A⁻¹, Q being Hilbert-like, costs ~6 digits of the free derivatives).
+///  * Times are divided by their mean before the solve, so the plan does not depend on the time
+///    unit (all times × α gives the same τ-coefficients); mixed durations (1000:1) still solve,
+///    continuous to ~1e-9 of the polynomials' scale.
 /// Note: the true optimum is piecewise 7th order and C⁶ (Euler–Lagrange: p⁽⁸⁾ = 0 in each
 /// segment); the 9th-order space contains it, so the two top coefficients come out ~0.
 ///
 /// Time allocation (when no arrival times are given), per segment of length L = ‖w_{i+1} − w_i‖:
 ///   T_trap = 2 √(L / a_max)            if L < v_max² / a_max   (triangle profile)
 ///          = L / v_max + v_max / a_max  otherwise               (trapezoid profile)
-///   T      = max(time_factor · T_trap, min_segment_time)
-/// the rest-to-rest bang–coast–bang time with speed ≤ v_max, |acc| ≤ a_max, stretched by
-/// time_factor because a smooth polynomial is slower than a bang–bang profile. The default
-/// time_factor = 1.75 is chosen from the peak-speed ratios of the minimum-snap optimum: a single
-/// rest-to-rest segment peaks at 35/16 = 2.19 × its mean speed L/T (p'(τ) = 140 τ³(1−τ)³ L), an
-/// interior segment of a multi-waypoint path at only ~1.1–1.6 × (it does not stop at the knots).
-/// With 1.75, peak speed / v_max is 1.25 for a lone long rest-to-rest hop (worst case, ≤ 1.25 for
-/// any L) and 0.75–1.0 on multi-waypoint paths (0.95 on the mission below), and peak acceleration
-/// stays ≤ 0.8 a_max; pass 2.19 for a hard bound v ≤ v_max at the cost of ~20% slower missions.
-/// Yaw does not enter the allocation.
+/// the rest-to-rest bang–coast–bang time with speed ≤ v_max and |acc| ≤ a_max. Then
+///   * default (time_factor empty), fit to the limits: T_i⁰ = max(T_trap,i, T_min); plan once;
+///     α = max(peak ‖v‖ / v_max, √(peak ‖a‖ / a_max)); T_i = max(α T_i⁰, T_min). Under t → α t
+///     the rest-to-rest optimum scales exactly (v by 1/α, a by 1/α²), so the binding limit is met
+///     exactly: peak speed = v_max, or peak acceleration = a_max, the other one below its limit
+///     (peaks sampled 200× per segment, ≈ 3e-5 low; a T_min floor that binds only slows it).
+///   * time_factor = f given: T_i = max(f T_trap,i, T_min), no planning involved.
+/// Why not one constant factor: no f makes the peak speed close to v_max. A lone rest-to-rest
+/// segment peaks at 35/16 ≈ 2.19 × its mean speed L/T (p'(τ) = 140 τ³(1−τ)³ L/T) and its
+/// acceleration at ≈ 1.88 a_max for short hops at f = 1, but a multi-waypoint path does not stop
+/// at its knots: measured at f = 1 over 50 random 5-waypoint paths each (altitude 0.6–1.6 m,
+/// v_max = a_max = 1), peak speed / v_max ranged
+/// 0.58–1.09 in a 0.5 m box, 0.78–1.68 in a 2 m box and 1.25–2.56 in a 5 m box. f = 35/16 bounds
+/// a lone hop's speed by v_max (equality as L → ∞). Yaw does not enter the allocation.
 ///
-/// Example: a realistic indoor Mambo mission (NED, z down: altitude = −z), about 2 m across,
-/// altitudes 0.6–1.6 m, allocated with v_max = 1 m/s, a_max = 1 m/s² (defaults):
-///   i   waypoint_I (m)        yaw (deg)   arrival time (s)
-///   0   ( 0.0,  0.0, −1.0)       0          0.000
-///   1   ( 1.0,  0.0, −1.2)       0          3.571
-///   2   ( 1.6,  0.8, −1.6)      90          7.060
-///   3   ( 0.8,  1.5, −1.4)     180         10.655
-///   4   ( 0.0,  1.0, −0.6)    −135         14.269
-///   5   (−0.3,  0.2, −0.8)     −45         17.568
-///   6   ( 0.0,  0.0, −1.0)       0         20.663
-/// Needs (sampled every 1 ms): peak speed 0.95 m/s, peak acceleration 0.61 m/s², peak
-/// ‖g e3 − a‖ = 10.27 m/s² (thrust/mass; min 9.37), i.e. at m = 0.063 kg a total thrust of
-/// 0.59–0.65 N, 50% of the Mambo's 1.3066 N; peak yaw rate 0.52 rad/s (the yaws unwrap to
-/// 0, 0, 90, 180, 225, 315, 360 deg). Pinned by the test ExampleIndoorMissionIsFeasible.
+/// Example: a realistic indoor Mambo mission (NED, z down: altitude = −z), about 2.2 × 1.5 m,
+/// waypoint altitudes 0.75–1.5 m, allocated with the defaults (fit, v_max = 1 m/s,
+/// a_max = 1 m/s², T_min = 0.2 s):
+///   i   waypoint_I (m)          yaw (deg)   arrival time (s)
+///   0   ( 0.0,  0.0, −1.0 )        0           0.000
+///   1   ( 1.0,  0.0, −1.2 )        0           2.092
+///   2   ( 1.6,  0.8, −1.5 )       90           4.209
+///   3   ( 0.8,  1.5, −1.4 )      180           6.350
+///   4   ( 0.0,  1.2, −0.75)     −135           8.498
+///   5   (−0.3,  0.4, −0.85)      −45          10.419
+///   6   ( 0.0,  0.0, −1.0 )        0          11.916
+/// The yaws unwrap to 0, 0, 90, 180, 225, 315, 360 deg (each turn the short way). It needs
+/// (sampled every 1 ms): peak speed 1.000 m/s (the binding limit), peak acceleration 0.957 m/s²,
+/// ‖g e3 − a‖ = thrust/mass between 9.59 and 10.18 m/s², i.e. at m = 0.063 kg a total thrust of
+/// 0.604–0.642 N, at most 49% of the Mambo's 1.3066 N; peak tilt 5.6°; peak yaw rate
+/// 1.03 rad/s; the flown altitude stays within 0.66–1.52 m. Pinned by the test
+/// ExampleIndoorMissionIsFeasible.
 
 #include <optional>
 #include <string>
@@ -101,7 +112,7 @@ struct EndDerivatives {
 };
 
 /// ∫ (d^k τ^i/dτ^k)(d^k τ^j/dτ^k) dτ over [0, 1], i, j = 0..degree: the cost Hessian of one
-/// scaled-time segment (Richter, Bry & Roy 2013 Eq. 2 with T = 1).
+/// scaled-time segment (Richter, Bry & Roy 2013's Q with T = 1).
 Eigen::MatrixXd ScaledSquaredDerivativeHessian(int degree, int k);
 
 /// Minimum-snap 1-D spline through knots[0..N] with segment durations[0..N−1] (s, > 0):
@@ -174,21 +185,21 @@ class WaypointReference final : public Reference {
 
 /// Outcome of a thrust-feasibility check of a reference.
 struct ThrustCheck {
-  bool ok = true;                      // no sample outside [min_total_thrust, max_total_thrust]
-  double max_required_thrust = 0.0;    // N, over all samples
-  double min_required_thrust = 0.0;    // N, over all samples
+  bool ok = true;                    // no sample outside [min_total_thrust, max_total_thrust]
+  double max_required_thrust = 0.0;  // N, over all samples
+  double min_required_thrust = 0.0;  // N, over all samples
   // The worst violation (largest excess in N beyond either limit), when !ok:
-  double t = 0.0;                      // s
-  Vector3d p_I = Vector3d::Zero();     // m, reference position at t
-  double required_thrust = 0.0;        // N
-  double limit = 0.0;                  // N, the limit it breaks
-  double excess = 0.0;                 // N, |required − limit|
-  double excess_percent = 0.0;         // % of the limit
-  std::string message;                 // one line, for a user
+  double t = 0.0;                   // s
+  Vector3d p_I = Vector3d::Zero();  // m, reference position at t
+  double required_thrust = 0.0;     // N
+  double limit = 0.0;               // N, the limit it breaks
+  double excess = 0.0;              // N, |required − limit|
+  double excess_percent = 0.0;      // % of the limit
+  std::string message;              // one line, for a user
 };
 
-/// Samples F = m ‖g e3 − a_I‖ (Mellinger & Kumar 2011 Eq. 6's thrust magnitude) at t = 0, dt,
-/// ..., duration (and at duration) and reports the worst excursion outside [min, max] (N).
+/// Samples F = m ‖g e3 − a_I‖ (the thrust magnitude of DESIGN.md §5.2 and Mellinger & Kumar 2011)
+/// at t = 0, dt, ..., and at duration, and reports the worst excursion outside [min, max] (N).
 /// Peaks between samples are missed by O(dt²). Throws std::invalid_argument on bad arguments.
 ThrustCheck CheckThrustLimits(const Reference& ref, double duration, double mass, double gravity,
                               double min_total_thrust, double max_total_thrust, double dt);

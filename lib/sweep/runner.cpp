@@ -1,0 +1,483 @@
+#include "sweep/runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sweep/summary.h"
+
+namespace mambosim {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFormat = "mambosim-sweep 1";
+constexpr const char* kWallColumn = "wall_time_s";
+
+[[noreturn]] void ThrowErrno(const std::string& what, const std::string& path) {
+  throw std::runtime_error(fmt::format("{} {}: {}", what, path, std::strerror(errno)));
+}
+
+void WriteAll(int fd, const std::string& data, const std::string& path) {
+  const char* p = data.data();
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ThrowErrno("cannot write", path);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+void SyncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: some file systems refuse to open directories
+  ::fsync(fd);
+  ::close(fd);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Append-only journal: each line is written with one write() and made durable with fdatasync
+/// before the run counts as done.
+class Journal {
+ public:
+  explicit Journal(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) ThrowErrno("cannot open", path_);
+  }
+  ~Journal() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  void Append(const std::string& line) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    WriteAll(fd_, line, path_);
+    if (::fdatasync(fd_) != 0) ThrowErrno("cannot sync", path_);
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::mutex mutex_;
+};
+
+/// Journal rows by run id (the last one wins); `header` must match the journal's first line.
+/// Lines without a final line break (a write cut short by a crash) and malformed lines are ignored.
+std::map<int, std::string> ReadJournal(const std::string& path, const std::string& header, int total,
+                                       int* ignored = nullptr) {
+  std::map<int, std::string> rows;
+  const std::string text = ReadFile(path);
+  std::size_t pos = 0;
+  bool first = true;
+  int bad = 0;
+  std::vector<std::string> fields;
+  std::vector<std::string> header_fields;
+  SplitCsvLine(header, header_fields);
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) {  // truncated last line
+      ++bad;
+      break;
+    }
+    const std::string line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (first) {
+      if (line != header)
+        throw std::runtime_error(fmt::format("{}: its header does not match this sweep's columns", path));
+      first = false;
+      continue;
+    }
+    char* end = nullptr;
+    if (!SplitCsvLine(line, fields) || fields.size() != header_fields.size() || fields[0].empty()) {
+      ++bad;
+      continue;
+    }
+    const long id = std::strtol(fields[0].c_str(), &end, 10);
+    if (*end != '\0' || id < 0 || id >= total) {
+      ++bad;
+      continue;
+    }
+    rows[static_cast<int>(id)] = line;
+  }
+  if (ignored) *ignored = bad;
+  return rows;
+}
+
+std::string Header(const std::vector<std::string>& params) { return CsvLine(SummaryHeader(params)); }
+std::string JournalHeader(const std::vector<std::string>& params) {
+  return Header(params) + "," + kWallColumn;
+}
+
+/// summary.csv, timing.csv and the counts from journal rows.
+SweepOutcome WriteSummary(const std::string& out_dir, const std::vector<std::string>& params,
+                          const std::map<int, std::string>& rows) {
+  SweepOutcome o;
+  std::string summary = Header(params) + "\n";
+  std::string timing = fmt::format("run_id,{}\n", kWallColumn);
+  std::vector<std::string> fields;
+  const std::size_t status_col = StatusColumn(params);
+  for (const auto& [id, line] : rows) {
+    const std::size_t cut = line.rfind(',');  // wall time is the last field, a bare number
+    summary += line.substr(0, cut) + "\n";
+    timing += fmt::format("{},{}\n", id, line.substr(cut + 1));
+    SplitCsvLine(line, fields);
+    ++o.statuses[fields[status_col]];
+    if (fields[status_col] == kStatusCompleted) ++o.completed;
+    ++o.rows;
+  }
+  o.summary_path = (fs::path(out_dir) / "summary.csv").string();
+  WriteFileDurable(o.summary_path, summary);
+  WriteFileDurable((fs::path(out_dir) / "timing.csv").string(), timing);
+  return o;
+}
+
+nlohmann::ordered_json SweepJson(const SweepSpec& spec, const std::vector<std::string>& params,
+                                 const std::vector<SweepRun>& runs, const std::string& fingerprint,
+                                 const Shard& shard) {
+  nlohmann::ordered_json j;
+  j["format"] = kFormat;
+  j["name"] = spec.name;
+  j["sweep_file"] = spec.file;
+  j["scenario"] = spec.scenario;
+  j["fingerprint"] = fingerprint;
+  j["total_runs"] = runs.size();
+  j["shard"] = {{"index", shard.index}, {"count", shard.count}};
+  j["columns"] = SummaryHeader(params);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& r : runs) {
+    const LoadOptions lo = RunLoadOptions(spec, params, r, {});
+    list.push_back({{"id", r.id}, {"controller", lo.controller}, {"overrides", lo.overrides}});
+  }
+  j["runs"] = std::move(list);
+  return j;
+}
+
+nlohmann::json ReadSweepJson(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "sweep.json").string();
+  if (!fs::exists(path)) throw ConfigError(path, 0, "", "not a sweep directory (no sweep.json)");
+  try {
+    nlohmann::json j = nlohmann::json::parse(ReadFile(path));
+    if (j.value("format", "") != kFormat) throw ConfigError(path, 0, "format", fmt::format("expected '{}'", kFormat));
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(path, 0, "", fmt::format("not valid JSON: {}", e.what()));
+  }
+}
+
+/// Progress on stderr: a \r-updated bar on a TTY, a plain line every few seconds otherwise.
+class Progress {
+ public:
+  Progress(int total, int before, bool enabled)
+      : total_(total), before_(before), enabled_(enabled && total > before), tty_(::isatty(STDERR_FILENO) == 1),
+        start_(std::chrono::steady_clock::now()), last_print_(start_) {}
+
+  double Period() const { return tty_ ? 0.2 : 1.0; }
+
+  void Tick(int done, int failed, bool final) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ && !final && now - last_print_ < std::chrono::seconds(5)) return;
+    last_print_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
+    const int finished = before_ + done;
+    const int remaining = total_ - finished;
+    const std::string eta = rate > 0.0 ? Clock(remaining / rate) : "--:--";
+    const std::string fails = failed ? fmt::format(", {} not completed", failed) : "";
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = total_ > 0 ? kWidth * finished / total_ : kWidth;
+      fmt::print(stderr, "\r[{}{}] {}/{} runs  {:.2f} runs/s  {} {}{}   ", std::string(filled, '#'),
+                 std::string(kWidth - filled, '.'), finished, total_, rate, final ? "took" : "ETA",
+                 final ? Clock(elapsed) : eta, fails);
+      if (final) fmt::print(stderr, "\n");
+    } else {
+      fmt::print(stderr, "sweep: {}/{} runs ({:.0f}%), {:.2f} runs/s, {} {}{}\n", finished, total_,
+                 total_ > 0 ? 100.0 * finished / total_ : 100.0, rate, final ? "took" : "ETA",
+                 final ? Clock(elapsed) : eta, fails);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  static std::string Clock(double s) {
+    const long t = static_cast<long>(s + 0.5);
+    return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
+                     : fmt::format("{}:{:02}", t / 60, t % 60);
+  }
+  int total_, before_;
+  bool enabled_, tty_;
+  std::chrono::steady_clock::time_point start_, last_print_;
+};
+
+}  // namespace
+
+Shard ParseShard(const std::string& text) {
+  Shard s;
+  const auto slash = text.find('/');
+  bool ok = slash != std::string::npos;
+  if (ok) {
+    try {
+      std::size_t a = 0, b = 0;
+      s.index = std::stoi(text.substr(0, slash), &a);
+      s.count = std::stoi(text.substr(slash + 1), &b);
+      ok = a == slash && b == text.size() - slash - 1 && s.count >= 1 && s.index >= 1 && s.index <= s.count;
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) throw ConfigError("--shard", 0, "", fmt::format("expected K/N with 1 ≤ K ≤ N, got '{}'", text));
+  return s;
+}
+
+int ResolveJobs(int jobs) {
+  if (jobs > 0) return jobs;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+void ParallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& task,
+                 const std::function<void()>& tick, double tick_period) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> abort{false};
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::size_t running = 0;
+  std::exception_ptr error;
+  const auto workers = static_cast<std::size_t>(std::max(1, std::min<int>(ResolveJobs(jobs), static_cast<int>(n))));
+  std::vector<std::thread> threads;
+  threads.reserve(workers);
+  running = workers;
+  for (std::size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&] {
+      for (;;) {
+        if (abort.load()) break;
+        const std::size_t i = next.fetch_add(1);
+        if (i >= n) break;
+        try {
+          task(i);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          abort = true;
+        }
+      }
+      const std::lock_guard<std::mutex> lock(mutex);
+      --running;
+      cv.notify_all();
+    });
+  }
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    const auto period = std::chrono::duration<double>(tick_period);
+    while (running > 0) {
+      cv.wait_for(lock, period, [&] { return running == 0; });
+      if (tick && running > 0) {
+        lock.unlock();
+        tick();
+        lock.lock();
+      }
+    }
+  }
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  if (tick) tick();
+}
+
+void WriteFileDurable(const std::string& path, const std::string& content) {
+  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) ThrowErrno("cannot write", tmp);
+  try {
+    WriteAll(fd, content, tmp);
+    if (::fsync(fd) != 0) ThrowErrno("cannot sync", tmp);
+  } catch (...) {
+    ::close(fd);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) ThrowErrno("cannot close", tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    errno = err;
+    ThrowErrno("cannot rename " + tmp + " to", path);
+  }
+  SyncDirectory(fs::path(path).parent_path());
+}
+
+SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
+  CheckSweepParameters(spec, options.search_dirs);
+  const std::vector<std::string> params = ParameterColumns(spec);
+  const std::vector<SweepRun> runs = ExpandSweep(spec);
+  const std::string fingerprint = SweepFingerprint(spec, runs, options.search_dirs);
+  const int total = static_cast<int>(runs.size());
+  const fs::path out(options.out_dir);
+  fs::create_directories(out);
+  const std::string journal_path = (out / "journal.csv").string();
+  const std::string json_path = (out / "sweep.json").string();
+  const std::string header = JournalHeader(params);
+
+  std::map<int, std::string> rows;
+  if (fs::exists(journal_path) || fs::exists(json_path)) {
+    if (!options.resume)
+      throw std::runtime_error(fmt::format("{} already holds sweep results; pass --resume to continue that sweep, "
+                                           "or choose another --out", out.string()));
+    const nlohmann::json j = ReadSweepJson(out.string());
+    if (j.value("fingerprint", "") != fingerprint)
+      throw std::runtime_error(fmt::format("{} holds a different sweep ({}, fingerprint {}; this one is {}): the sweep "
+                                           "file or its base scenario changed; choose another --out",
+                                           out.string(), j.value("sweep_file", "?"), j.value("fingerprint", "?"),
+                                           fingerprint));
+    const Shard was{j["shard"].value("index", 1), j["shard"].value("count", 1)};
+    if (was.index != options.shard.index || was.count != options.shard.count)
+      throw std::runtime_error(fmt::format("{} holds shard {}/{}, not {}/{}", out.string(), was.index, was.count,
+                                           options.shard.index, options.shard.count));
+    if (fs::exists(journal_path)) {
+      for (auto& [id, line] : ReadJournal(journal_path, header, total))
+        if (options.shard.Contains(id)) rows.emplace(id, std::move(line));
+    }
+  }
+  WriteFileDurable(json_path, SweepJson(spec, params, runs, fingerprint, options.shard).dump(2) + "\n");
+  {
+    // Rewrite the journal with only its complete rows, so appends never continue a cut line.
+    std::string text = header + "\n";
+    for (const auto& [id, line] : rows) text += line + "\n";
+    WriteFileDurable(journal_path, text);
+  }
+
+  std::vector<const SweepRun*> pending;
+  SweepOutcome o;
+  o.total = total;
+  for (const auto& r : runs) {
+    if (!options.shard.Contains(r.id)) continue;
+    ++o.selected;
+    if (rows.count(r.id)) ++o.skipped;
+    else pending.push_back(&r);
+  }
+
+  Journal journal(journal_path);
+  Progress progress(o.selected, o.skipped, options.progress);
+  std::atomic<int> done{0}, failed{0};
+  const int width = std::max<int>(4, static_cast<int>(std::to_string(std::max(total - 1, 0)).size()));
+  ParallelFor(
+      pending.size(), options.jobs,
+      [&](std::size_t i) {
+        const SweepRun& run = *pending[i];
+        const std::string save_dir =
+            options.save_runs ? (out / "runs" / fmt::format("{:0{}}", run.id, width)).string() : std::string();
+        const RunOutcome outcome =
+            ExecuteRun(spec.scenario, RunLoadOptions(spec, params, run, options.search_dirs), save_dir);
+        const std::string wall = outcome.has_report ? FormatNumber(outcome.report.wall_time) : "";
+        journal.Append(SummaryRow(run.id, run.values, outcome) + "," + wall + "\n");
+        if (outcome.status != kStatusCompleted) ++failed;
+        ++done;
+      },
+      [&] { progress.Tick(done.load(), failed.load(), false); }, progress.Period());
+  progress.Tick(done.load(), failed.load(), true);
+  o.ran = done.load();
+
+  // The summary comes from the journal: what is on disk is what counts.
+  std::map<int, std::string> final_rows;
+  for (auto& [id, line] : ReadJournal(journal_path, header, total))
+    if (options.shard.Contains(id)) final_rows.emplace(id, std::move(line));
+  const SweepOutcome s = WriteSummary(out.string(), params, final_rows);
+  o.rows = s.rows;
+  o.completed = s.completed;
+  o.statuses = s.statuses;
+  o.summary_path = s.summary_path;
+  for (const auto& r : runs)
+    if (options.shard.Contains(r.id) && !final_rows.count(r.id)) o.missing.push_back(r.id);
+  return o;
+}
+
+SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw ConfigError("merge", 0, "", "no shard directories given");
+  std::vector<nlohmann::json> meta;
+  for (const auto& d : dirs) {
+    if (fs::exists(out_dir) && fs::exists(d) && fs::equivalent(d, out_dir))
+      throw ConfigError(d, 0, "", "--out must not be one of the shard directories");
+    meta.push_back(ReadSweepJson(d));
+  }
+  const nlohmann::json& ref = meta.front();
+  const std::string fingerprint = ref.value("fingerprint", "");
+  for (std::size_t i = 1; i < dirs.size(); ++i) {
+    if (meta[i].value("fingerprint", "") != fingerprint)
+      throw ConfigError((fs::path(dirs[i]) / "sweep.json").string(), 0, "fingerprint",
+                        fmt::format("from a different sweep ({}, fingerprint {}) than {} ({}, fingerprint {})",
+                                    meta[i].value("sweep_file", "?"), meta[i].value("fingerprint", "?"), dirs[0],
+                                    ref.value("sweep_file", "?"), fingerprint));
+  }
+  const int total = ref.value("total_runs", 0);
+  const std::vector<std::string> columns = ref["columns"].get<std::vector<std::string>>();
+  // Parameter columns sit between run_id and status.
+  const std::vector<std::string> params(columns.begin() + 1,
+                                        columns.end() - static_cast<long>(MetricColumns().size()) - 2);
+  const std::string header = JournalHeader(params);
+
+  std::map<int, std::string> rows;
+  std::map<int, std::string> owner;
+  std::vector<std::string> duplicates;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const std::string journal = (fs::path(dirs[i]) / "journal.csv").string();
+    if (!fs::exists(journal)) throw ConfigError(journal, 0, "", "missing: the shard never started");
+    for (auto& [id, line] : ReadJournal(journal, header, total)) {
+      if (owner.count(id)) {
+        duplicates.push_back(fmt::format("{} ({} and {})", id, owner[id], dirs[i]));
+        continue;
+      }
+      owner[id] = dirs[i];
+      rows.emplace(id, std::move(line));
+    }
+  }
+  if (!duplicates.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < duplicates.size() && i < 20; ++i) list += (i ? ", " : "") + duplicates[i];
+    if (duplicates.size() > 20) list += fmt::format(", ... ({} in all)", duplicates.size());
+    throw ConfigError("merge", 0, "", fmt::format("run ids in more than one directory: {}", list));
+  }
+
+  fs::create_directories(out_dir);
+  nlohmann::ordered_json merged = nlohmann::ordered_json::parse(ReadFile((fs::path(dirs[0]) / "sweep.json").string()));
+  merged["shard"] = {{"index", 1}, {"count", 1}};
+  WriteFileDurable((fs::path(out_dir) / "sweep.json").string(), merged.dump(2) + "\n");
+  std::string text = header + "\n";
+  for (const auto& [id, line] : rows) text += line + "\n";
+  WriteFileDurable((fs::path(out_dir) / "journal.csv").string(), text);
+  SweepOutcome o = WriteSummary(out_dir, params, rows);
+  o.total = o.selected = total;
+  for (int id = 0; id < total; ++id)
+    if (!rows.count(id)) o.missing.push_back(id);
+  return o;
+}
+
+}  // namespace mambosim

@@ -1,0 +1,65 @@
+#pragma once
+/// One run as a row of summary.csv: the metric columns (shared with regression baselines), CSV
+/// quoting, and running a scenario without letting any failure escape.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/config.h"
+#include "io/output.h"
+
+namespace mambosim {
+
+/// A metric column of summary.csv; also the metric names of baseline files.
+struct MetricColumn {
+  const char* name;
+  double (*get)(const RunReport&);
+  bool integer;  // written without a decimal point
+};
+
+/// The metric columns, in summary.csv order.
+const std::vector<MetricColumn>& MetricColumns();
+
+/// The column called `name`, or nullptr.
+const MetricColumn* FindMetric(const std::string& name);
+
+/// Statuses beyond RunStatus: the run's configuration was rejected, or anything else went wrong.
+inline constexpr const char* kStatusConfigError = "config_error";
+inline constexpr const char* kStatusError = "error";
+inline constexpr const char* kStatusCompleted = "completed";
+
+/// What one run of a sweep or a regression case reports. Never thrown, always a value.
+struct RunOutcome {
+  std::string status;        // a RunStatus name, config_error or error
+  std::string message;
+  bool has_report = false;   // false when the run never started
+  RunReport report;
+};
+
+/// Load `scenario` with `options` and fly it; every exception becomes a status. Outputs go to
+/// `save_dir` when it is not empty.
+RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, const std::string& save_dir = "");
+
+/// Shortest round-trip form (fmt "{}"); integers without a decimal point; "" when not finite.
+std::string FormatNumber(double v, bool integer = false);
+
+/// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& s);
+
+/// Split one CSV line into fields (quotes removed). False if the line is malformed.
+bool SplitCsvLine(const std::string& line, std::vector<std::string>& fields);
+
+/// summary.csv columns: run_id, every parameter, status, the metric columns, message.
+std::vector<std::string> SummaryHeader(const std::vector<std::string>& parameters);
+
+/// Index of the status column in a summary row.
+inline std::size_t StatusColumn(const std::vector<std::string>& parameters) { return 1 + parameters.size(); }
+
+/// One summary.csv row (no line break); a message loses its line breaks.
+std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& values, const RunOutcome& outcome);
+
+/// Join fields with commas, each quoted as needed.
+std::string CsvLine(const std::vector<std::string>& fields);
+
+}  // namespace mambosim

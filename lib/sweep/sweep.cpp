@@ -1,0 +1,384 @@
+#include "sweep/sweep.h"
+
+#include "sweep/yaml_reader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace mambosim {
+namespace fs = std::filesystem;
+
+namespace {
+
+using sweep_detail::Join;
+using sweep_detail::LineOf;
+using sweep_detail::Show;
+using sweep_detail::SweepReader;
+
+constexpr long long kMaxRuns = 10'000'000;
+constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+
+RandomParameter ParseDistribution(const SweepReader& r, const std::string& key, const YAML::Node& n,
+                                  const std::string& path) {
+  RandomParameter p;
+  p.key = key;
+  p.line = LineOf(n);
+  const auto entries = r.Entries(n, path, {"uniform", "normal", "integer", "choice"});
+  if (entries.size() != 1)
+    r.Fail(n, path, "expected exactly one of {uniform: [lo, hi]}, {normal: [mean, std]}, "
+                    "{integer: [lo, hi]}, {choice: [values...]}");
+  const auto& [kind, args] = entries.front();
+  const std::string apath = path + "." + kind;
+  if (kind == "choice") {
+    p.distribution = Distribution::kChoice;
+    if (!args.IsSequence() || args.size() == 0) r.Fail(args, apath, "expected a non-empty list of values");
+    for (std::size_t i = 0; i < args.size(); ++i)
+      p.choices.push_back(r.ValueText(args[i], fmt::format("{}[{}]", apath, i)));
+    return p;
+  }
+  if (!args.IsSequence() || args.size() != 2) r.Fail(args, apath, fmt::format("expected a list of 2 numbers, got {}",
+                                                                               args.IsSequence() ? std::to_string(args.size()) + " items" : "no list"));
+  if (kind == "integer") {
+    p.distribution = Distribution::kInteger;
+    const auto lim = static_cast<long long>(kMaxExactInteger);
+    p.a = static_cast<double>(r.Integer(args[0], apath + "[0]", -lim, lim));
+    p.b = static_cast<double>(r.Integer(args[1], apath + "[1]", -lim, lim));
+  } else {
+    p.distribution = kind == "uniform" ? Distribution::kUniform : Distribution::kNormal;
+    p.a = r.Number(args[0], apath + "[0]");
+    p.b = r.Number(args[1], apath + "[1]");
+  }
+  if (p.distribution == Distribution::kNormal && p.b < 0.0)
+    r.Fail(args[1], apath + "[1]", fmt::format("expected a standard deviation ≥ 0, got {}", args[1].Scalar()));
+  if (p.distribution != Distribution::kNormal && p.a > p.b)
+    r.Fail(args, apath, fmt::format("expected lo ≤ hi, got [{}, {}]", args[0].Scalar(), args[1].Scalar()));
+  return p;
+}
+
+GridBlock ParseGridBlock(const SweepReader& r, const YAML::Node& n, const std::string& path) {
+  GridBlock b;
+  b.line = LineOf(n);
+  const auto entries = r.Entries(n, path);
+  if (entries.empty()) r.Fail(n, path, "expected at least one parameter");
+  for (const auto& [key, values] : entries) {
+    const std::string p = path + "." + key;
+    const YAML::Node key_node = values;
+    r.CheckKey(key_node, key, p);
+    if (!values.IsSequence() || values.size() == 0)
+      r.Fail(values, p, fmt::format("expected a non-empty list of values, got {}", Show(values)));
+    GridParameter g;
+    g.key = key;
+    g.line = LineOf(values);
+    for (std::size_t i = 0; i < values.size(); ++i) g.values.push_back(r.ValueText(values[i], fmt::format("{}[{}]", p, i)));
+    b.parameters.push_back(std::move(g));
+  }
+  return b;
+}
+
+// ---- Counter-based random numbers: portable (no std:: distributions, whose output is
+// implementation-defined), and a pure function of (seed, sample, key). ----
+
+std::uint64_t SplitMix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t Fnv1a64(const std::string& s, std::uint64_t h = 0xCBF29CE484222325ULL) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+class SampleStream {
+ public:
+  SampleStream(std::uint64_t seed, int sample, const std::string& key) {
+    std::uint64_t s = seed;
+    s = SplitMix64(s) ^ Fnv1a64(key);
+    s = SplitMix64(s) ^ static_cast<std::uint64_t>(sample);
+    state_ = SplitMix64(s);
+  }
+  /// Uniform on [0, 1), 53 random bits.
+  double Uniform01() { return static_cast<double>(SplitMix64(state_) >> 11) * 0x1.0p-53; }
+
+ private:
+  std::uint64_t state_ = 0;
+};
+
+std::string FirstValue(const RandomParameter& p) {
+  switch (p.distribution) {
+    case Distribution::kUniform:
+    case Distribution::kNormal: return fmt::format("{}", p.a);
+    case Distribution::kInteger: return fmt::format("{}", static_cast<long long>(p.a));
+    case Distribution::kChoice: return p.choices.front();
+  }
+  return "";
+}
+
+}  // namespace
+
+SweepSpec LoadSweep(const std::string& path) {
+  SweepReader r(path);
+  const YAML::Node root = r.LoadFile();
+  SweepSpec spec;
+  spec.file = path;
+  if (!root.IsMap()) r.Fail(root, "", "expected a mapping of keys (scenario, grid, random, ...)");
+  const auto entries =
+      r.Entries(root, "", {"name", "description", "scenario", "controller", "overrides", "grid", "random"});
+  std::set<std::string> fixed_keys, grid_keys;
+  bool has_grid = false, has_random = false;
+  for (const auto& [key, n] : entries) {
+    if (key == "name") {
+      spec.name = r.String(n, key);
+    } else if (key == "description") {
+      r.String(n, key);
+    } else if (key == "scenario") {
+      const std::string s = r.String(n, key);
+      spec.scenario = (fs::path(path).parent_path() / s).lexically_normal().string();
+      spec.scenario_line = LineOf(n);
+      if (!fs::is_regular_file(spec.scenario)) r.Fail(n, key, fmt::format("cannot open '{}'", spec.scenario));
+    } else if (key == "controller") {
+      spec.controller = r.String(n, key);
+      spec.controller_line = LineOf(n);
+    } else if (key == "overrides") {
+      for (const auto& [k, v] : r.Entries(n, key)) {
+        const std::string p = key + "." + k;
+        r.CheckKey(v, k, p);
+        if (k == "controller") r.Fail(v, p, "select the controller with the top-level controller: key");
+        spec.overrides.emplace_back(k, r.ValueText(v, p));
+        spec.override_lines.push_back(LineOf(v));
+        fixed_keys.insert(k);
+      }
+    } else if (key == "grid") {
+      has_grid = true;
+      if (n.IsSequence()) {
+        if (n.size() == 0) r.Fail(n, key, "expected a mapping of parameters or a non-empty list of them");
+        for (std::size_t i = 0; i < n.size(); ++i) spec.grid.push_back(ParseGridBlock(r, n[i], fmt::format("grid[{}]", i)));
+      } else {
+        spec.grid.push_back(ParseGridBlock(r, n, key));
+      }
+    } else if (key == "random") {
+      has_random = true;
+      spec.random_line = LineOf(n);
+      bool has_samples = false, has_seed = false, has_params = false;
+      for (const auto& [k, v] : r.Entries(n, key, {"samples", "seed", "parameters"})) {
+        const std::string p = key + "." + k;
+        if (k == "samples") {
+          spec.samples = static_cast<int>(r.Integer(v, p, 1, kMaxRuns));
+          has_samples = true;
+        } else if (k == "seed") {
+          spec.seed = r.Seed(v, p);
+          has_seed = true;
+        } else {
+          has_params = true;
+          const auto params = r.Entries(v, p);
+          if (params.empty()) r.Fail(v, p, "expected at least one parameter");
+          for (const auto& [pk, pv] : params) {
+            r.CheckKey(pv, pk, p + "." + pk);
+            spec.random.push_back(ParseDistribution(r, pk, pv, p + "." + pk));
+          }
+        }
+      }
+      if (!has_samples) r.Fail(n, key + ".samples", "missing required key");
+      if (!has_seed) r.Fail(n, key + ".seed", "missing required key (random samples are reproducible from it)");
+      if (!has_params) r.Fail(n, key + ".parameters", "missing required key");
+    }
+  }
+  if (spec.scenario.empty()) r.Fail(root, "scenario", "missing required key (the base scenario, relative to this file)");
+  if (!has_grid && !has_random) r.Fail(root, "grid", "a sweep needs a grid and/or random samples");
+  if (spec.name.empty()) spec.name = fs::path(path).stem().string();
+
+  // A key is set in one place: fixed, grid, or random (a grid key may recur across blocks).
+  long long total_points = has_grid ? 0 : 1;
+  for (std::size_t b = 0; b < spec.grid.size(); ++b) {
+    long long points = 1;
+    for (const auto& g : spec.grid[b].parameters) {
+      if (fixed_keys.count(g.key))
+        throw ConfigError(path, g.line, g.key, "also set under overrides; set each key in one place");
+      grid_keys.insert(g.key);
+      points *= static_cast<long long>(g.values.size());
+      if (points > kMaxRuns) throw ConfigError(path, g.line, g.key, fmt::format("more than {} runs", kMaxRuns));
+    }
+    total_points += points;
+  }
+  std::set<std::string> random_keys;
+  for (const auto& p : spec.random) {
+    if (fixed_keys.count(p.key) || grid_keys.count(p.key))
+      throw ConfigError(path, p.line, p.key, "also set under overrides or grid; set each key in one place");
+    random_keys.insert(p.key);
+  }
+  if (total_points * std::max(spec.samples, 1) > kMaxRuns)
+    throw ConfigError(path, spec.random_line, "random.samples", fmt::format("more than {} runs", kMaxRuns));
+  return spec;
+}
+
+std::vector<std::string> ParameterColumns(const SweepSpec& spec) {
+  std::vector<std::string> cols;
+  for (const auto& b : spec.grid)
+    for (const auto& g : b.parameters)
+      if (std::find(cols.begin(), cols.end(), g.key) == cols.end()) cols.push_back(g.key);
+  for (const auto& p : spec.random) cols.push_back(p.key);
+  return cols;
+}
+
+std::string SampleValue(const RandomParameter& p, std::uint64_t seed, int sample) {
+  SampleStream rng(seed, sample, p.key);
+  switch (p.distribution) {
+    case Distribution::kUniform: {
+      const double v = p.a + (p.b - p.a) * rng.Uniform01();
+      return fmt::format("{}", std::clamp(v, p.a, p.b));
+    }
+    case Distribution::kNormal: {
+      // Box–Muller; u1 in (0, 1] keeps the logarithm finite.
+      const double u1 = 1.0 - rng.Uniform01();
+      const double u2 = rng.Uniform01();
+      return fmt::format("{}", p.a + p.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2));
+    }
+    case Distribution::kInteger: {
+      const auto lo = static_cast<long long>(p.a), hi = static_cast<long long>(p.b);
+      const double span = static_cast<double>(hi - lo) + 1.0;
+      const auto k = static_cast<long long>(std::floor(rng.Uniform01() * span));
+      return fmt::format("{}", std::min(hi, lo + k));
+    }
+    case Distribution::kChoice: {
+      const auto n = p.choices.size();
+      const auto k = static_cast<std::size_t>(std::floor(rng.Uniform01() * static_cast<double>(n)));
+      return p.choices[std::min(k, n - 1)];
+    }
+  }
+  return "";
+}
+
+std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
+  const std::vector<std::string> cols = ParameterColumns(spec);
+  auto column = [&](const std::string& key) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), key) - cols.begin());
+  };
+  // Random values per sample, computed once (they are shared by every grid point).
+  const int samples = std::max(spec.samples, 1);
+  std::vector<std::vector<std::string>> drawn(static_cast<std::size_t>(spec.samples));
+  for (int s = 0; s < spec.samples; ++s)
+    for (const auto& p : spec.random) drawn[static_cast<std::size_t>(s)].push_back(SampleValue(p, spec.seed, s));
+
+  std::vector<SweepRun> runs;
+  std::vector<GridBlock> blocks = spec.grid;
+  if (blocks.empty()) blocks.emplace_back();
+  for (const auto& block : blocks) {
+    std::size_t points = 1;
+    for (const auto& g : block.parameters) points *= g.values.size();
+    for (std::size_t point = 0; point < points; ++point) {
+      // Mixed-radix digits of `point`, last parameter fastest.
+      std::vector<std::optional<std::string>> values(cols.size());
+      std::size_t rest = point;
+      for (std::size_t i = block.parameters.size(); i-- > 0;) {
+        const auto& g = block.parameters[i];
+        values[column(g.key)] = g.values[rest % g.values.size()];
+        rest /= g.values.size();
+      }
+      for (int s = 0; s < samples; ++s) {
+        SweepRun run;
+        run.id = static_cast<int>(runs.size());
+        run.values = values;
+        if (spec.samples > 0)
+          for (std::size_t i = 0; i < spec.random.size(); ++i)
+            run.values[column(spec.random[i].key)] = drawn[static_cast<std::size_t>(s)][i];
+        runs.push_back(std::move(run));
+      }
+    }
+  }
+  return runs;
+}
+
+LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>& columns, const SweepRun& run,
+                           const std::vector<std::string>& search_dirs) {
+  LoadOptions lo;
+  lo.search_dirs = search_dirs;
+  lo.controller = spec.controller;
+  for (const auto& [k, v] : spec.overrides) lo.overrides.push_back(k + "=" + v);
+  for (std::size_t i = 0; i < columns.size() && i < run.values.size(); ++i) {
+    if (!run.values[i]) continue;
+    if (columns[i] == "controller") lo.controller = *run.values[i];
+    else lo.overrides.push_back(columns[i] + "=" + *run.values[i]);
+  }
+  return lo;
+}
+
+void CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs) {
+  const std::vector<std::string> cols = ParameterColumns(spec);
+  std::vector<GridBlock> blocks = spec.grid;
+  if (blocks.empty()) blocks.emplace_back();
+  for (const auto& block : blocks) {
+    SweepRun probe;
+    probe.values.resize(cols.size());
+    std::vector<std::pair<std::string, int>> lines;  // key → line, for this probe
+    for (const auto& g : block.parameters) {
+      probe.values[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), g.key) - cols.begin())] = g.values.front();
+      lines.emplace_back(g.key, g.line);
+    }
+    for (const auto& p : spec.random) {
+      probe.values[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), p.key) - cols.begin())] = FirstValue(p);
+      lines.emplace_back(p.key, p.line);
+    }
+    for (std::size_t i = 0; i < spec.overrides.size(); ++i)
+      lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
+    try {
+      LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs));
+    } catch (const ConfigError& e) {
+      // Which sweep entry caused it: overrides name themselves ("--set key=value").
+      std::string key;
+      if (e.file().rfind("--set ", 0) == 0) key = e.file().substr(6, e.file().find('=') - 6);
+      if (e.file() == "--controller") key = "controller";
+      int line = spec.scenario_line;
+      std::string at = "scenario";
+      for (const auto& [k, l] : lines)
+        if (k == key) {
+          line = l;
+          at = k;
+        }
+      if (at == "scenario" && key == "controller" && spec.controller_line > 0) {
+        line = spec.controller_line;
+        at = "controller";
+      }
+      throw ConfigError(spec.file, line, at, fmt::format("rejected by the base scenario {}: {}", spec.scenario, e.what()));
+    }
+  }
+}
+
+std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                             const std::vector<std::string>& search_dirs) {
+  const std::vector<std::string> cols = ParameterColumns(spec);
+  std::string text = "mambosim sweep v1\n" + Join(cols, "\x1f") + "\n";
+  for (const auto& run : runs) {
+    const LoadOptions lo = RunLoadOptions(spec, cols, run, {});
+    text += fmt::format("{}\t{}\t{}\n", run.id, lo.controller, Join(lo.overrides, "\x1f"));
+  }
+  LoadOptions base;
+  base.controller = spec.controller;
+  base.search_dirs = search_dirs;
+  for (const auto& [k, v] : spec.overrides) base.overrides.push_back(k + "=" + v);
+  try {
+    text += ResolvedYaml(LoadScenario(spec.scenario, base));
+  } catch (const ConfigError&) {
+    // The base alone may be incomplete (a sweep could supply a required key): hash its text.
+    std::ifstream in(spec.scenario);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text += ss.str();
+  }
+  return fmt::format("{:016x}", Fnv1a64(text));
+}
+
+}  // namespace mambosim
