@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "math/so3.h"
 
@@ -26,15 +26,16 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 // Closed-form comparisons on O(1) data: the solver ends at backward error ~1e-16, and X enters
-// the closed forms through a square root, so a few hundred ulps is the honest bound.
+// the closed forms through a square root, so a few hundred ulps is the honest bound (measured
+// ≤ 4e-16 relative).
 constexpr double kClosedFormTol = 1e-12;
 // Backward error ‖Res‖_F / (2‖A‖‖X‖ + ‖X‖²‖G‖ + ‖Q‖) (Frobenius norms, G = B R⁻¹ Bᵀ): merely
 // forming Res in floating point costs ~n ε relative to those terms, ≈ 3e-15 for n = 12;
-// measured ≤ 3e-16 on every problem here.
+// measured ≤ 2e-16 on every problem here.
 constexpr double kBackwardErrorTol = 1e-14;
 // Header residual ‖Res‖_F / max(1, ‖Q‖_F) on random O(1) systems up to n = 12. It is not scale
 // invariant: its round-off floor is ε ‖X‖² ‖G‖ / ‖Q‖, and single-input n = 12 plants reach
-// ‖X‖ ≈ 2e3 (measured 2.5e-11 there, ≤ 5e-13 elsewhere).
+// ‖X‖ ≈ 2e3 (measured up to 5e-11 there).
 constexpr double kRandomResidualTol = 1e-9;
 // Well-scaled problems (closed forms, the quadrotor, ‖X‖ ≲ 1e2): the same floor is ≲ 1e-12
 // (measured ~1e-15 for the quadrotor).
@@ -44,10 +45,10 @@ constexpr double kSymmetryTol = 0.0;
 // λ_min(X) ≥ −kPsdTol ‖X‖₂: round-off in a symmetric eigensolve of an exactly PSD matrix.
 constexpr double kPsdTol = 1e-12;
 // Two solvers converging to the one stabilising solution agree to its condition number times ε;
-// relative Frobenius difference measured ~1e-14 on these problems.
+// relative Frobenius difference measured ≤ 1e-13 on these problems.
 constexpr double kSolverAgreementTol = 1e-10;
 // Butterworth poles: eigenvalues of the non-normal closed-loop chain carry round-off amplified by
-// the eigenvector condition number (≲ 1e3 for n ≤ 8), so ~1e-12 in practice.
+// the eigenvector condition number (≲ 1e3 for n ≤ 8); measured ≤ 2e-14.
 constexpr double kButterworthTol = 1e-9;
 // DESIGN.md §5.2 quotes the quadrotor's closed-loop poles as "between about −1 and −2.6 rad/s";
 // the documented bounds are rounded to two significant figures.
@@ -129,19 +130,20 @@ MatrixXd QuadrotorQ() {
 
 MatrixXd QuadrotorR() {
   VectorXd max_input(4);
-  max_input << 0.5,  // N
+  max_input << 0.5,   // N
       2.0, 2.0, 2.0;  // rad/s
   return max_input.cwiseInverse().cwiseAbs2().asDiagonal();
 }
 
-// A non-hover reference along the paper's lemniscate scale: tilted, moving, turning.
+// A non-hover reference: tilted (roll 0.2, pitch −0.15, yaw 0.7 rad), moving at 1.7 m/s,
+// turning at 0.62 rad/s.
 LinearModel QuadrotorManoeuvreModel() {
   const Matrix3d R_IB = QuaternionFromEulerZyx(0.2, -0.15, 0.7).toRotationMatrix();
   return QuadrotorErrorModel(R_IB.transpose(), Vector3d(1.5, -0.8, 0.2), Vector3d(0.3, -0.2, 0.5));
 }
 
-void ExpectValidSolution(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
-                         const MatrixXd& R, const CareResult& care, double residual_tol) {
+void ExpectValidSolution(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                         const CareResult& care, double residual_tol) {
   ASSERT_TRUE(care.success) << care.message;
   ASSERT_EQ(care.X.rows(), A.rows());
   ASSERT_EQ(care.X.cols(), A.rows());
@@ -164,9 +166,9 @@ TEST(Care, ScalarMatchesClosedForm) {
   struct Case {
     double a, b, q, r;
   };
-  const std::vector<Case> cases = {
-      {0.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0},  {-2.0, 0.5, 3.0, 0.1},
-      {5.0, 2.0, 0.0, 1.0}, {-1.0, 3.0, 0.0, 2.0}, {0.3, -1.5, 10.0, 0.01}};
+  const std::vector<Case> cases = {{0.0, 1.0, 1.0, 1.0},  {1.0, 1.0, 1.0, 1.0},
+                                   {-2.0, 0.5, 3.0, 0.1}, {5.0, 2.0, 0.0, 1.0},
+                                   {-1.0, 3.0, 0.0, 2.0}, {0.3, -1.5, 10.0, 0.01}};
   for (const Case& c : cases) {
     const MatrixXd A = MatrixXd::Constant(1, 1, c.a);
     const MatrixXd B = MatrixXd::Constant(1, 1, c.b);
@@ -182,7 +184,8 @@ TEST(Care, ScalarMatchesClosedForm) {
     ASSERT_TRUE(lqr.care.success) << lqr.care.message;
     EXPECT_NEAR(lqr.X(0, 0), x_exact, kClosedFormTol * std::max(1.0, x_exact))
         << "a=" << c.a << " b=" << c.b << " q=" << c.q << " r=" << c.r;
-    EXPECT_NEAR(lqr.K(0, 0), c.b * x_exact / c.r, kClosedFormTol * std::max(1.0, std::abs(lqr.K(0, 0))));
+    EXPECT_NEAR(lqr.K(0, 0), c.b * x_exact / c.r,
+                kClosedFormTol * std::max(1.0, std::abs(lqr.K(0, 0))));
     EXPECT_NEAR(lqr.closed_loop_poles(0).real(), -root, kClosedFormTol * std::max(1.0, root));
     EXPECT_TRUE(lqr.stable);
   }
@@ -195,7 +198,8 @@ TEST(Care, DoubleIntegratorMatchesClosedForm) {
   struct Case {
     double q1, q2, r;
   };
-  const std::vector<Case> cases = {{1.0, 1.0, 1.0}, {4.0, 0.0, 0.25}, {0.01, 3.0, 10.0}, {100.0, 0.5, 1e-3}};
+  const std::vector<Case> cases = {
+      {1.0, 1.0, 1.0}, {4.0, 0.0, 0.25}, {0.01, 3.0, 10.0}, {100.0, 0.5, 1e-3}};
   MatrixXd A(2, 2);
   A << 0.0, 1.0, 0.0, 0.0;
   MatrixXd B(2, 1);
@@ -217,7 +221,8 @@ TEST(Care, DoubleIntegratorMatchesClosedForm) {
     // THEN X and K match the closed form
     ASSERT_TRUE(lqr.care.success) << lqr.care.message;
     EXPECT_LE((lqr.X - X_exact).norm(), kClosedFormTol * X_exact.norm())
-        << "q1=" << c.q1 << " q2=" << c.q2 << " r=" << c.r << "\nX=\n" << lqr.X;
+        << "q1=" << c.q1 << " q2=" << c.q2 << " r=" << c.r << "\nX=\n"
+        << lqr.X;
     EXPECT_LE((lqr.K - K_exact).norm(), kClosedFormTol * K_exact.norm());
     EXPECT_TRUE(lqr.stable);
   }
@@ -373,7 +378,9 @@ TEST(Care, QuadrotorHoverLqr) {
   ExpectValidSolution(model.A, model.B, Q, R, lqr.care, kWellScaledResidualTol);
   ASSERT_TRUE(lqr.stable);
   const Eigen::IOFormat fmt(4, 0, ", ", "\n", "  [", "]");
-  std::cout << lqr.care.message << "\nK (4×9) =\n" << lqr.K.format(fmt) << "\nclosed-loop poles:";
+  // Printed with round-off-level entries (structurally zero couplings) shown as 0.
+  const MatrixXd K_shown = lqr.K.unaryExpr([](double k) { return std::abs(k) < 1e-12 ? 0.0 : k; });
+  std::cout << lqr.care.message << "\nK (4×9) =\n" << K_shown.format(fmt) << "\nclosed-loop poles:";
   for (Eigen::Index i = 0; i < lqr.closed_loop_poles.size(); ++i) {
     std::cout << " " << std::setprecision(4) << lqr.closed_loop_poles(i);
     EXPECT_LE(lqr.closed_loop_poles(i).real(), -1.0 + kPoleRangeSlack);
@@ -448,14 +455,26 @@ TEST(Care, ReportsUnstableUncontrollableMode) {
 }
 
 TEST(Care, ReportsUncontrollableModeOnImaginaryAxis) {
-  // GIVEN an uncontrolled integrator ẋ1 = 0: H has an eigenvalue at 0, no stabilising X exists
-  MatrixXd A(2, 2);
-  A << 0.0, 0.0, 0.0, -1.0;
-  MatrixXd B(2, 1);
-  B << 0.0, 1.0;
-  const CareResult care = SolveCare(A, B, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1));
-  EXPECT_FALSE(care.success);
-  EXPECT_FALSE(care.message.empty());
+  // GIVEN an unactuated integrator (ẋ1 = 0) or an unactuated undamped oscillator next to an
+  // actuated mode: H keeps that eigenvalue on the imaginary axis, no stabilising X exists
+  MatrixXd A_integrator(2, 2);
+  A_integrator << 0.0, 0.0, 0.0, -1.0;
+  MatrixXd B_integrator(2, 1);
+  B_integrator << 0.0, 1.0;
+  MatrixXd A_oscillator = MatrixXd::Zero(4, 4);
+  A_oscillator(0, 1) = 1.0;
+  A_oscillator(1, 0) = -1.0;
+  A_oscillator(2, 3) = 1.0;
+  MatrixXd B_oscillator = MatrixXd::Zero(4, 1);
+  B_oscillator(3, 0) = 1.0;
+  const MatrixXd R = MatrixXd::Identity(1, 1);
+
+  for (const CareResult& care :
+       {SolveCare(A_integrator, B_integrator, MatrixXd::Identity(2, 2), R),
+        SolveCare(A_oscillator, B_oscillator, MatrixXd::Identity(4, 4), R)}) {
+    EXPECT_FALSE(care.success);
+    EXPECT_NE(care.message.find("imaginary axis"), std::string::npos) << care.message;
+  }
 }
 
 TEST(Care, ReportsRNotPositiveDefinite) {
@@ -481,7 +500,8 @@ TEST(Care, ReportsBadQ) {
   Q_indefinite << 1.0, 0.0, 0.0, -1.0;
   MatrixXd Q_asymmetric(2, 2);
   Q_asymmetric << 1.0, 0.5, 0.0, 1.0;
-  EXPECT_NE(SolveCare(A, B, Q_indefinite, R).message.find("positive semi-definite"), std::string::npos);
+  EXPECT_NE(SolveCare(A, B, Q_indefinite, R).message.find("positive semi-definite"),
+            std::string::npos);
   EXPECT_NE(SolveCare(A, B, Q_asymmetric, R).message.find("not symmetric"), std::string::npos);
 }
 
@@ -493,9 +513,9 @@ TEST(Care, ReportsDimensionMismatchAndNonFiniteInput) {
   const std::vector<CareResult> failures = {
       SolveCare(MatrixXd::Identity(3, 2), B, Q, R),  // A not square
       SolveCare(MatrixXd(0, 0), MatrixXd(0, 1), MatrixXd(0, 0), R),
-      SolveCare(A, MatrixXd::Ones(2, 2), Q, R),      // B rows ≠ n
-      SolveCare(A, B, MatrixXd::Identity(2, 2), R),  // Q wrong size
-      SolveCare(A, B, Q, MatrixXd::Identity(3, 3)),  // R wrong size
+      SolveCare(A, MatrixXd::Ones(2, 2), Q, R),                   // B rows ≠ n
+      SolveCare(A, B, MatrixXd::Identity(2, 2), R),               // Q wrong size
+      SolveCare(A, B, Q, MatrixXd::Identity(3, 3)),               // R wrong size
       SolveCareNewtonKleinman(A, B, Q, R, MatrixXd::Zero(3, 2)),  // K0 transposed
   };
   for (const CareResult& care : failures) {

@@ -38,8 +38,10 @@ constexpr double kSignStagnation = 1e-6;
 // Only an iterate singular to working precision stops the iteration: an eigenvalue of H exactly
 // on the imaginary axis (an uncontrollable or unobservable mode there, e.g. an unactuated
 // integrator). Merely ill-conditioned iterates (rcond ~1e-18 occurs for badly weighted but
-// solvable problems) go on, and the final checks judge the answer.
-constexpr double kSignMinRcond = kEps * kEps;
+// solvable problems) go on, and the final checks judge the answer; near-axis eigenvalues that
+// slip through blow the next iterate up, which is caught as a breakdown. The test is on the LU
+// pivots, min |u_ii| / max |u_ii|: Eigen's rcond() estimate would cost as much as the inverse.
+constexpr double kSignMinPivotRatio = kEps * kEps;
 // The stable subspace must be a graph [I; X]; its least-squares matrix losing rank (relative
 // pivot below this) means an unstable uncontrollable mode. 1e-12 still admits ‖X‖ up to ~1e12.
 constexpr double kGraphRankTol = 1e-12;
@@ -47,10 +49,12 @@ constexpr double kGraphRankTol = 1e-12;
 // Newton–Kleinman: refinement after the sign function always takes one step (a cheap safety net
 // for an inaccurate sign iterate), then continues while a step halves the residual and the
 // backward error is above machine epsilon (nothing left to gain below it). The pure iteration
-// stops on a relative change in X at round-off level.
+// stops once X solves the CARE to a backward error of a few ε (so a warm start from the exact
+// gain costs one Lyapunov solve), or its relative change reaches round-off level or stagnates.
 constexpr int kMaxRefinementSteps = 8;
 constexpr double kRefinedBackwardError = kEps;
 constexpr int kMaxNewtonIterations = 60;
+constexpr double kNewtonBackwardError = 4.0 * kEps;
 constexpr double kNewtonTol = 1e-13;
 constexpr double kNewtonStagnation = 1e-8;
 
@@ -61,6 +65,10 @@ constexpr double kAcceptBackwardError = 1e-8;
 constexpr double kXPsdTol = 1e-8;
 // Lyapunov solve: λ_i + conj(λ_j) smaller than this times ‖F‖_F is treated as singular.
 constexpr double kLyapunovMinSeparation = 100.0 * kEps;
+
+constexpr char kOnAxisMessage[] =
+    "the Hamiltonian has an eigenvalue on the imaginary axis, i.e. a mode of A there is "
+    "uncontrollable or unobserved by Q, so no stabilising solution exists";
 
 std::string Num(double v) {
   std::ostringstream os;
@@ -182,9 +190,7 @@ bool SolveLyapunov(const MatrixXd& F, const MatrixXd& M, MatrixXd* X) {
   return X->allFinite();
 }
 
-MatrixXd Gain(const Problem& p, const MatrixXd& X) {
-  return p.R_llt.solve(p.B.transpose() * X);
-}
+MatrixXd Gain(const Problem& p, const MatrixXd& X) { return p.R_llt.solve(p.B.transpose() * X); }
 
 double MaxRealPart(const MatrixXd& F) {
   const Eigen::EigenSolver<MatrixXd> eig(F, /*computeEigenvectors=*/false);
@@ -213,7 +219,7 @@ void Finish(const Problem& p, const MatrixXd& X, const std::string& how, CareRes
   if (!(max_re < 0.0)) {
     out->success = false;
     out->message = how + ": closed loop A − B K is not Hurwitz (max Re λ = " + Num(max_re) +
-                   "); (A, B) is not stabilisable";
+                   "): (A, B) is not stabilisable, or too ill-conditioned to solve reliably";
     return;
   }
   const Eigen::SelfAdjointEigenSolver<MatrixXd> x_eig(X, Eigen::EigenvaluesOnly);
@@ -221,7 +227,8 @@ void Finish(const Problem& p, const MatrixXd& X, const std::string& how, CareRes
   const double x_norm = x_eig.eigenvalues().cwiseAbs().maxCoeff();
   if (x_min < -kXPsdTol * x_norm) {
     out->success = false;
-    out->message = how + ": X is not positive semi-definite (smallest eigenvalue " + Num(x_min) + ")";
+    out->message =
+        how + ": X is not positive semi-definite (smallest eigenvalue " + Num(x_min) + ")";
     return;
   }
   out->success = true;
@@ -258,19 +265,18 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
   int sign_iterations = 0;
   while (sign_iterations < kMaxSignIterations) {
     const Eigen::PartialPivLU<MatrixXd> lu(W);
-    if (!(lu.rcond() > kSignMinRcond)) {
-      out.message =
-          "sign function: iterate " + std::to_string(sign_iterations) +
-          " is singular (rcond " + Num(lu.rcond()) +
-          "): the Hamiltonian has an eigenvalue on the imaginary axis, i.e. a mode of A there is "
-          "uncontrollable or unobserved by Q, so no stabilising solution exists";
+    const VectorXd abs_pivots = lu.matrixLU().diagonal().cwiseAbs();
+    const double pivot_ratio = abs_pivots.minCoeff() / abs_pivots.maxCoeff();
+    if (!(pivot_ratio > kSignMinPivotRatio)) {
+      out.message = "sign function: iterate " + std::to_string(sign_iterations) +
+                    " is singular (LU pivot ratio " + Num(pivot_ratio) + "): " + kOnAxisMessage;
       out.iterations = sign_iterations;
       return out;
     }
     const MatrixXd V = lu.inverse();
     double c = 1.0;
     if (scaling) {
-      const double log_abs_det = lu.matrixLU().diagonal().cwiseAbs().array().log().sum();
+      const double log_abs_det = abs_pivots.array().log().sum();
       c = std::exp(-log_abs_det / static_cast<double>(n2));
     }
     MatrixXd JVJ(n2, n2);
@@ -282,7 +288,12 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
 
     const double step = OperatorOneNorm(W_next - W) / OperatorOneNorm(W_next);
     W = std::move(W_next);
-    if (!std::isfinite(step)) break;
+    if (!std::isfinite(step)) {
+      out.message = "sign function broke down at iteration " + std::to_string(sign_iterations) +
+                    " (non-finite iterate): " + kOnAxisMessage;
+      out.iterations = sign_iterations;
+      return out;
+    }
     if (step <= kSignTol || (!scaling && step < kSignStagnation && step >= prev_step)) {
       converged = true;
       break;
@@ -293,7 +304,7 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
   out.iterations = sign_iterations;
   if (!converged) {
     out.message = "sign function did not converge in " + std::to_string(sign_iterations) +
-                  " iterations (Hamiltonian eigenvalues on or near the imaginary axis)";
+                  " iterations: the Hamiltonian has eigenvalues on or too near the imaginary axis";
     return out;
   }
 
@@ -308,10 +319,9 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
   Eigen::ColPivHouseholderQR<MatrixXd> qr(M);
   qr.setThreshold(kGraphRankTol);
   if (qr.rank() < n) {
-    out.message =
-        "stable invariant subspace of the Hamiltonian is not a graph [I; X] (rank " +
-        std::to_string(qr.rank()) + " < " + std::to_string(n) +
-        "): (A, B) is not stabilisable (an unstable mode is uncontrollable)";
+    out.message = "stable invariant subspace of the Hamiltonian is not a graph [I; X] (rank " +
+                  std::to_string(qr.rank()) + " < " + std::to_string(n) +
+                  "): (A, B) is not stabilisable (an unstable mode is uncontrollable)";
     return out;
   }
   MatrixXd X = Symmetrised(s * qr.solve(rhs));
@@ -345,8 +355,8 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
 
   Finish(p, X,
          "sign function: " + std::to_string(sign_iterations) + " iterations (residual " +
-             Num(sign_residual) + "); Newton–Kleinman refinement: " +
-             std::to_string(out.newton_iterations) + " step(s)",
+             Num(sign_residual) +
+             "); Newton–Kleinman refinement: " + std::to_string(out.newton_iterations) + " step(s)",
          &out);
   return out;
 }
@@ -368,8 +378,8 @@ CareResult SolveCareNewtonKleinman(const MatrixXd& A, const MatrixXd& B, const M
   }
   const double max_re0 = MaxRealPart(p.A - p.B * K0);
   if (!(max_re0 < 0.0)) {
-    out.message = "Newton–Kleinman: K0 does not stabilise A − B K0 (max Re λ = " + Num(max_re0) +
-                  ")";
+    out.message =
+        "Newton–Kleinman: K0 does not stabilise A − B K0 (max Re λ = " + Num(max_re0) + ")";
     return out;
   }
 
@@ -389,12 +399,12 @@ CareResult SolveCareNewtonKleinman(const MatrixXd& A, const MatrixXd& B, const M
       return out;
     }
     ++out.newton_iterations;
-    const double change = X.size() == 0
-                              ? std::numeric_limits<double>::infinity()
-                              : (X_next - X).norm() / std::max(X_next.norm(), kEps);
+    const double change = X.size() == 0 ? std::numeric_limits<double>::infinity()
+                                        : (X_next - X).norm() / std::max(X_next.norm(), kEps);
     X = std::move(X_next);
     K = Gain(p, X);
-    if (change <= kNewtonTol || (change < kNewtonStagnation && change >= prev_change)) {
+    if (BackwardError(p, X, RiccatiResidual(p, X)) <= kNewtonBackwardError ||
+        change <= kNewtonTol || (change < kNewtonStagnation && change >= prev_change)) {
       converged = true;
       break;
     }
@@ -407,8 +417,7 @@ CareResult SolveCareNewtonKleinman(const MatrixXd& A, const MatrixXd& B, const M
                   " iterations";
     return out;
   }
-  Finish(p, X, "Newton–Kleinman: " + std::to_string(out.newton_iterations) + " iteration(s)",
-         &out);
+  Finish(p, X, "Newton–Kleinman: " + std::to_string(out.newton_iterations) + " iteration(s)", &out);
   return out;
 }
 

@@ -13,12 +13,12 @@ using Eigen::VectorXcd;
 
 /// Outcome of a CARE solve (Ceres-style summary: no exceptions for numerical outcomes).
 struct CareResult {
-  MatrixXd X;              // stabilising solution (symmetric, positive semi-definite)
-  bool success = false;    // converged and the closed loop A − B K is Hurwitz
-  double residual = 0.0;   // ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / max(1, ‖Q‖_F)
-  int iterations = 0;      // all iterations: sign-function steps plus Newton–Kleinman steps
-  int newton_iterations = 0;  // of which Newton–Kleinman (Lyapunov-solve) steps
-  std::string message;     // why it failed, if it did
+  MatrixXd X;                 // stabilising solution (symmetric, positive semi-definite)
+  bool success = false;       // converged and the closed loop A − B K is Hurwitz
+  double residual = 0.0;      // ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / max(1, ‖Q‖_F)
+  int iterations = 0;         // all iterations: sign-function steps plus Newton–Kleinman steps
+  int newton_iterations = 0;  // of which Newton–Kleinman steps (one Lyapunov solve each)
+  std::string message;        // why it failed, if it did; on success, how it converged
 };
 
 /// Solve the CARE for the stabilising X. Q symmetric PSD, R symmetric PD, (A, B) stabilisable.
