@@ -165,7 +165,7 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
   EXPECT_NEAR(nominal.report.metrics.rmse_position_3d, tight_bdf.report.metrics.rmse_position_3d, 1e-4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, EngineAccuracy, ::testing::Values("pid"));
+INSTANTIATE_TEST_SUITE_P(Controllers, EngineAccuracy, ::testing::Values("pid", "tgelqr"));
 
 TEST(Engine, DeterministicBitForBit) {
   ScenarioConfig c = LoadShipped("paper_lemniscate");

@@ -1,7 +1,10 @@
 // Differential-flatness trajectory generator (DESIGN.md §5.2): the open-loop replay acceptance
 // check, general yaw, the minimum-tilt option, and the degenerate cases.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -117,15 +120,26 @@ TEST(FlatnessReplay, LemniscateReproducesPositionAndAttitude) {
 }
 
 TEST(FlatnessReplay, ZeroYawRateOfPaperEq7Drifts) {
-  // GIVEN the same lemniscate, but the paper's r = 0 (Eq. 7) instead of the heading yaw rate
+  // GIVEN the same lemniscate, but the paper's r = 0 (Eq. 7) instead of the heading yaw rate.
+  // At ψ = 0 the true r = q (y_c·z_B)/(y_c·y_b) is only a product of pitch rate and roll tilt,
+  // so the drift is centimetres, not the metres DESIGN.md §5.2 suggests (that needs ψ̇ ≠ 0).
   const LemniscateReference ref = PaperLemniscate();
   // WHEN it is replayed open loop
   const ReplayResult r = Replay(ref, AttitudeMode::kHeading, /*zero_yaw_rate=*/true);
-  // THEN the position drifts by far more than integration error
+  // THEN the position drifts by far more than integration error (measured: 2.2 cm)
   EXPECT_GT(r.max_position_error, kDriftFloor);
   RecordProperty("max_position_error_m", std::to_string(r.max_position_error));
-  std::printf("[ info     ] replay with r = 0 drifts %.4g m, attitude %.4g rad\n",
+  std::printf("[ info     ] lemniscate replay with r = 0 drifts %.4g m, attitude %.4g rad\n",
               r.max_position_error, r.max_attitude_error);
+
+  // AND on a yawing circle (ψ̇ = 0.4 rad/s) the same mistake loses the trajectory by metres
+  CircleReference::Params p;
+  p.frequency = 1.0;
+  p.yaw_rate = 0.4;
+  const ReplayResult rc = Replay(CircleReference(p), AttitudeMode::kHeading, true);
+  constexpr double kYawingDriftFloor = 1.0;  // m
+  EXPECT_GT(rc.max_position_error, kYawingDriftFloor);
+  std::printf("[ info     ] yawing-circle replay with r = 0 drifts %.4g m\n", rc.max_position_error);
 }
 
 TEST(FlatnessReplay, CircleWithYawRateReproducesPosition) {
@@ -224,6 +238,30 @@ TEST(Flatness, HoverGivesLevelAttitudeWeightAndZeroRates) {
       EXPECT_NEAR(Minus(s.q_IB, expected).norm(), 0.0, kAlgebraTol);
     }
   }
+}
+
+TEST(Flatness, AngularAccelerationAtTheStartIsTheRightSidedDerivative) {
+  // GIVEN two yawing circles where the second is the first shifted by t1: ref2(t) = ref1(t + t1)
+  // for t ≥ 0, but ref2 holds its t = 0 value for t < 0 (reference.h)
+  CircleReference::Params p1;
+  p1.frequency = 1.0;
+  p1.yaw = 0.2;
+  p1.yaw_rate = 0.5;
+  const double t1 = 0.7;
+  CircleReference::Params p2 = p1;
+  p2.phase = p1.phase + p1.frequency * t1;
+  p2.yaw = p1.yaw + p1.yaw_rate * t1;
+  const CircleReference ref1(p1), ref2(p2);
+  // WHEN the angular acceleration is taken at ref2's start and at ref1's interior time t1
+  const Vector3d at_start = FlatAngularAcceleration(ref2, 0.0, kMass, kGravity);
+  const Vector3d interior = FlatAngularAcceleration(ref1, t1, kMass, kGravity);
+  // THEN they agree: both stencils are O(h²) with h = 1e-5 s (truncation ~1e-11 rad/s²), with
+  // round-off ε|w|/h ~ 1e-11 rad/s². A central difference straddling t = 0 would return half the
+  // value, an error of ~0.03 rad/s² here.
+  constexpr double kAngularAccelTol = 1e-7;  // rad/s²
+  EXPECT_GT(interior.norm(), 0.01);
+  EXPECT_LT((at_start - interior).norm(), kAngularAccelTol)
+      << "start " << at_start.transpose() << " interior " << interior.transpose();
 }
 
 TEST(Flatness, FreeFallThrows) {

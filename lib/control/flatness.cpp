@@ -78,9 +78,14 @@ FlatState FlatToState(const FlatOutput& f, double mass, double gravity, Attitude
 Vector3d FlatAngularAcceleration(const Reference& ref, double t, double mass, double gravity,
                                  AttitudeMode mode) {
   constexpr double h = 1e-5;
-  const Vector3d w_plus = FlatToState(ref.Evaluate(t + h), mass, gravity, mode).w_B;
-  const Vector3d w_minus = FlatToState(ref.Evaluate(t - h), mass, gravity, mode).w_B;
-  return (w_plus - w_minus) / (2.0 * h);
+  auto w = [&](double tau) { return FlatToState(ref.Evaluate(tau), mass, gravity, mode).w_B; };
+  if (t - h < 0.0) {
+    // References hold their t = 0 value before 0 (reference.h), so a central difference at t = 0
+    // straddles a kink and returns half the right-sided derivative. Use the second-order
+    // one-sided stencil (−3 w(t) + 4 w(t+h) − w(t+2h)) / 2h there.
+    return (-3.0 * w(t) + 4.0 * w(t + h) - w(t + 2.0 * h)) / (2.0 * h);
+  }
+  return (w(t + h) - w(t - h)) / (2.0 * h);
 }
 
 }  // namespace mambosim

@@ -41,6 +41,8 @@ inline constexpr double kMinSpecificThrust = 1e-3;
 
 /// Body angular acceleration of the flat state, by central differences of FlatToState over the
 /// reference (used only to set initial rotor speeds; s ≈ 1e-5 s gives ~1e-9 rad/s² accuracy).
+/// For t < 1e-5 s a one-sided second-order stencil is used, since references hold their t = 0
+/// value before 0 (a central difference at t = 0 would return half the derivative).
 Vector3d FlatAngularAcceleration(const Reference& ref, double t, double mass, double gravity,
                                  AttitudeMode mode = AttitudeMode::kHeading);
 

@@ -147,11 +147,14 @@ MatrixXd TgElqrController::current_gain() const { return K_.leftCols(n_); }
 
 bool TgElqrController::ResolveGain(const FlatState& ref) {
   const DesignModel m = TgElqrDesignModel(params_, vehicle_, ref.q_IB, ref.v_B, ref.w_B);
-  // The gain in use was designed about a nearby reference, so it usually stabilises this model:
-  // Newton–Kleinman from it converges in a few Lyapunov solves. Fall back to the sign function.
-  CareResult care =
-      SolveCareNewtonKleinman(m.A, m.B, weights_.Q, weights_.R, MatrixXd(K_.leftCols(n_)));
-  if (!care.success) care = SolveCare(m.A, m.B, weights_.Q, weights_.R);
+  // The sign-function solver from scratch is cheaper here than Newton–Kleinman warm-started from
+  // the previous gain (measured: ~90 µs vs ~125 µs median for 9 states; NK needs ~4 Lyapunov
+  // solves), so it goes first; NK from the gain in use (designed about a nearby reference) is
+  // the fallback.
+  CareResult care = SolveCare(m.A, m.B, weights_.Q, weights_.R);
+  if (!care.success) {
+    care = SolveCareNewtonKleinman(m.A, m.B, weights_.Q, weights_.R, MatrixXd(K_.leftCols(n_)));
+  }
   if (!care.success) return false;
   // K = R⁻¹ Bᵀ X (R diagonal).
   K_.leftCols(n_) = weights_.R.diagonal().cwiseInverse().asDiagonal() * (m.B.transpose() * care.X);

@@ -22,10 +22,12 @@ using Eigen::VectorXd;
 
 /// Where the LQR is linearised.
 enum class Linearisation {
-  kHover,     // paper: one K at hover, rotated with the reference heading ψ each step,
-              //   K_ψ = K_0 · blockdiag(R_z(ψ)ᵀ, I, I [, R_z(ψ)ᵀ for ∫δp])  (DESIGN.md §5.2)
+  kHover,     // paper: one K at hover, rotated with the reference heading ψ (the ZYX yaw of
+              //   q_ref) each step, K_ψ = K_0 · blockdiag(R_z(ψ)ᵀ, I, I [, R_z(ψ)ᵀ for ∫δp])
+              //   (DESIGN.md §5.2; exact for a hover at ψ because max x = max y in Q)
   kReference  // re-solve the CARE about the current reference (q_ref, v_ref,B, w_ref) every
-              //   `relinearise_every` steps (warm-started Newton–Kleinman, sign function fallback)
+              //   `relinearise_every` steps (sign function; Newton–Kleinman warm-started from the
+              //   gain in use as fallback; if both fail the gain in use is kept)
 };
 
 /// What the attitude PD tracks.
