@@ -315,6 +315,15 @@ TEST_P(MinSnapSegments, NullSpacePerturbationsNeverLowerTheCost) {
     }
   }
   EXPECT_EQ(trials, 200);
+
+  // Negative control, so the checks above have teeth: a feasible but non-optimal x' = x + Z ξ
+  // has a projected gradient far above kGradientTol, and a small step along −Z ZᵀH x' lowers J.
+  Eigen::VectorXd xi = Eigen::VectorXd::Ones(z.cols());
+  const Eigen::VectorXd x_bad = x + z * xi * (0.1 * x.norm() / xi.norm());
+  const Eigen::VectorXd g_bad = z * (z.transpose() * h * x_bad);
+  EXPECT_GT(g_bad.norm(), 1e3 * kGradientTol * (h * x_bad).norm());
+  const Eigen::VectorXd x_step = x_bad - 1e-3 * x_bad.norm() / g_bad.norm() * g_bad;
+  EXPECT_LT(x_step.dot(h * x_step), x_bad.dot(h * x_bad));
 }
 
 INSTANTIATE_TEST_SUITE_P(Segments, MinSnapSegments, ::testing::Values(1, 2, 10));

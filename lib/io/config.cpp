@@ -425,6 +425,51 @@ void VisitPid(A& a, PidParams& c) {
   });
 }
 
+const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
+
+template <class A>
+void VisitTgElqr(A& a, TgElqrParams& c) {
+  a.Section("lqr", c, [](auto& s, TgElqrParams& p) {
+    // Bryson's rule maxima (paper §IV.D): Q = diag(1/max²), R = diag(1/max²).
+    s.Section("max_error", p, [](auto& m, TgElqrParams& q) {
+      m.Num("x", q.max_position_error.x(), kPositive);
+      m.Num("y", q.max_position_error.y(), kPositive);
+      m.Num("z", q.max_position_error.z(), kPositive);
+      m.Num("u", q.max_velocity_error.x(), kPositive);
+      m.Num("v", q.max_velocity_error.y(), kPositive);
+      m.Num("w", q.max_velocity_error.z(), kPositive);
+      m.Vec3("angle", q.max_attitude_error, kPositive);
+    });
+    s.Section("max_input", p, [](auto& m, TgElqrParams& q) {
+      m.Num("thrust", q.max_thrust, kPositive);
+      m.Vec3("rate", q.max_rate, kPositive);
+    });
+    s.Enum("linearisation", p.linearisation,
+           std::vector<std::pair<const char*, Linearisation>>{{"hover", Linearisation::kHover},
+                                                              {"reference", Linearisation::kReference}});
+    s.Int("relinearise_every", p.relinearise_every, 1, 1000000, false);
+  });
+  a.Section("integral", c, [](auto& s, TgElqrParams& p) {
+    s.Bool("enabled", p.integral_action);
+    s.Vec3("max_error", p.max_position_integral, kPositive, false);
+    s.Vec3("limit", p.integral_limit, kPositive, false);
+    s.Bool("conditional", p.conditional_integration, false);
+  }, false);
+  a.Section("attitude", c, [](auto& s, TgElqrParams& p) {
+    s.Enum("reference", p.attitude_mode, kAttitudeModes);
+    s.Enum("target", p.attitude_target,
+           std::vector<std::pair<const char*, AttitudeTarget>>{{"trajectory", AttitudeTarget::kTrajectory},
+                                                               {"integrated", AttitudeTarget::kIntegrated}});
+    s.Enum("integrated_start", p.integrated_target_start,
+           std::vector<std::pair<const char*, IntegratedTargetStart>>{{"reference", IntegratedTargetStart::kReference},
+                                                                      {"measured", IntegratedTargetStart::kMeasured}},
+           false);
+    s.Vec3("kp", p.attitude.k_p, kPositive);
+    s.Vec3("kd", p.attitude.k_d, kPositive);
+    s.Bool("gyroscopic_feedforward", p.attitude.gyroscopic_feedforward, false);
+  });
+}
+
 template <class A>
 void VisitModelOverride(A& a, ModelOverride& m) {
   a.OptNum("mass", m.mass, kPositive);
@@ -442,6 +487,8 @@ void VisitController(A& a, ControllerConfig& c) {
   a.Section("model", c.model, [](auto& s, ModelOverride& m) { VisitModelOverride(s, m); }, false);
   if (c.type == ControllerType::kPid) {
     a.Section("gains", c.pid, [](auto& s, PidParams& p) { VisitPid(s, p); });
+  } else {
+    VisitTgElqr(a, c.tgelqr);
   }
 }
 
@@ -492,6 +539,9 @@ void VisitReference(A& a, ReferenceConfig& c) {
       a.List("times", w.times, kNonNegative, false);
       a.Num("max_speed", w.max_speed, kPositive, false);
       a.Num("max_acceleration", w.max_acceleration, kPositive, false);
+      a.OptNum("time_factor", w.time_factor, kPositive);
+      a.Num("min_segment_time", w.min_segment_time, kPositive, false);
+      a.Bool("free_end_snap", w.free_end_snap, false);
       break;
     }
   }
@@ -513,8 +563,6 @@ void VisitInitialState(A& a, InitialStateConfig& c) {
 
 const std::vector<std::pair<const char*, CvodeMethod>> kMethods = {{"adams", CvodeMethod::kAdams}, {"bdf", CvodeMethod::kBdf}};
 const std::vector<std::pair<const char*, CvodeRestart>> kRestarts = {{"reinit", CvodeRestart::kReinit}, {"continue", CvodeRestart::kContinue}};
-const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
-
 template <class A>
 void VisitIntegrator(A& a, CvodeOptions& c) {
   a.Enum("method", c.method, kMethods, false);
@@ -694,12 +742,20 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
     reader.Fail("vehicle.command_max", root["vehicle"]["command_max"], "must exceed vehicle.command_min");
   if (c.metrics.end < c.metrics.start)
     reader.Fail("metrics.end", root["metrics"]["end"], "must not be before metrics.start");
-  // Build the reference now so bad waypoint data is reported as a configuration error.
+  // Build the reference now so bad waypoint data is reported as a configuration error, and
+  // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
+  std::unique_ptr<Reference> ref;
   try {
-    BuildReference(c.reference);
+    ref = BuildReference(c.reference);
   } catch (const std::invalid_argument& e) {
     reader.Fail("reference", root["reference"], e.what());
   }
+  const VehicleParams plant = BuildVehicle(c.vehicle);
+  const double thrust_per_cmd = 4.0 * plant.thrust_coefficient * plant.command_to_speed_sq;
+  const ThrustCheck check = CheckThrustLimits(*ref, c.sim.duration, plant.mass, plant.gravity,
+                                              thrust_per_cmd * plant.command_min,
+                                              thrust_per_cmd * plant.command_max, c.sim.ts);
+  if (!check.ok) reader.Fail("reference", root["reference"], "the vehicle cannot fly this reference: " + check.message);
   return c;
 }
 
@@ -754,8 +810,7 @@ std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
       return std::make_unique<StepReference>(c.position_I, c.yaw, c.step_I, c.step_yaw, c.step_time);
     case ReferenceType::kLemniscate: return std::make_unique<LemniscateReference>(c.lemniscate);
     case ReferenceType::kCircle: return std::make_unique<CircleReference>(c.circle);
-    case ReferenceType::kWaypoints:
-      throw std::invalid_argument("waypoint references are not available in this build");
+    case ReferenceType::kWaypoints: return std::make_unique<WaypointReference>(c.waypoints);
   }
   throw std::invalid_argument("unknown reference type");
 }
@@ -763,9 +818,9 @@ std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
 std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
   switch (c.type) {
     case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
-    case ControllerType::kTgElqr: break;
+    case ControllerType::kTgElqr: return std::make_unique<TgElqrController>(c.tgelqr, model);
   }
-  throw std::invalid_argument("controller type tgelqr is not available in this build");
+  throw std::invalid_argument("unknown controller type");
 }
 
 State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref) {

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "control/pid.h"
+#include "control/tgelqr.h"
 #include "sim/engine.h"
+#include "trajectory/min_snap.h"
 #include "trajectory/reference.h"
 
 namespace mambosim {
@@ -58,14 +60,6 @@ struct ModelOverride {
 
 enum class ReferenceType { kHover, kStep, kLemniscate, kCircle, kWaypoints };
 
-struct WaypointConfig {
-  std::vector<Vector3d> waypoints_I;  // m
-  std::vector<double> yaw;            // rad (config: yaw_deg), empty = 0
-  std::vector<double> times;          // s, empty = allocate
-  double max_speed = 1.0;             // m/s
-  double max_acceleration = 1.0;      // m/s²
-};
-
 struct ReferenceConfig {
   ReferenceType type = ReferenceType::kHover;
   Vector3d position_I = Vector3d(0.0, 0.0, -1.0);  // hover / step start, m
@@ -75,7 +69,7 @@ struct ReferenceConfig {
   double step_time = 1.0;                          // s
   LemniscateReference::Params lemniscate;
   CircleReference::Params circle;
-  WaypointConfig waypoints;
+  WaypointParams waypoints;
 };
 
 struct InitialStateConfig {
@@ -92,6 +86,7 @@ struct ControllerConfig {
   ControllerType type = ControllerType::kPid;
   std::string name;          // file stem or type name, for output directories
   PidParams pid;
+  TgElqrParams tgelqr;
   ModelOverride model;
 };
 

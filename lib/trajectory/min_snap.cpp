@@ -82,7 +82,7 @@ SegmentBasis MakeSegmentBasis(int r) {
 
 // Minimises Σ_i ∫ (d^r p/dt^r)² dt over piecewise degree-(2r+1) polynomials through knots at
 // breaks, derivatives 0..r continuous at interior knots; start[k−1] / end[k−1] fix derivative k
-// (k = 1..r) at the ends, nullopt leaves it free. Richter, Bry & Roy 2013 §3.
+// (k = 1..r) at the ends, nullopt leaves it free. Richter, Bry & Roy 2013's closed form.
 PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
                                            const std::vector<double>& breaks, int r,
                                            const std::vector<std::optional<double>>& start,
@@ -108,6 +108,11 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
     seg_map[i] = basis.map_inv * s.asDiagonal();
     hessian.block(i * m, i * m, 2 * m, 2 * m) +=
         std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
+  }
+
+  if (!hessian.allFinite()) {
+    throw std::invalid_argument(
+        "segment durations span too wide a range for a polynomial plan (the cost overflows)");
   }
 
   // Fixed and free knot derivatives (Richter et al.'s reordering into d_F and d_P).
@@ -272,9 +277,9 @@ int PiecewisePolynomial::SegmentIndex(double t) const {
 }
 
 double PiecewisePolynomial::EvaluateSegment(int segment, double tau, int derivative) const {
-  const double duration = breaks_[segment + 1] - breaks_[segment];
-  return PolyDerivative(coefficients_.at(segment), tau, derivative) /
-         std::pow(duration, derivative);
+  const Eigen::VectorXd& c = coefficients_.at(segment);  // range-checks segment
+  return PolyDerivative(c, tau, derivative) /
+         std::pow(breaks_[segment + 1] - breaks_[segment], derivative);
 }
 
 double PiecewisePolynomial::Evaluate(double t, int derivative) const {
@@ -516,7 +521,7 @@ ThrustCheck CheckThrustLimits(const Reference& ref, double duration, double mass
   }
 
   std::ostringstream msg;
-  msg << std::setprecision(4);
+  msg << std::setprecision(5);
   if (out.ok) {
     msg << "thrust within limits: required " << out.min_required_thrust << " to "
         << out.max_required_thrust << " N, limits [" << min_total_thrust << ", " << max_total_thrust

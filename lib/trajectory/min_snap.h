@@ -143,7 +143,7 @@ struct WaypointParams {
   std::optional<double> time_factor;  // empty: fit to the limits; else a fixed stretch (above)
   double min_segment_time = 0.2;      // s, floor on an allocated segment time
   bool free_end_snap = true;          // false: snap 0 at both ends, so s_I is continuous with
-                                      // the hover before and after (a little more ∫ snap²)
+                                      // the hover before and after (∫ snap² × 1.64 for 1 segment)
 };
 
 /// Arrival times (s) from the allocation rule above; throws std::invalid_argument as
