@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Plot one or more mambosim run directories: top view, altitude and position error vs time.
+
+Usage: scripts/plot_runs.py [--out FIGURE.png] RUN_DIR [RUN_DIR ...]
+Each RUN_DIR holds timeseries.csv and metrics.json as written by `mambosim run`.
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load(run_dir):
+    path = os.path.join(run_dir, "timeseries.csv")
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    with open(os.path.join(run_dir, "metrics.json")) as f:
+        metrics = json.load(f)
+    return data, metrics
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", help="run directories")
+    ap.add_argument("--out", default="runs.png", help="output figure (PNG)")
+    args = ap.parse_args()
+
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.8))
+    ref_drawn = False
+    for run in args.runs:
+        try:
+            d, m = load(run)
+        except (OSError, ValueError) as e:
+            print(f"plot_runs: {run}: {e}", file=sys.stderr)
+            return 2
+        label = f"{m['controller']} (RMSE {m['rmse_position_m']['3d'] * 100:.2f} cm)"
+        if not ref_drawn:
+            ax[0].plot(d["ref_y"], d["ref_x"], "k--", lw=1, label="reference")
+            ax[1].plot(d["t"], -d["ref_z"], "k--", lw=1, label="reference")
+            ref_drawn = True
+        ax[0].plot(d["y"], d["x"], lw=1.2, label=label)
+        ax[1].plot(d["t"], -d["z"], lw=1.2, label=m["controller"])
+        err = np.sqrt(d["ex"] ** 2 + d["ey"] ** 2 + d["ez"] ** 2)
+        ax[2].semilogy(d["t"], np.maximum(err, 1e-6), lw=1.2, label=m["controller"])
+    ax[0].set(xlabel="east y [m]", ylabel="north x [m]", title=f"{m['scenario']}: top view", aspect="equal")
+    ax[1].set(xlabel="t [s]", ylabel="altitude −z [m]", title="altitude")
+    ax[2].set(xlabel="t [s]", ylabel="|p − p_ref| [m]", title="3-D position error")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print(args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
