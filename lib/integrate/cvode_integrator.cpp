@@ -13,6 +13,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "integrate/fast_nvector.h"
 #include "math/check.h"
 
 namespace mambosim {
@@ -86,9 +87,10 @@ CvodeIntegrator::CvodeIntegrator(int n, Rhs rhs, const CvodeOptions& options)
   s.y = N_VNew_Serial(n, s.ctx);
   MAMBOSIM_CHECK(s.y != nullptr, "N_VNew_Serial");
   N_VConst(0.0, s.y);
-  // Fused vector operations: one pass for the Nordsieck prediction/correction linear
-  // combinations instead of one N_VLinearSum call per term.
+  // Fused vector operations (one pass for the Nordsieck linear combinations), with every vector
+  // kernel replaced by an optimised build of the same operation (fast_nvector.h).
   s.Check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  if (options.fast_vector_ops) InstallFastSerialOps(s.y);
   s.mem = CVodeCreate(options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF, s.ctx);
   MAMBOSIM_CHECK(s.mem != nullptr, "CVodeCreate");
   s.Check(CVodeSetErrHandlerFn(s.mem, &Impl::ErrorHandler, &s), "CVodeSetErrHandlerFn");

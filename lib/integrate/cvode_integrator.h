@@ -33,6 +33,7 @@ struct CvodeOptions {
   long max_steps = 5000;        // per Advance call
   int max_order = 0;            // 0 = CVODE's default (Adams 12, BDF 5)
   bool initial_step_hint = true;  // kReinit: start each period with the last accepted step size
+  bool fast_vector_ops = true;    // optimised N_Vector kernels (fast_nvector.h); false = SUNDIALS'
 };
 
 /// Counters accumulated over the integrator's life (CVODE's own statistics).

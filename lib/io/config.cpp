@@ -573,6 +573,7 @@ void VisitIntegrator(A& a, CvodeOptions& c) {
   a.Long("max_steps", c.max_steps, 1, 100000000, false);
   a.Int("max_order", c.max_order, 0, 12, false);
   a.Bool("initial_step_hint", c.initial_step_hint, false);
+  a.Bool("fast_vector_ops", c.fast_vector_ops, false);
 }
 
 template <class A>

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <system_error>
 #include <unistd.h>
@@ -55,11 +56,13 @@ class CsvRow {
   bool first_ = true;
 };
 
-}  // namespace
-
-std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
+// Formats the CSV in chunks and hands each chunk to `sink`: the file writer streams through a
+// small buffer instead of materialising megabytes (whose page faults cost more than the writes).
+template <class Sink>
+void FormatTimeseries(const std::vector<Sample>& log, int decimation, Sink&& sink) {
+  constexpr std::size_t kChunk = 1 << 16;
   std::string out;
-  out.reserve(64 + log.size() / static_cast<std::size_t>(decimation) * 42 * 20);
+  out.reserve(kChunk + 2048);
   const auto& cols = TimeseriesColumns();
   for (std::size_t i = 0; i < cols.size(); ++i) {
     if (i) out.push_back(',');
@@ -75,8 +78,30 @@ std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
         << EulerZyxFromQuaternion(x.q_IB) << x.rotor_speed << s.u.motor_cmd << s.ref.p_I << s.ref.v_I << s.ref.a_I
         << s.ref.yaw << s.u.thrust << s.u.tau_B << Vector3d(x.p_I - s.ref.p_I);
     row.End();
+    if (out.size() >= kChunk) {
+      sink(out);
+      out.clear();
+    }
   }
-  return out;
+  sink(out);
+}
+
+}  // namespace
+
+std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
+  std::string all;
+  FormatTimeseries(log, decimation, [&all](const std::string& chunk) { all += chunk; });
+  return all;
+}
+
+void WriteTimeseriesCsv(const std::string& path, const std::vector<Sample>& log, int decimation) {
+  WriteFileAtomic(path, [&](std::FILE* f) {
+    bool ok = true;
+    FormatTimeseries(log, decimation, [&](const std::string& chunk) {
+      ok = ok && std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size();
+    });
+    return ok;
+  });
 }
 
 std::string MetricsJson(const RunReport& r) {
@@ -107,17 +132,15 @@ std::string MetricsJson(const RunReport& r) {
   return j.dump(2) + "\n";
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
+void WriteFileAtomic(const std::string& path, const std::function<bool(std::FILE*)>& write) {
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-    const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(fmt::format("cannot write {}", tmp));
-    }
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
+  const bool ok = write(f);
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}", tmp));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -125,6 +148,12 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, ec.message()));
   }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  WriteFileAtomic(path, [&content](std::FILE* f) {
+    return std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  });
 }
 
 RunResult RunScenario(const ScenarioConfig& config) {
@@ -152,7 +181,7 @@ void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const
                      bool write_timeseries) {
   fs::create_directories(dir);
   if (write_timeseries) {
-    WriteFileAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesCsv(result.sim.log, config.output.decimation));
+    WriteTimeseriesCsv((fs::path(dir) / "timeseries.csv").string(), result.sim.log, config.output.decimation);
   }
   WriteFileAtomic((fs::path(dir) / "resolved.yaml").string(), ResolvedYaml(config));
   WriteFileAtomic((fs::path(dir) / "metrics.json").string(), MetricsJson(result.report));

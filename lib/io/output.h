@@ -2,6 +2,8 @@
 /// Run outputs: timeseries.csv, metrics.json, resolved.yaml (DESIGN.md §8). Every file is written
 /// to a temporary name and renamed, so an interrupted run never leaves a truncated file.
 
+#include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,9 @@ const std::vector<std::string>& TimeseriesColumns();
 
 /// The whole CSV text (header + one row per logged sample, every `decimation`-th).
 std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation);
+
+/// The same CSV streamed to `path` (atomically).
+void WriteTimeseriesCsv(const std::string& path, const std::vector<Sample>& log, int decimation);
 
 /// Everything a finished run reports.
 struct RunReport {
@@ -35,6 +40,9 @@ std::string MetricsJson(const RunReport& r);
 
 /// Write `content` to `path` atomically (temp file in the same directory, then rename).
 void WriteFileAtomic(const std::string& path, const std::string& content);
+
+/// Atomic write through a callback that writes to the temporary file and returns success.
+void WriteFileAtomic(const std::string& path, const std::function<bool(std::FILE*)>& write);
 
 /// Build and fly a loaded scenario. Returns the report and the log.
 struct RunResult {
