@@ -1,8 +1,11 @@
 // Google Benchmark micro-benchmarks: plant derivative, controller steps, one engine control period.
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 
 #include "io/config.h"
 #include "io/output.h"
+#include "integrate/cvode_integrator.h"
 #include "model/vehicle.h"
 #include "sim/engine.h"
 
@@ -58,6 +61,73 @@ void BM_EngineRun(benchmark::State& st, const std::string& controller) {
                                                             benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_EngineRun, pid, std::string("pid"))->Unit(benchmark::kMillisecond);
+
+// One control period in isolation, as the engine does it: reference, controller step, saturation,
+// CVODE to the next instant (the scenario's restart strategy), quaternion renormalisation. Unlike
+// BM_EngineRun's period_us it excludes run setup, the sample log and the metrics. The flight is
+// replayed from the start every 5000 periods (25 s).
+void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
+  const ScenarioConfig c = Load("paper_lemniscate", controller);
+  const VehicleParams v = BuildVehicle(c.vehicle);
+  const auto ref = BuildReference(c.reference);
+  auto ctrl = BuildController(c.controller, BuildControllerModel(v, c.controller.model));
+  const State x0 = BuildInitialState(c, v, *ref);
+  const bool with_rotors = v.motor_time_constant > 0.0;
+  Vector4d held = Vector4d::Zero();
+  auto rhs = [&](double, const double* y, double* ydot) {
+    const StateDerivative d = CalcTimeDerivatives(v, UnpackState(y, with_rotors), held);
+    Eigen::Map<Vector3d>(ydot + layout::kP) = d.p_I_dot;
+    Eigen::Map<Vector3d>(ydot + layout::kV) = d.v_I_dot;
+    Eigen::Map<Vector4d>(ydot + layout::kQ) = d.q_IB_dot;
+    Eigen::Map<Vector3d>(ydot + layout::kW) = d.w_B_dot;
+    if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = d.rotor_speed_dot;
+  };
+  Eigen::VectorXd y = PackState(x0, with_rotors);
+  CvodeIntegrator integrator(static_cast<int>(y.size()), rhs, c.sim.cvode);
+  const long periods = std::lround(c.sim.duration / c.sim.ts);
+  long k = 0;
+  auto restart = [&] {
+    y = PackState(x0, with_rotors);
+    integrator.Reset(0.0, y);
+    ctrl->Reset();
+    k = 0;
+  };
+  restart();
+  for (auto _ : st) {
+    if (k == periods) {
+      st.PauseTiming();
+      restart();
+      st.ResumeTiming();
+    }
+    const double t = static_cast<double>(k) * c.sim.ts;
+    const State x = UnpackState(y.data(), with_rotors);
+    const ControlOutput u = ctrl->Step(t, x, ref->Evaluate(t));
+    held = SaturateCommands(v, u.motor_cmd);
+    bool modified = false;
+    const double q_norm = y.segment<4>(layout::kQ).norm();
+    if (c.sim.cvode.restart == CvodeRestart::kReinit || std::abs(q_norm - 1.0) > c.sim.quaternion_tolerance) {
+      y.segment<4>(layout::kQ) /= q_norm;
+      modified = c.sim.cvode.restart != CvodeRestart::kReinit;
+    }
+    const CvodeOutcome out = integrator.Advance(static_cast<double>(k + 1) * c.sim.ts, y, modified);
+    if (!out.ok) st.SkipWithError(out.message.c_str());
+    ++k;
+  }
+  st.counters["rhs_per_period"] = benchmark::Counter(
+      static_cast<double>(integrator.stats().rhs_evals), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK_CAPTURE(BM_EnginePeriod, pid, std::string("pid"));
+
+// Formatting timeseries.csv of a whole paper_lemniscate run (5001 rows), without the file write.
+void BM_TimeseriesCsv(benchmark::State& st) {
+  const RunResult r = RunScenario(Load("paper_lemniscate"));
+  for (auto _ : st) {
+    std::string csv = TimeseriesCsv(r.sim.log, 1);
+    benchmark::DoNotOptimize(csv);
+  }
+  st.counters["rows"] = static_cast<double>(r.sim.log.size());
+}
+BENCHMARK(BM_TimeseriesCsv)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mambosim

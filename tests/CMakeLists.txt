@@ -6,3 +6,22 @@ mambosim_add_test(test_model SOURCES test_model.cpp DEPS mambosim::model mambosi
 mambosim_add_test(test_engine SOURCES test_engine.cpp DEPS mambosim::io LABELS physics)
 mambosim_add_test(test_pid SOURCES test_pid.cpp DEPS mambosim::io LABELS physics)
 mambosim_add_test(test_config SOURCES test_config.cpp DEPS mambosim::io LABELS config)
+mambosim_add_test(test_tgelqr_flight SOURCES test_tgelqr_flight.cpp DEPS mambosim::io LABELS physics)
+mambosim_add_test(test_sweep SOURCES test_sweep.cpp DEPS mambosim::sweep LABELS sweep)
+# Regression of tracking metrics against tests/baselines (README there explains the tolerances),
+# and the negative case: a tampered baseline must fail with exit code 1.
+add_test(NAME regress_baselines COMMAND mambosim regress ${PROJECT_SOURCE_DIR}/tests/baselines)
+set_tests_properties(regress_baselines PROPERTIES LABELS regress)
+add_test(NAME regress_tampered_baseline
+         COMMAND ${CMAKE_COMMAND} -DMAMBOSIM=$<TARGET_FILE:mambosim>
+                 -DBASELINE=${PROJECT_SOURCE_DIR}/tests/baselines/pid_paper_lemniscate.yaml
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regress_tampered
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/regress_tampered.cmake)
+set_tests_properties(regress_tampered_baseline PROPERTIES LABELS regress)
+mambosim_add_test(test_min_snap SOURCES test_min_snap.cpp DEPS mambosim::trajectory LABELS unit)
+mambosim_add_test(test_care SOURCES test_care.cpp DEPS mambosim::control LABELS unit)
+mambosim_add_test(test_flatness SOURCES test_flatness.cpp DEPS mambosim::control LABELS unit)
+mambosim_add_test(test_error_state SOURCES test_error_state.cpp DEPS mambosim::control LABELS unit)
+mambosim_add_test(test_attitude SOURCES test_attitude.cpp DEPS mambosim::control LABELS unit)
+mambosim_add_test(test_tgelqr SOURCES test_tgelqr.cpp DEPS mambosim::control LABELS unit)
+mambosim_add_test(test_fast_nvector SOURCES test_fast_nvector.cpp DEPS mambosim::integrate SUNDIALS::nvecserial_shared SUNDIALS::cvode_shared LABELS unit)

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "mambosim 0.1.0");
   app::AddRunCommands(app);
   app::AddAnalysisCommands(app);
+  app::AddSweepCommands(app);
+  app::AddBenchCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -75,10 +75,25 @@ class Sensor {
   }
 
  private:
-  Vector3d Noise3() { return Vector3d(normal_(rng_), normal_(rng_), normal_(rng_)); }
+  Vector3d Noise3() { return Vector3d(Normal(), Normal(), Normal()); }
+  // Standard normal by Box–Muller on mt19937_64's bits: unlike std::normal_distribution its
+  // output is the same with every standard library, so seeded runs reproduce across platforms.
+  double Normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+    const double u2 = static_cast<double>(rng_() >> 11) * 0x1.0p-53;          // [0, 1)
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * M_PI * u2);
+    has_spare_ = true;
+    return r * std::cos(2.0 * M_PI * u2);
+  }
   SensorOptions o_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool has_spare_ = false;
+  double spare_ = 0.0;
   std::deque<State> history_;
 };
 

@@ -1,1 +1,5 @@
-# sweep: grid / random expansion, parallel runner, shards, resume (issue 5).
+# sweep: grid / random expansion, parallel runner, journal + resume, shards + merge, regression
+# baselines. yaml-cpp stays private (sweep and baseline files are parsed here, like io/ does).
+mambosim_add_library(sweep SOURCES sweep.cpp summary.cpp runner.cpp baseline.cpp
+  DEPS mambosim::io
+  PRIVATE_DEPS yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -22,6 +23,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/output.h"
 #include "sweep/summary.h"
 
 namespace mambosim {
@@ -65,30 +67,77 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-/// Append-only journal: each line is written with one write() and made durable with fdatasync
-/// before the run counts as done.
+/// Append-only journal with group commit: workers queue their finished rows and go on flying; a
+/// writer thread writes whatever is queued with one write() and makes it durable with fdatasync.
+/// A run counts as done only once its row is on disk (that is what --resume reads).
 class Journal {
  public:
   explicit Journal(std::string path) : path_(std::move(path)) {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
     if (fd_ < 0) ThrowErrno("cannot open", path_);
+    writer_ = std::thread([this] { WriteLoop(); });
   }
   ~Journal() {
-    if (fd_ >= 0) ::close(fd_);
+    try {
+      Close();
+    } catch (...) {  // already failing: the first error is the one reported
+    }
   }
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
+  /// Queue one line (with its line break). Throws if an earlier write failed.
   void Append(const std::string& line) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    WriteAll(fd_, line, path_);
-    if (::fdatasync(fd_) != 0) ThrowErrno("cannot sync", path_);
+    if (error_) std::rethrow_exception(error_);
+    pending_ += line;
+    cv_.notify_one();
+  }
+
+  /// Write and sync everything queued, stop the writer, close. Re-throws a write error.
+  void Close() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+      cv_.notify_one();
+    }
+    if (writer_.joinable()) writer_.join();
+    if (fd_ >= 0) {
+      ::close(fd_);
+      fd_ = -1;
+    }
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
 
  private:
+  void WriteLoop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      cv_.wait(lock, [this] { return !pending_.empty() || closing_; });
+      if (pending_.empty()) return;  // closing, nothing left
+      std::string batch;
+      batch.swap(pending_);
+      lock.unlock();
+      try {
+        WriteAll(fd_, batch, path_);
+        if (::fdatasync(fd_) != 0) ThrowErrno("cannot sync", path_);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        return;
+      }
+      lock.lock();
+    }
+  }
+
   std::string path_;
   int fd_ = -1;
   std::mutex mutex_;
+  std::condition_variable cv_;
+  std::string pending_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::thread writer_;
 };
 
 /// Journal rows by run id (the last one wins); `header` must match the journal's first line.
@@ -155,9 +204,10 @@ SweepOutcome WriteSummary(const std::string& out_dir, const std::vector<std::str
     if (fields[status_col] == kStatusCompleted) ++o.completed;
     ++o.rows;
   }
+  // Derived from the durable journal: atomic (never a truncated file), not worth an fsync.
   o.summary_path = (fs::path(out_dir) / "summary.csv").string();
-  WriteFileDurable(o.summary_path, summary);
-  WriteFileDurable((fs::path(out_dir) / "timing.csv").string(), timing);
+  WriteFileAtomic(o.summary_path, summary);
+  WriteFileAtomic((fs::path(out_dir) / "timing.csv").string(), timing);
   return o;
 }
 
@@ -313,7 +363,7 @@ void ParallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>
   if (tick) tick();
 }
 
-void WriteFileDurable(const std::string& path, const std::string& content) {
+void WriteFileDurable(const std::string& path, const std::string& content, bool sync_directory) {
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) ThrowErrno("cannot write", tmp);
@@ -332,14 +382,14 @@ void WriteFileDurable(const std::string& path, const std::string& content) {
     errno = err;
     ThrowErrno("cannot rename " + tmp + " to", path);
   }
-  SyncDirectory(fs::path(path).parent_path());
+  if (sync_directory) SyncDirectory(fs::path(path).parent_path());
 }
 
 SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
-  CheckSweepParameters(spec, options.search_dirs);
+  const std::string resolved_probes = CheckSweepParameters(spec, options.search_dirs);
   const std::vector<std::string> params = ParameterColumns(spec);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
-  const std::string fingerprint = SweepFingerprint(spec, runs, options.search_dirs);
+  const std::string fingerprint = SweepFingerprint(spec, runs, resolved_probes);
   const int total = static_cast<int>(runs.size());
   const fs::path out(options.out_dir);
   fs::create_directories(out);
@@ -367,7 +417,8 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
         if (options.shard.Contains(id)) rows.emplace(id, std::move(line));
     }
   }
-  WriteFileDurable(json_path, SweepJson(spec, params, runs, fingerprint, options.shard).dump(2) + "\n");
+  // The journal's directory sync below makes this entry durable too.
+  WriteFileDurable(json_path, SweepJson(spec, params, runs, fingerprint, options.shard).dump(2) + "\n", false);
   {
     // Rewrite the journal with only its complete rows, so appends never continue a cut line.
     std::string text = header + "\n";
@@ -403,6 +454,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
         ++done;
       },
       [&] { progress.Tick(done.load(), failed.load(), false); }, progress.Period());
+  journal.Close();
   progress.Tick(done.load(), failed.load(), true);
   o.ran = done.load();
 
@@ -469,7 +521,7 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   fs::create_directories(out_dir);
   nlohmann::ordered_json merged = nlohmann::ordered_json::parse(ReadFile((fs::path(dirs[0]) / "sweep.json").string()));
   merged["shard"] = {{"index", 1}, {"count", 1}};
-  WriteFileDurable((fs::path(out_dir) / "sweep.json").string(), merged.dump(2) + "\n");
+  WriteFileDurable((fs::path(out_dir) / "sweep.json").string(), merged.dump(2) + "\n", false);
   std::string text = header + "\n";
   for (const auto& [id, line] : rows) text += line + "\n";
   WriteFileDurable((fs::path(out_dir) / "journal.csv").string(), text);

@@ -75,7 +75,8 @@ int ResolveJobs(int jobs);
 void ParallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& task,
                  const std::function<void()>& tick = {}, double tick_period = 1.0);
 
-/// Write `content` to `path` durably: temp file, fsync, rename, fsync of the directory.
-void WriteFileDurable(const std::string& path, const std::string& content);
+/// Write `content` to `path` durably: temp file, fsync, rename, and (unless told not to) fsync of
+/// the directory, which makes the new name itself durable.
+void WriteFileDurable(const std::string& path, const std::string& content, bool sync_directory = true);
 
 }  // namespace mambosim

@@ -7,10 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -316,8 +314,9 @@ LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>
   return lo;
 }
 
-void CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs) {
+std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs) {
   const std::vector<std::string> cols = ParameterColumns(spec);
+  std::string resolved;
   std::vector<GridBlock> blocks = spec.grid;
   if (blocks.empty()) blocks.emplace_back();
   for (const auto& block : blocks) {
@@ -335,7 +334,7 @@ void CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>&
     for (std::size_t i = 0; i < spec.overrides.size(); ++i)
       lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
     try {
-      LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs));
+      resolved += ResolvedYaml(LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs)));
     } catch (const ConfigError& e) {
       // Which sweep entry caused it: overrides name themselves ("--set key=value").
       std::string key;
@@ -355,29 +354,18 @@ void CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>&
       throw ConfigError(spec.file, line, at, fmt::format("rejected by the base scenario {}: {}", spec.scenario, e.what()));
     }
   }
+  return resolved;
 }
 
 std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                             const std::vector<std::string>& search_dirs) {
+                             const std::string& resolved_probes) {
   const std::vector<std::string> cols = ParameterColumns(spec);
   std::string text = "mambosim sweep v1\n" + Join(cols, "\x1f") + "\n";
   for (const auto& run : runs) {
     const LoadOptions lo = RunLoadOptions(spec, cols, run, {});
     text += fmt::format("{}\t{}\t{}\n", run.id, lo.controller, Join(lo.overrides, "\x1f"));
   }
-  LoadOptions base;
-  base.controller = spec.controller;
-  base.search_dirs = search_dirs;
-  for (const auto& [k, v] : spec.overrides) base.overrides.push_back(k + "=" + v);
-  try {
-    text += ResolvedYaml(LoadScenario(spec.scenario, base));
-  } catch (const ConfigError&) {
-    // The base alone may be incomplete (a sweep could supply a required key): hash its text.
-    std::ifstream in(spec.scenario);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text += ss.str();
-  }
+  text += resolved_probes;
   return fmt::format("{:016x}", Fnv1a64(text));
 }
 

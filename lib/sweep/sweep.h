@@ -89,12 +89,14 @@ LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>
 
 /// Fail fast on a typo'd key: load the base scenario once per grid block with the first value of
 /// each parameter (uniform: lo, normal: mean, integer: lo, choice: the first). A ConfigError is
-/// re-thrown naming the sweep file and the line of the parameter it concerns.
-void CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs);
+/// re-thrown naming the sweep file and the line of the parameter it concerns. Returns the resolved
+/// configurations of these probes (ResolvedYaml, concatenated), for SweepFingerprint.
+std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs);
 
 /// Stable hash of what the sweep computes: every run's controller and overrides, and the resolved
-/// base scenario (so editing the scenario or vehicle changes it). 16 hex digits.
+/// probe configurations from CheckSweepParameters (so editing the scenario, the vehicle or a
+/// controller file changes it). 16 hex digits.
 std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                             const std::vector<std::string>& search_dirs);
+                             const std::string& resolved_probes);
 
 }  // namespace mambosim

@@ -1,0 +1,194 @@
+// sweep, merge, regress: the batch commands over lib/sweep.
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "commands.h"
+#include "sweep/baseline.h"
+#include "sweep/runner.h"
+#include "sweep/sweep.h"
+
+namespace mambosim::app {
+namespace {
+namespace fs = std::filesystem;
+
+std::string StatusCounts(const SweepOutcome& o) {
+  std::string s;
+  for (const auto& [status, n] : o.statuses) s += fmt::format("{}{} {}", s.empty() ? "" : ", ", n, status);
+  return s.empty() ? "no rows" : s;
+}
+
+std::string IdList(const std::vector<int>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size() && i < 30; ++i) s += fmt::format("{}{}", i ? ", " : "", ids[i]);
+  if (ids.size() > 30) s += fmt::format(", ... ({} in all)", ids.size());
+  return s;
+}
+
+std::string Num(std::optional<double> v) {
+  if (!v) return "-";
+  return std::isfinite(*v) ? fmt::format("{:.7g}", *v) : std::string("-");
+}
+
+// The regression table: one line per metric, a status line for a run that did not complete.
+// With --update the result column says what the update does instead of pass/FAIL.
+void PrintRegressTable(const std::vector<BaselineCase>& cases, const std::vector<CaseCheck>& checks, bool update) {
+  std::size_t wc = 4, wm = 6;
+  for (const auto& c : cases) wc = std::max(wc, c.name.size());
+  for (const auto& m : MetricColumns()) wm = std::max(wm, std::string(m.name).size());
+  fmt::print("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  {}\n", "case", wc, "metric", wm, "baseline", "now",
+             "delta", "tolerance", "result");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const CaseCheck& k = checks[i];
+    if (k.outcome.status != "completed") {
+      fmt::print("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  FAIL{} {}\n", cases[i].name, wc, "status", wm,
+                 "completed", k.outcome.status, "", "", update ? " (not updated)" : "", k.outcome.message);
+    }
+    for (const auto& m : k.metrics) {
+      const std::string delta = m.baseline && std::isfinite(m.now) ? fmt::format("{:+.3g}", m.now - *m.baseline) : "-";
+      const char* result = update ? (m.baseline && *m.baseline == m.now ? "unchanged" : "updated")
+                           : m.pass ? "pass"
+                           : m.baseline ? "FAIL"
+                                        : "FAIL (no baseline value; run regress --update)";
+      fmt::print("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  {}\n", cases[i].name, wc, m.metric, wm,
+                 Num(m.baseline), Num(m.now), delta, fmt::format("±{:.3g}", m.allowed), result);
+    }
+  }
+}
+
+}  // namespace
+
+void AddSweepCommands(CLI::App& app) {
+  // ---- sweep ----
+  struct SweepArgs {
+    std::string file, out, shard;
+    int jobs = 0;
+    bool resume = false, save_runs = false, quiet = false, dry_run = false;
+  };
+  auto sa = std::make_shared<SweepArgs>();
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a parameter sweep (grid and/or seeded random samples) in parallel");
+  sweep->add_option("sweep", sa->file, "Sweep YAML file (docs/sweeps.md)")->required();
+  sweep->add_option("--jobs,-j", sa->jobs, "Parallel runs (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_option("--out", sa->out, "Output directory (default sweeps/<name>, or sweeps/<name>-shard-K-of-N)");
+  sweep->add_option("--shard", sa->shard, "Run only shard K of N (1-based): the run ids with id % N == K-1");
+  sweep->add_flag("--resume", sa->resume, "Continue the sweep in --out: skip runs already in its journal");
+  sweep->add_flag("--save-runs", sa->save_runs, "Also write every run's outputs to DIR/runs/<id>/");
+  sweep->add_flag("--quiet", sa->quiet, "No progress on stderr, no summary on stdout");
+  sweep->add_flag("--dry-run", sa->dry_run,
+                  "Check the sweep file and the parameter keys, list the runs (of the shard); run nothing");
+  sweep->footer(
+      "Writes DIR/summary.csv (one row per run, sorted by run id), DIR/timing.csv (wall times),\n"
+      "DIR/journal.csv (crash-safe, one fsync'ed line per finished run) and DIR/sweep.json.\n"
+      "Exit codes: 0 all runs completed; 1 some run did not complete (its row says why);\n"
+      "2 bad sweep file, bad option or DIR holds another sweep.");
+  sweep->callback([sa] {
+    const SweepSpec spec = LoadSweep(sa->file);
+    SweepOptions o;
+    o.jobs = sa->jobs;
+    o.resume = sa->resume;
+    o.save_runs = sa->save_runs;
+    o.progress = !sa->quiet;
+    o.search_dirs = {MAMBOSIM_DATA_DIR};
+    if (!sa->shard.empty()) o.shard = ParseShard(sa->shard);
+    if (sa->dry_run) {
+      CheckSweepParameters(spec, o.search_dirs);
+      const auto columns = ParameterColumns(spec);
+      const auto runs = ExpandSweep(spec);
+      fmt::print("{}: {} runs of {}; parameters: {}\n", spec.name, runs.size(), spec.scenario,
+                 fmt::join(columns, ", "));
+      for (const auto& run : runs) {
+        if (!o.shard.Contains(run.id)) continue;
+        const LoadOptions lo = RunLoadOptions(spec, columns, run, {});
+        fmt::print("  {:>5}{}", run.id, lo.controller.empty() ? "" : " --controller " + lo.controller);
+        for (const auto& ov : lo.overrides) fmt::print(" --set '{}'", ov);
+        fmt::print("\n");
+      }
+      return;
+    }
+    o.out_dir = !sa->out.empty() ? sa->out
+                : o.shard.count > 1
+                    ? (fs::path("sweeps") / fmt::format("{}-shard-{}-of-{}", spec.name, o.shard.index, o.shard.count)).string()
+                    : (fs::path("sweeps") / spec.name).string();
+    const SweepOutcome r = RunSweep(spec, o);
+    if (!sa->quiet) {
+      const std::string shard =
+          o.shard.count > 1 ? fmt::format(" (shard {}/{}: {} runs)", o.shard.index, o.shard.count, r.selected) : "";
+      fmt::print("{}: {} runs{}, {} run now, {} already done; {}\n  summary: {}\n", spec.name, r.total, shard, r.ran,
+                 r.skipped, StatusCounts(r), r.summary_path);
+    }
+    ExitCode() = r.AllCompleted() ? kExitOk : kExitRunFailed;
+  });
+
+  // ---- merge ----
+  struct MergeArgs {
+    std::vector<std::string> dirs;
+    std::string out;
+  };
+  auto ma = std::make_shared<MergeArgs>();
+  CLI::App* merge = app.add_subcommand("merge", "Union the shard directories of one sweep into one summary");
+  merge->add_option("dirs", ma->dirs, "Shard output directories (each written by sweep --shard K/N)")->required();
+  merge->add_option("--out", ma->out, "Merged output directory (an unsharded sweep directory)")->required();
+  merge->footer(
+      "The merged summary.csv is byte-identical to an unsharded run's. Refuses directories of different\n"
+      "sweeps (sweep.json fingerprints) and run ids present in two directories; lists missing run ids\n"
+      "(sweep --resume --out DIR then runs just those).\n"
+      "Exit codes: 0 every run present and completed; 1 runs missing or not completed; 2 mismatched shards.");
+  merge->callback([ma] {
+    const SweepOutcome r = MergeSweeps(ma->dirs, ma->out);
+    fmt::print("merged {} directories: {} of {} runs; {}\n  summary: {}\n", ma->dirs.size(), r.rows, r.total,
+               StatusCounts(r), r.summary_path);
+    if (!r.missing.empty()) fmt::print(stderr, "mambosim merge: {} runs missing: {}\n", r.missing.size(), IdList(r.missing));
+    ExitCode() = r.AllCompleted() ? kExitOk : kExitRunFailed;
+  });
+
+  // ---- regress ----
+  struct RegressArgs {
+    std::vector<std::string> paths;
+    bool update = false;
+    int jobs = 0;
+  };
+  auto ra = std::make_shared<RegressArgs>();
+  CLI::App* regress = app.add_subcommand("regress", "Re-run stored baseline cases and compare metrics within tolerances");
+  regress->add_option("baselines", ra->paths, "Baseline directory (its *.yaml files) or baseline files")->required();
+  regress->add_flag("--update", ra->update, "Rewrite the stored values with this build's (tolerances and comments kept)");
+  regress->add_option("--jobs,-j", ra->jobs, "Parallel cases (default: all cores)")->check(CLI::NonNegativeNumber);
+  regress->footer(
+      "A metric passes when |now - value| <= max(abs_tol, rel_tol*|value|) (tests/baselines/README.md).\n"
+      "Exit codes: 0 no regression; 1 a metric out of tolerance, a missing value, or a run that did not\n"
+      "complete (with --update: a case that did not complete, nothing written for it); 2 bad baseline file.");
+  regress->callback([ra] {
+    std::vector<BaselineCase> cases;
+    for (const auto& f : FindBaselineFiles(ra->paths)) cases.push_back(LoadBaseline(f));
+    std::vector<RunOutcome> outcomes(cases.size());
+    const std::vector<std::string> search_dirs{MAMBOSIM_DATA_DIR};
+    ParallelFor(cases.size(), ra->jobs, [&](std::size_t i) { outcomes[i] = RunBaselineCase(cases[i], search_dirs); });
+    std::vector<CaseCheck> checks;
+    for (std::size_t i = 0; i < cases.size(); ++i) checks.push_back(CheckBaseline(cases[i], outcomes[i]));
+    PrintRegressTable(cases, checks, ra->update);
+    int failed = 0;
+    if (ra->update) {
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (outcomes[i].status != "completed") {
+          fmt::print(stderr, "mambosim regress: {}: run {} ({}); not updated\n", cases[i].file, outcomes[i].status,
+                     outcomes[i].message);
+          ++failed;
+          continue;
+        }
+        UpdateBaseline(cases[i], outcomes[i].report);
+        fmt::print("updated {} ({} metrics)\n", cases[i].file, cases[i].metrics.size());
+      }
+    } else {
+      for (const auto& k : checks) failed += k.pass ? 0 : 1;
+      fmt::print("{} cases: {}\n", cases.size(), failed ? fmt::format("{} regressed", failed) : std::string("no regression"));
+    }
+    ExitCode() = failed ? kExitRunFailed : kExitOk;
+  });
+}
+
+}  // namespace mambosim::app

@@ -1,0 +1,70 @@
+#pragma once
+/// Regression baselines (tests/baselines/*.yaml, one case per file): a scenario, a controller,
+/// optional overrides, and per metric a stored value with a tolerance. `mambosim regress` re-runs
+/// each case and compares; --update rewrites the stored values in place (DESIGN.md §9).
+///
+/// A metric passes when its run completed and |now − value| ≤ max(abs_tol, rel_tol·|value|)
+/// (either tolerance may be omitted, not both). A value that is missing or null fails until
+/// --update fills it in.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep/summary.h"
+
+namespace mambosim {
+
+struct BaselineMetric {
+  std::string name;               // a summary.csv metric column (MetricColumns())
+  int line = 0;
+  std::optional<double> value;    // nullopt: not recorded yet
+  std::optional<double> abs_tol;  // in the metric's unit
+  std::optional<double> rel_tol;  // fraction of |value|
+  /// The largest |now − value| that passes.
+  double Allowed() const;
+};
+
+struct BaselineCase {
+  std::string file;         // the baseline file
+  std::string name;         // file stem
+  std::string scenario;     // resolved relative to the baseline file
+  std::string controller;   // "" = the scenario's own
+  std::vector<std::string> overrides;  // "key=value"
+  std::vector<BaselineMetric> metrics;
+};
+
+/// Parse one baseline file strictly (ConfigError with file, key, line).
+BaselineCase LoadBaseline(const std::string& path);
+
+/// The baseline files named by `paths`: a file as is, a directory's *.yaml files sorted by name.
+std::vector<std::string> FindBaselineFiles(const std::vector<std::string>& paths);
+
+struct MetricCheck {
+  std::string metric;
+  std::optional<double> baseline;
+  double now = 0.0;          // NaN when the run produced no report
+  double allowed = 0.0;
+  bool pass = false;
+};
+
+struct CaseCheck {
+  RunOutcome outcome;
+  std::vector<MetricCheck> metrics;
+  bool pass = false;          // completed and every metric passes
+};
+
+/// Compare a case's run against its stored values.
+CaseCheck CheckBaseline(const BaselineCase& c, const RunOutcome& outcome);
+
+/// Run a case (LoadOptions from the case; `search_dirs` for --controller NAME).
+RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs);
+
+/// `text` (the baseline file) with each metric's value replaced by the run's, everything else
+/// (comments, tolerances, layout) kept. A missing value key is inserted.
+std::string UpdatedBaselineText(const std::string& text, const BaselineCase& c, const RunReport& report);
+
+/// Rewrite the case's file with the run's values (atomically). The run must have completed.
+void UpdateBaseline(const BaselineCase& c, const RunReport& report);
+
+}  // namespace mambosim

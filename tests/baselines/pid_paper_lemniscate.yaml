@@ -1,0 +1,20 @@
+# Regression baseline: scenarios/paper_lemniscate.yaml flown by the Simulink-style PID. Tolerances are
+# explained in README.md here: relative 1e-3 on tracking metrics (integrator error ~1e-6
+# relative, platform round-off ~1e-12; a real regression moves them by percent), an absolute floor
+# for metrics that are ~0. Refresh the values with: mambosim regress tests/baselines --update
+scenario: ../../scenarios/paper_lemniscate.yaml
+controller: pid
+metrics:
+  rmse_x_m:            {value: 0.26264923264055906, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_y_m:            {value: 0.36798215394927497, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_z_m:            {value: 0.04704118180283801, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_3d_m:           {value: 0.45454192085794476, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  max_error_m:         {value: 0.6785581436562186, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  final_error_m:       {value: 0.6290514185687335, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_velocity_mps:   {value: 0.41651123190262773, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rms_attitude_deg:    {value: 2.764993634286082, rel_tol: 1.0e-3, abs_tol: 1.0e-4}
+  rms_thrust_n:        {value: 0.6209071465640468, rel_tol: 1.0e-4}
+  rms_torque_nm:       {value: 3.859607274599726e-05, rel_tol: 1.0e-3, abs_tol: 1.0e-9}
+  saturation_fraction: {value: 0, abs_tol: 2.0e-3}
+  cvode_steps:         {value: 8244, rel_tol: 2.0e-2}
+  cvode_rhs_evals:     {value: 14493, rel_tol: 2.0e-2}

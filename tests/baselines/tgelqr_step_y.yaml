@@ -1,0 +1,20 @@
+# Regression baseline: scenarios/step_y.yaml flown by tgelqr. Tolerances are
+# explained in README.md here: relative 1e-3 on tracking metrics (integrator error ~1e-6
+# relative, platform round-off ~1e-12; a real regression moves them by percent), an absolute floor
+# for metrics that are ~0. Refresh the values with: mambosim regress tests/baselines --update
+scenario: ../../scenarios/step_y.yaml
+controller: tgelqr
+metrics:
+  rmse_x_m:            {value: 1.4027074056108166e-16, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_y_m:            {value: 0.26863572818084963, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_z_m:            {value: 0.0017926595343152728, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_3d_m:           {value: 0.26864170950070526, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  max_error_m:         {value: 1, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  final_error_m:       {value: 0.0045664910389411175, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rmse_velocity_mps:   {value: 0.1675529545444985, rel_tol: 1.0e-3, abs_tol: 1.0e-6}
+  rms_attitude_deg:    {value: 0.7540345602512494, rel_tol: 1.0e-3, abs_tol: 1.0e-4}
+  rms_thrust_n:        {value: 0.6180839480796201, rel_tol: 1.0e-4}
+  rms_torque_nm:       {value: 8.043562169627981e-05, rel_tol: 1.0e-3, abs_tol: 1.0e-9}
+  saturation_fraction: {value: 0, abs_tol: 2.0e-3}
+  cvode_steps:         {value: 4720, rel_tol: 2.0e-2}
+  cvode_rhs_evals:     {value: 5563, rel_tol: 2.0e-2}

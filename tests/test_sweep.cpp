@@ -1,0 +1,407 @@
+// Sweeps: expansion order, reproducible sampling, failures as rows, determinism across --jobs,
+// shards + merge == unsharded byte for byte, crash-safe resume, strict sweep files; baselines.
+// Runs are 1 s flights so the whole suite stays fast.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "sweep/baseline.h"
+#include "sweep/runner.h"
+#include "sweep/summary.h"
+#include "sweep/sweep.h"
+#include "test_helpers.h"
+
+namespace mambosim {
+namespace {
+namespace fs = std::filesystem;
+using testing::SourcePath;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mambosim_sweep_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A 1 s step response: short, but with non-trivial metrics.
+    std::ofstream(dir_ / "base.yaml") << "name: quick_step\n"
+                                      << "duration: 1.0\n"
+                                      << "vehicle: " << SourcePath("configs/vehicles/mambo.yaml") << "\n"
+                                      << "controller: " << SourcePath("configs/controllers/pid.yaml") << "\n"
+                                      << "reference:\n  type: step\n  position: [0, 0, -1]\n"
+                                      << "  step: [0.2, 0, 0]\n  step_time: 0.2\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string WriteSweep(const std::string& body, const std::string& name = "sweep.yaml") {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << "scenario: base.yaml\n" << body;
+    return p.string();
+  }
+  SweepOptions Options(const std::string& out, int jobs = 2) const {
+    SweepOptions o;
+    o.jobs = jobs;
+    o.out_dir = (dir_ / out).string();
+    o.progress = false;
+    o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+    return o;
+  }
+  ConfigError ErrorOf(const std::string& body) {
+    const std::string path = WriteSweep(body, "bad.yaml");
+    try {
+      const SweepSpec spec = LoadSweep(path);
+      CheckSweepParameters(spec, {MAMBOSIM_SOURCE_DIR});
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no ConfigError for:\n" << body;
+    return ConfigError("", 0, "", "");
+  }
+
+  // Six runs: a 2-point grid (with the controller as a parameter) × 3 noise samples.
+  static constexpr const char* kSixRuns =
+      "grid:\n"
+      "  controller: [pid]\n"
+      "  controller.gains.xy.p: [0.2, 0.24]\n"
+      "random:\n"
+      "  samples: 3\n"
+      "  seed: 7\n"
+      "  parameters:\n"
+      "    sensor.position_noise: {uniform: [0.0, 0.002]}\n"
+      "    sensor.seed: {integer: [1, 1000]}\n";
+
+  fs::path dir_;
+};
+
+TEST_F(SweepTest, GridIsCartesianProductFirstKeySlowest) {
+  // GIVEN two grid blocks and 2 random samples
+  const SweepSpec spec = LoadSweep(WriteSweep(
+      "grid:\n"
+      "  - vehicle.mass: [0.06, 0.07]\n"
+      "    disturbance.wind: [[0, 0, 0], [1, 0, 0], [0, 1e0, 0]]\n"
+      "  - controller.gains.xy.p: [0.3]\n"
+      "random:\n  samples: 2\n  seed: 1\n  parameters:\n    sensor.rate_noise: {uniform: [0, 1]}\n"));
+  // WHEN expanded
+  const auto cols = ParameterColumns(spec);
+  const auto runs = ExpandSweep(spec);
+  // THEN columns follow first appearance, runs = (2·3 + 1) grid points × 2 samples, last key fastest
+  ASSERT_EQ(cols, (std::vector<std::string>{"vehicle.mass", "disturbance.wind", "controller.gains.xy.p",
+                                            "sensor.rate_noise"}));
+  ASSERT_EQ(runs.size(), 14u);
+  const std::vector<std::pair<std::string, std::string>> expected_points = {
+      {"0.06", "[0, 0, 0]"}, {"0.06", "[1, 0, 0]"}, {"0.06", "[0, 1, 0]"},
+      {"0.07", "[0, 0, 0]"}, {"0.07", "[1, 0, 0]"}, {"0.07", "[0, 1, 0]"}};
+  for (std::size_t p = 0; p < expected_points.size(); ++p) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      const SweepRun& r = runs[2 * p + s];
+      EXPECT_EQ(r.id, static_cast<int>(2 * p + s));
+      EXPECT_EQ(*r.values[0], expected_points[p].first);
+      EXPECT_EQ(*r.values[1], expected_points[p].second);
+      EXPECT_FALSE(r.values[2].has_value());
+      // Sample s has the same draw at every grid point (common random numbers).
+      EXPECT_EQ(*r.values[3], *runs[s].values[3]);
+    }
+  }
+  EXPECT_FALSE(runs[12].values[0].has_value());
+  EXPECT_EQ(*runs[12].values[2], "0.3");
+  EXPECT_NE(*runs[12].values[3], *runs[13].values[3]);
+  // The controller column selects the controller; other values become --set overrides in order.
+  const LoadOptions lo = RunLoadOptions(spec, cols, runs[3], {});
+  EXPECT_EQ(lo.overrides, (std::vector<std::string>{"vehicle.mass=0.06", "disturbance.wind=[1, 0, 0]",
+                                                    "sensor.rate_noise=" + *runs[3].values[3]}));
+}
+
+TEST_F(SweepTest, RandomSamplesReproducibleAndWithinBounds) {
+  RandomParameter u{"a.b", 0, Distribution::kUniform, -2.0, 3.0, {}};
+  RandomParameter n{"a.c", 0, Distribution::kNormal, 1.0, 0.5, {}};
+  RandomParameter k{"a.d", 0, Distribution::kInteger, 5.0, 9.0, {}};
+  RandomParameter c{"a.e", 0, Distribution::kChoice, 0.0, 0.0, {"x", "y", "z"}};
+  constexpr int kSamples = 4000;
+  double sum = 0.0, sum_sq = 0.0;
+  std::set<std::string> ints, choices;
+  for (int s = 0; s < kSamples; ++s) {
+    const double vu = std::stod(SampleValue(u, 42, s));
+    EXPECT_GE(vu, -2.0);
+    EXPECT_LE(vu, 3.0);
+    const double vn = std::stod(SampleValue(n, 42, s));
+    sum += vn;
+    sum_sq += vn * vn;
+    const int vk = std::stoi(SampleValue(k, 42, s));
+    EXPECT_GE(vk, 5);
+    EXPECT_LE(vk, 9);
+    ints.insert(SampleValue(k, 42, s));
+    choices.insert(SampleValue(c, 42, s));
+    // A pure function of (seed, sample, key).
+    EXPECT_EQ(SampleValue(u, 42, s), SampleValue(u, 42, s));
+  }
+  EXPECT_EQ(ints.size(), 5u);     // every integer in [5, 9] drawn
+  EXPECT_EQ(choices.size(), 3u);  // every choice drawn
+  // Normal moments: with 4000 samples the standard errors are 0.008 (mean) and ~0.006 (std).
+  const double mean = sum / kSamples, sd = std::sqrt(sum_sq / kSamples - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.05);
+  EXPECT_NEAR(sd, 0.5, 0.05);
+  EXPECT_NE(SampleValue(u, 42, 0), SampleValue(u, 43, 0));
+  // Whole sweeps: same file → same runs; adding a parameter leaves the others' draws alone.
+  const std::string one = "random:\n  samples: 5\n  seed: 3\n  parameters:\n    sensor.rate_noise: {uniform: [0, 1]}\n";
+  const std::string two = one + "    sensor.position_noise: {normal: [0, 1]}\n";
+  const auto r1 = ExpandSweep(LoadSweep(WriteSweep(one, "one.yaml")));
+  const auto r1b = ExpandSweep(LoadSweep(WriteSweep(one, "one_again.yaml")));
+  const auto r2 = ExpandSweep(LoadSweep(WriteSweep(two, "two.yaml")));
+  ASSERT_EQ(r1.size(), 5u);
+  for (std::size_t i = 0; i < r1.size(); ++i) {
+    EXPECT_EQ(r1[i].values, r1b[i].values);
+    EXPECT_EQ(r1[i].values[0], r2[i].values[0]);
+  }
+}
+
+TEST_F(SweepTest, FailingRunsAreRowsAndTheOthersComplete) {
+  // GIVEN a run diving at 8 m/s from 1 m (more than the thrust can stop: a ground strike) and a
+  // run with a negative mass (rejected by the config); only the first values are checked up front
+  const std::string path = WriteSweep(
+      "overrides:\n  duration: 1.5\n"
+      "grid:\n"
+      "  - initial_state.velocity_offset: [[0, 0, 0], [0, 0, 8]]\n"
+      "  - vehicle.mass: [0.07, -1.0]\n");
+  // WHEN swept
+  const SweepOutcome o = RunSweep(LoadSweep(path), Options("out"));
+  // THEN every run has a row: one crashed, one is a config error, the other two completed
+  EXPECT_EQ(o.rows, 4);
+  EXPECT_EQ(o.completed, 2);
+  EXPECT_FALSE(o.AllCompleted());
+  EXPECT_EQ(o.statuses.count("crashed"), 1u);
+  EXPECT_EQ(o.statuses.count("config_error"), 1u);
+  std::ifstream in(o.summary_path);
+  std::string line;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> f;
+  while (std::getline(in, line)) {
+    ASSERT_TRUE(SplitCsvLine(line, f));
+    rows.push_back(f);
+  }
+  ASSERT_EQ(rows.size(), 5u);
+  const std::size_t status = StatusColumn({"initial_state.velocity_offset", "vehicle.mass"});
+  EXPECT_EQ(rows[0][status], "status");
+  EXPECT_EQ(rows[1][status], "completed");
+  EXPECT_EQ(rows[2][status], "crashed");
+  EXPECT_EQ(rows[2][1], "[0, 0, 8]");
+  EXPECT_FALSE(rows[2].back().empty());  // why it ended
+  EXPECT_EQ(rows[3][status], "completed");
+  EXPECT_EQ(rows[3][1], "");  // not a parameter of this block
+  EXPECT_EQ(rows[4][status], "config_error");
+  EXPECT_NE(rows[4].back().find("vehicle.mass"), std::string::npos) << rows[4].back();
+  EXPECT_EQ(rows[4][status + 1], "");  // no metrics for a run that never started
+}
+
+TEST_F(SweepTest, ResultsDoNotDependOnJobs) {
+  const SweepSpec spec = LoadSweep(WriteSweep(kSixRuns));
+  const SweepOutcome a = RunSweep(spec, Options("jobs1", 1));
+  const SweepOutcome b = RunSweep(spec, Options("jobs2", 2));
+  EXPECT_EQ(a.rows, 6);
+  EXPECT_TRUE(a.AllCompleted());
+  EXPECT_EQ(ReadText(a.summary_path), ReadText(b.summary_path));
+}
+
+TEST_F(SweepTest, MergedShardsEqualUnshardedByteForByte) {
+  const SweepSpec spec = LoadSweep(WriteSweep(kSixRuns));
+  const SweepOutcome whole = RunSweep(spec, Options("whole"));
+  std::vector<std::string> shard_dirs;
+  for (int k = 1; k <= 3; ++k) {
+    SweepOptions o = Options("shard" + std::to_string(k));
+    o.shard = ParseShard(std::to_string(k) + "/3");
+    const SweepOutcome s = RunSweep(spec, o);
+    EXPECT_EQ(s.rows, 2);  // ids k-1 and k+2
+    shard_dirs.push_back(o.out_dir);
+  }
+  const SweepOutcome merged = MergeSweeps(shard_dirs, (dir_ / "merged").string());
+  EXPECT_TRUE(merged.missing.empty());
+  EXPECT_TRUE(merged.AllCompleted());
+  EXPECT_EQ(ReadText(whole.summary_path), ReadText(merged.summary_path));
+  // Wall times are kept per run, beside the summary.
+  const std::string timing = ReadText(dir_ / "merged" / "timing.csv");
+  EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'), 7);
+}
+
+TEST_F(SweepTest, ResumeAfterCrashRerunsOnlyMissingRuns) {
+  const SweepSpec spec = LoadSweep(WriteSweep(kSixRuns));
+  const SweepOutcome whole = RunSweep(spec, Options("whole"));
+  // GIVEN a crashed sweep: its journal has the header, rows 4 and 1, and half of row 2
+  const fs::path crashed = dir_ / "crashed";
+  fs::create_directories(crashed);
+  fs::copy_file(dir_ / "whole" / "sweep.json", crashed / "sweep.json");
+  std::map<int, std::string> lines;
+  {
+    std::ifstream in(dir_ / "whole" / "journal.csv");
+    std::string line, header;
+    std::getline(in, header);
+    lines[-1] = header;
+    while (std::getline(in, line)) lines[std::stoi(line)] = line;
+  }
+  std::ofstream(crashed / "journal.csv") << lines[-1] << "\n" << lines[4] << "\n" << lines[1] << "\n"
+                                         << lines[2].substr(0, lines[2].size() / 2);
+  // WHEN resumed
+  SweepOptions o = Options("crashed");
+  o.resume = true;
+  const SweepOutcome r = RunSweep(spec, o);
+  // THEN only the 4 missing runs ran and the summary is the uninterrupted one
+  EXPECT_EQ(r.skipped, 2);
+  EXPECT_EQ(r.ran, 4);
+  EXPECT_EQ(ReadText(whole.summary_path), ReadText(r.summary_path));
+  // A second resume has nothing to do.
+  EXPECT_EQ(RunSweep(spec, o).ran, 0);
+  // Without --resume, or with another sweep, the directory is refused.
+  EXPECT_THROW(RunSweep(spec, Options("crashed")), std::runtime_error);
+  const SweepSpec other = LoadSweep(WriteSweep("grid:\n  controller.gains.xy.p: [0.2]\n", "other.yaml"));
+  EXPECT_THROW(RunSweep(other, o), std::runtime_error);
+}
+
+TEST_F(SweepTest, MergeRejectsOtherSweepsAndReportsMissingIds) {
+  const SweepSpec spec = LoadSweep(WriteSweep(kSixRuns));
+  std::vector<std::string> dirs;
+  for (int k : {1, 3}) {
+    SweepOptions o = Options("shard" + std::to_string(k));
+    o.shard = ParseShard(std::to_string(k) + "/3");
+    RunSweep(spec, o);
+    dirs.push_back(o.out_dir);
+  }
+  // Shard 2/3 is missing: ids 1 and 4.
+  const SweepOutcome m = MergeSweeps(dirs, (dir_ / "merged").string());
+  EXPECT_EQ(m.missing, (std::vector<int>{1, 4}));
+  EXPECT_FALSE(m.AllCompleted());
+  // The same shard twice: duplicate ids.
+  EXPECT_THROW(MergeSweeps({dirs[0], dirs[0]}, (dir_ / "dup").string()), ConfigError);
+  // A shard of another sweep.
+  SweepOptions o = Options("other");
+  RunSweep(LoadSweep(WriteSweep("grid:\n  controller.gains.xy.p: [0.2, 0.3]\n", "other.yaml")), o);
+  try {
+    MergeSweeps({dirs[0], o.out_dir}, (dir_ / "mixed").string());
+    ADD_FAILURE() << "merged shards of different sweeps";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "fingerprint");
+    EXPECT_NE(std::string(e.what()).find("different sweep"), std::string::npos);
+  }
+  EXPECT_THROW(ParseShard("0/3"), ConfigError);
+  EXPECT_THROW(ParseShard("4/3"), ConfigError);
+  EXPECT_THROW(ParseShard("1-3"), ConfigError);
+}
+
+TEST_F(SweepTest, SweepFileErrorsNameFileKeyAndLine) {
+  struct Case {
+    std::string body, key;
+    int line;  // 1 = the scenario: line WriteSweep puts first
+    std::string what;
+  };
+  const std::vector<Case> cases = {
+      {"grid:\n  vehicle.mass: [0.06]\nsamples: 3\n", "samples", 4, "unknown key"},
+      {"grid:\n  vehicle.mass: 0.06\n", "grid.vehicle.mass", 3, "non-empty list"},
+      {"grid:\n  vehicle.mass: [0.06, {a: 1}]\n", "grid.vehicle.mass[1]", 3, "expected a value"},
+      {"random:\n  samples: 2\n  parameters:\n    sensor.rate_noise: {uniform: [0, 1]}\n", "random.seed", 3, "missing"},
+      {"random:\n  samples: 2\n  seed: 1\n  parameters:\n    sensor.rate_noise: {uniform: [1, 0]}\n",
+       "random.parameters.sensor.rate_noise.uniform", 6, "lo ≤ hi"},
+      {"random:\n  samples: 2\n  seed: 1\n  parameters:\n    sensor.rate_noise: {gauss: [1, 0]}\n",
+       "random.parameters.sensor.rate_noise.gauss", 6, "unknown key"},
+      {"random:\n  samples: 0\n  seed: 1\n  parameters:\n    sensor.rate_noise: {uniform: [0, 1]}\n",
+       "random.samples", 3, "integer"},
+      // Typo'd config key: caught before anything runs, at the parameter's line.
+      {"grid:\n  vehicle.mass: [0.06]\n  sensor.positon_noise: [0.0, 0.1]\n", "sensor.positon_noise", 4, "unknown key"},
+      {"grid:\n  controller: [no_such_controller]\n", "controller", 3, "no_such_controller"},
+      {"overrides:\n  duration: -1\ngrid:\n  vehicle.mass: [0.06]\n", "duration", 3, "> 0"},
+      {"overrides:\n  vehicle.mass: 1\ngrid:\n  vehicle.mass: [0.06]\n", "vehicle.mass", 5, "one place"},
+  };
+  for (const auto& c : cases) {
+    const ConfigError e = ErrorOf(c.body);
+    EXPECT_EQ(e.file(), (dir_ / "bad.yaml").string()) << c.body;
+    EXPECT_EQ(e.key(), c.key) << c.body << e.what();
+    EXPECT_EQ(e.line(), c.line) << c.body << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+  }
+  // No scenario.
+  std::ofstream(dir_ / "noscen.yaml") << "grid:\n  vehicle.mass: [0.06]\n";
+  EXPECT_THROW(LoadSweep((dir_ / "noscen.yaml").string()), ConfigError);
+}
+
+TEST(SummaryCsv, FieldsRoundTrip) {
+  const std::vector<std::string> f = {"1", "[1, 0, 0]", "say \"hi\"", "", "plain"};
+  std::vector<std::string> back;
+  ASSERT_TRUE(SplitCsvLine(CsvLine(f), back));
+  EXPECT_EQ(back, f);
+  EXPECT_FALSE(SplitCsvLine("1,\"open", back));
+  EXPECT_EQ(FormatNumber(0.1), "0.1");
+  EXPECT_EQ(FormatNumber(22675.0, true), "22675");
+  EXPECT_EQ(FormatNumber(std::nan("")), "");
+}
+
+class BaselineTest : public SweepTest {};
+
+TEST_F(BaselineTest, UpdateFillsMissingValuesThenTheCasePasses) {
+  // GIVEN a new baseline file: one value null, one missing, one in block style, with comments
+  const fs::path file = dir_ / "case.yaml";
+  std::ofstream(file) << "# justification stays\n"
+                      << "scenario: base.yaml\ncontroller: pid\n"
+                      << "overrides:\n  duration: 0.5\n"
+                      << "metrics:\n"
+                      << "  rmse_3d_m: {value: null, rel_tol: 1.0e-3, abs_tol: 1.0e-6}  # comment stays\n"
+                      << "  max_error_m: {rel_tol: 1.0e-3}\n"
+                      << "  cvode_steps:\n    value:\n    rel_tol: 0.01\n";
+  BaselineCase c = LoadBaseline(file.string());
+  const RunOutcome run = RunBaselineCase(c, {MAMBOSIM_SOURCE_DIR});
+  ASSERT_EQ(run.status, "completed") << run.message;
+  // WHEN checked before --update THEN missing values fail
+  EXPECT_FALSE(CheckBaseline(c, run).pass);
+  // WHEN updated
+  UpdateBaseline(c, run.report);
+  const std::string text = ReadText(file);
+  EXPECT_NE(text.find("# justification stays"), std::string::npos);
+  EXPECT_NE(text.find("# comment stays"), std::string::npos);
+  c = LoadBaseline(file.string());
+  // THEN the stored values are this run's, exactly, and the case passes
+  ASSERT_EQ(c.metrics.size(), 3u);
+  EXPECT_EQ(*c.metrics[0].value, run.report.metrics.rmse_position_3d);
+  EXPECT_EQ(*c.metrics[1].value, run.report.metrics.max_position_error);
+  EXPECT_EQ(*c.metrics[2].value, static_cast<double>(run.report.cvode.steps));
+  EXPECT_EQ(*c.metrics[0].rel_tol, 1e-3);
+  EXPECT_TRUE(CheckBaseline(c, RunBaselineCase(c, {MAMBOSIM_SOURCE_DIR})).pass);
+  // A value moved beyond max(abs, rel·|value|) fails; inside it passes.
+  BaselineCase moved = c;
+  moved.metrics[0].value = *c.metrics[0].value * (1.0 + 2e-3);
+  EXPECT_FALSE(CheckBaseline(moved, run).pass);
+  moved.metrics[0].value = *c.metrics[0].value * (1.0 + 5e-4);
+  EXPECT_TRUE(CheckBaseline(moved, run).pass);
+}
+
+TEST_F(BaselineTest, ShippedBaselinesParse) {
+  const auto files = FindBaselineFiles({SourcePath("tests/baselines")});
+  EXPECT_GE(files.size(), 4u);
+  for (const auto& f : files) {
+    const BaselineCase c = LoadBaseline(f);
+    EXPECT_FALSE(c.metrics.empty()) << f;
+  }
+}
+
+TEST_F(BaselineTest, BadBaselineFilesNameKeyAndLine) {
+  std::ofstream(dir_ / "bad.yaml") << "scenario: base.yaml\nmetrics:\n  rmse_3d_m: {value: 1}\n";
+  try {
+    LoadBaseline((dir_ / "bad.yaml").string());
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "metrics.rmse_3d_m");
+    EXPECT_EQ(e.line(), 3);
+  }
+  std::ofstream(dir_ / "bad2.yaml") << "scenario: base.yaml\nmetrics:\n  rmse_4d_m: {value: 1, abs_tol: 1}\n";
+  EXPECT_THROW(LoadBaseline((dir_ / "bad2.yaml").string()), ConfigError);
+}
+
+}  // namespace
+}  // namespace mambosim
