@@ -25,3 +25,9 @@ mambosim_add_test(test_error_state SOURCES test_error_state.cpp DEPS mambosim::c
 mambosim_add_test(test_attitude SOURCES test_attitude.cpp DEPS mambosim::control LABELS unit)
 mambosim_add_test(test_tgelqr SOURCES test_tgelqr.cpp DEPS mambosim::control LABELS unit)
 mambosim_add_test(test_fast_nvector SOURCES test_fast_nvector.cpp DEPS mambosim::integrate SUNDIALS::nvecserial_shared SUNDIALS::cvode_shared LABELS unit)
+
+# The reference command writes the documented columns (and reference.json for waypoints).
+add_test(NAME cli_reference_waypoints
+  COMMAND ${CMAKE_COMMAND} -DMAMBOSIM=$<TARGET_FILE:mambosim> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_reference -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reference.cmake)
+set_tests_properties(cli_reference_waypoints PROPERTIES LABELS config)

@@ -155,12 +155,31 @@ TEST_F(ConfigErrors, ControllerSelectionByName) {
   EXPECT_EQ(LoadScenario(Write(kGood), o).controller.name, "pid");
 }
 
+TEST_F(ConfigErrors, WaypointErrorsAndInfeasibleTrajectoriesAreConfigErrors) {
+  const std::string head = "duration: 5\nreference:\n  type: waypoints\n";
+  const ConfigError one = ErrorOf(Write(head + "  waypoints: [[0, 0, -1]]\n"));
+  EXPECT_EQ(one.key(), "reference");
+  EXPECT_NE(std::string(one.what()).find("at least 2 waypoints"), std::string::npos) << one.what();
+  const ConfigError dup = ErrorOf(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [1, 0, -1]]\n"));
+  EXPECT_NE(std::string(dup.what()).find("[2]"), std::string::npos) << dup.what();
+  const ConfigError times = ErrorOf(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [2, 0, -1]]\n  times: [0, 2, 2]\n"));
+  EXPECT_NE(std::string(times.what()).find("times[2]"), std::string::npos) << times.what();
+  // A 2 m climb in 1 s needs more thrust than the Mambo has: said where and by how much.
+  const ConfigError fast = ErrorOf(Write(head + "  waypoints: [[0, 0, -0.5], [0, 0, -2.5]]\n  times: [0, 1]\n"));
+  EXPECT_EQ(fast.key(), "reference");
+  EXPECT_NE(std::string(fast.what()).find("cannot fly"), std::string::npos) << fast.what();
+  EXPECT_NE(std::string(fast.what()).find("exceeds the maximum"), std::string::npos) << fast.what();
+  EXPECT_NE(std::string(fast.what()).find("%"), std::string::npos) << fast.what();
+}
+
 TEST(Resolved, ReproducesEveryShippedScenarioBitForBit) {
   const fs::path dir = fs::temp_directory_path() / ("mambosim_resolved_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  for (const char* name : {"hover", "step_x", "paper_lemniscate"}) {
+  for (const char* name : {"hover", "step_x", "paper_lemniscate", "waypoints_minsnap"}) {
     // GIVEN a run with overrides that exercise degrees, optionals and non-default enums
-    ScenarioConfig c = LoadShipped(name, "", {"reference.yaw_deg=33.3", "integrator.method=bdf", "duration=3",
+    const std::string yaw = std::string(name) == "waypoints_minsnap" ? "reference.yaw_deg=[0, 10.1, 90, 180, -135, -45, 33.3]"
+                                                                     : "reference.yaw_deg=33.3";
+    ScenarioConfig c = LoadShipped(name, "", {yaw, "integrator.method=bdf", "duration=3",
                                               "controller.model.mass=0.0651", "sensor.position_noise=0.001"});
     const RunResult a = RunScenario(c);
     const fs::path file = dir / (std::string(name) + ".yaml");

@@ -58,6 +58,17 @@ TEST(TgElqrFlight, OptionsBeyondThePaperAllFly) {
   EXPECT_LT(integ.metrics.rmse_position_3d, 0.02);
 }
 
+TEST(TgElqrFlight, FliesTheMinimumSnapWaypointMission) {
+  // GIVEN the shipped indoor mission (7 waypoints, heading changes up to 90° per leg)
+  const RunReport tg = Fly("waypoints_minsnap", "tgelqr");
+  const RunReport pid = Fly("waypoints_minsnap", "pid");
+  std::printf("waypoints_minsnap RMSE: tgelqr %.4g m, pid %.4g m\n", tg.metrics.rmse_position_3d,
+              pid.metrics.rmse_position_3d);
+  // THEN TG-ELQR tracks it within 5 cm RMSE (issue 4), far better than the PID.
+  EXPECT_LT(tg.metrics.rmse_position_3d, 0.05);
+  EXPECT_GT(pid.metrics.rmse_position_3d, 10 * tg.metrics.rmse_position_3d);
+}
+
 TEST(TgElqrFlight, FollowsAYawingCircle) {
   // General yaw: the heading attitude and the correct yaw rate let it fly a circle while turning.
   const RunReport r = Fly("circle_yaw", "tgelqr");
