@@ -1,4 +1,5 @@
 #include "io/config.h"
+#include "io/yaml_file.h"
 
 #include <cmath>
 #include <filesystem>
@@ -629,21 +630,6 @@ void VisitScenario(A& a, ScenarioConfig& c) {
 
 // ---- Composition: files, --controller, --set. ----
 
-YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_from, const std::string& key) {
-  std::ifstream in(path);
-  if (!in) {
-    if (referenced_from.empty()) throw ConfigError(path, 0, "", "cannot open file");
-    throw ConfigError(referenced_from, 0, key, fmt::format("cannot open file '{}'", path));
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    return YAML::Load(ss.str());
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path, e.mark.line + 1, "", fmt::format("YAML syntax error: {}", e.msg));
-  }
-}
-
 /// If tree[key] is a string, replace it by the file it names (relative to `base_dir`).
 void InlineFile(YAML::Node tree, const std::string& key, const fs::path& base_dir, const std::string& scenario_file,
                 Provenance& prov) {
@@ -709,6 +695,21 @@ void ApplyOverride(YAML::Node root, const std::string& spec, Provenance& prov) {
 }
 
 }  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_from, const std::string& key) {
+  std::ifstream in(path);
+  if (!in) {
+    if (referenced_from.empty()) throw ConfigError(path, 0, "", "cannot open file");
+    throw ConfigError(referenced_from, 0, key, fmt::format("cannot open file '{}'", path));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return YAML::Load(ss.str());
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path, e.mark.line + 1, "", fmt::format("YAML syntax error: {}", e.msg));
+  }
+}
 
 ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options) {
   Provenance prov;

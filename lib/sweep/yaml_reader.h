@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "io/config.h"
+#include "io/yaml_file.h"
 
 namespace mambosim::sweep_detail {
 
@@ -45,17 +46,7 @@ class SweepReader {
     throw ConfigError(file_, LineOf(at), key, msg);
   }
 
-  YAML::Node LoadFile() const {
-    std::ifstream in(file_);
-    if (!in) throw ConfigError(file_, 0, "", "cannot open file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    try {
-      return YAML::Load(ss.str());
-    } catch (const YAML::ParserException& e) {
-      throw ConfigError(file_, e.mark.line + 1, "", fmt::format("YAML syntax error: {}", e.msg));
-    }
-  }
+  YAML::Node LoadFile() const { return LoadYamlFile(file_); }
 
   /// The keys of a mapping in document order; rejects duplicates and keys outside `known`.
   std::vector<std::pair<std::string, YAML::Node>> Entries(const YAML::Node& map, const std::string& path,

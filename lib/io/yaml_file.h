@@ -1,0 +1,16 @@
+#pragma once
+/// Reading a YAML file with mambosim's error conventions. For lib/io and lib/sweep (both link
+/// yaml-cpp privately); not part of the public configuration API.
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+namespace mambosim {
+
+/// Parse `path`. A missing file is a ConfigError naming `referenced_from` and `key` when given
+/// (the file and key that named it), else `path`; a syntax error names `path` and its line.
+YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_from = "",
+                        const std::string& key = "");
+
+}  // namespace mambosim
