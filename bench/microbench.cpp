@@ -1,6 +1,9 @@
 // Google Benchmark micro-benchmarks: plant derivative, controller steps, one engine control period.
 #include <cmath>
 
+#include <string>
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include "io/config.h"
@@ -32,8 +35,13 @@ void BM_PlantDerivative(benchmark::State& st) {
 }
 BENCHMARK(BM_PlantDerivative);
 
-void ControllerStep(benchmark::State& st, const std::string& controller) {
-  const ScenarioConfig c = Load("paper_lemniscate", controller);
+void ControllerStep(benchmark::State& st, const std::string& controller,
+                    const std::vector<std::string>& overrides = {}) {
+  LoadOptions o;
+  o.controller = controller;
+  o.overrides = overrides;
+  o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  const ScenarioConfig c = LoadScenario(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
   const VehicleParams v = BuildVehicle(c.vehicle);
   const auto ref = BuildReference(c.reference);
   auto ctrl = BuildController(c.controller, BuildControllerModel(v, c.controller.model));
@@ -44,11 +52,23 @@ void ControllerStep(benchmark::State& st, const std::string& controller) {
     ControlOutput u = ctrl->Step(t, x, f);
     benchmark::DoNotOptimize(u);
     t += 0.005;
-    if (t > 25.0) t = 0.0;
+    if (t > 25.0) {  // wrap around: controllers require time to go forward
+      t = 0.0;
+      ctrl->Reset();
+    }
   }
 }
 void BM_PidStep(benchmark::State& st) { ControllerStep(st, "pid"); }
 BENCHMARK(BM_PidStep);
+void BM_TgElqrStep(benchmark::State& st) { ControllerStep(st, "tgelqr"); }
+BENCHMARK(BM_TgElqrStep);
+void BM_TgElqrIntegralStep(benchmark::State& st) { ControllerStep(st, "tgelqr_integral"); }
+BENCHMARK(BM_TgElqrIntegralStep);
+// Linearisation about the current reference: a CARE solve every step (issue 3's cost question).
+void BM_TgElqrReferenceLinearisationStep(benchmark::State& st) {
+  ControllerStep(st, "tgelqr", {"controller.lqr.linearisation=reference"});
+}
+BENCHMARK(BM_TgElqrReferenceLinearisationStep)->Unit(benchmark::kMicrosecond);
 
 // A whole paper_lemniscate run divided by its 5000 control periods.
 void BM_EngineRun(benchmark::State& st, const std::string& controller) {
@@ -61,6 +81,7 @@ void BM_EngineRun(benchmark::State& st, const std::string& controller) {
                                                             benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_EngineRun, pid, std::string("pid"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EngineRun, tgelqr, std::string("tgelqr"))->Unit(benchmark::kMillisecond);
 
 // One control period in isolation, as the engine does it: reference, controller step, saturation,
 // CVODE to the next instant (the scenario's restart strategy), quaternion renormalisation. Unlike
@@ -75,12 +96,7 @@ void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
   const bool with_rotors = v.motor_time_constant > 0.0;
   Vector4d held = Vector4d::Zero();
   auto rhs = [&](double, const double* y, double* ydot) {
-    const StateDerivative d = CalcTimeDerivatives(v, UnpackState(y, with_rotors), held);
-    Eigen::Map<Vector3d>(ydot + layout::kP) = d.p_I_dot;
-    Eigen::Map<Vector3d>(ydot + layout::kV) = d.v_I_dot;
-    Eigen::Map<Vector4d>(ydot + layout::kQ) = d.q_IB_dot;
-    Eigen::Map<Vector3d>(ydot + layout::kW) = d.w_B_dot;
-    if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = d.rotor_speed_dot;
+    PackDerivative(CalcTimeDerivatives(v, UnpackState(y, with_rotors), held), with_rotors, ydot);
   };
   Eigen::VectorXd y = PackState(x0, with_rotors);
   CvodeIntegrator integrator(static_cast<int>(y.size()), rhs, c.sim.cvode);
@@ -117,6 +133,7 @@ void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
       static_cast<double>(integrator.stats().rhs_evals), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK_CAPTURE(BM_EnginePeriod, pid, std::string("pid"));
+BENCHMARK_CAPTURE(BM_EnginePeriod, tgelqr, std::string("tgelqr"));
 
 // Formatting timeseries.csv of a whole paper_lemniscate run (5001 rows), without the file write.
 void BM_TimeseriesCsv(benchmark::State& st) {

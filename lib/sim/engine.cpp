@@ -41,6 +41,14 @@ State UnpackState(const double* y, bool with_rotors) {
   return x;
 }
 
+void PackDerivative(const StateDerivative& d, bool with_rotors, double* ydot) {
+  Eigen::Map<Vector3d>(ydot + layout::kP) = d.p_I_dot;
+  Eigen::Map<Vector3d>(ydot + layout::kV) = d.v_I_dot;
+  Eigen::Map<Vector4d>(ydot + layout::kQ) = d.q_IB_dot;
+  Eigen::Map<Vector3d>(ydot + layout::kW) = d.w_B_dot;
+  if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = d.rotor_speed_dot;
+}
+
 State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,
                               AttitudeMode mode) {
   const FlatState fs = FlatToState(ref.Evaluate(t), plant.mass, plant.gravity, mode);
@@ -129,12 +137,7 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
     Disturbance d;
     d.force_I = dist.force_I - dist.drag_coefficient * (x.v_I - dist.wind_I);
     d.torque_B = dist.torque_B;
-    const StateDerivative xd = CalcTimeDerivatives(plant, x, held_cmd, d);
-    Eigen::Map<Vector3d>(ydot + layout::kP) = xd.p_I_dot;
-    Eigen::Map<Vector3d>(ydot + layout::kV) = xd.v_I_dot;
-    Eigen::Map<Vector4d>(ydot + layout::kQ) = xd.q_IB_dot;
-    Eigen::Map<Vector3d>(ydot + layout::kW) = xd.w_B_dot;
-    if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = xd.rotor_speed_dot;
+    PackDerivative(CalcTimeDerivatives(plant, x, held_cmd, d), with_rotors, ydot);
   };
 
   Eigen::VectorXd y = PackState(x0, with_rotors);

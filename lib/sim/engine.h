@@ -78,6 +78,8 @@ inline constexpr int kRigidSize = 13, kFullSize = 17;
 }  // namespace layout
 Eigen::VectorXd PackState(const State& x, bool with_rotors);
 State UnpackState(const double* y, bool with_rotors);
+/// Write a derivative in the same layout.
+void PackDerivative(const StateDerivative& d, bool with_rotors, double* ydot);
 
 /// Fly `controller` along `ref` from x0 for options.duration on the plant.
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
