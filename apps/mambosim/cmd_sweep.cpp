@@ -72,7 +72,7 @@ void AddSweepCommands(CLI::App& app) {
   };
   auto sa = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a parameter sweep (grid and/or seeded random samples) in parallel");
-  sweep->add_option("sweep", sa->file, "Sweep YAML file (docs/sweeps.md)")->required();
+  sweep->add_option("sweep", sa->file, "Sweep YAML file (README: Parameter sweeps)")->required();
   sweep->add_option("--jobs,-j", sa->jobs, "Parallel runs (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   sweep->add_option("--out", sa->out, "Output directory (default sweeps/<name>, or sweeps/<name>-shard-K-of-N)");
