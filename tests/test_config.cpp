@@ -172,6 +172,31 @@ TEST_F(ConfigErrors, WaypointErrorsAndInfeasibleTrajectoriesAreConfigErrors) {
   EXPECT_NE(std::string(fast.what()).find("%"), std::string::npos) << fast.what();
 }
 
+TEST_F(ConfigErrors, ReviewFindingsAreConfigErrors) {
+  // Spin must be ±1; a duplicated key is not silently dropped; duration is whole periods;
+  // the metrics window must overlap the run.
+  LoadOptions o;
+  o.overrides = {"vehicle.spin=[1, 0, 1, -1]"};
+  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "vehicle.spin[1]");
+  o.overrides = {"vehicle.spin=[1, 1, 1, 1]"};
+  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("singular allocation"), std::string::npos);
+  const ConfigError dup = ErrorOf(Write(std::string(kGood) + "duration: 3.0\n"));
+  EXPECT_EQ(dup.key(), "duration");
+  EXPECT_EQ(dup.line(), 7);
+  EXPECT_NE(std::string(dup.what()).find("twice"), std::string::npos);
+  o.overrides = {"duration=0.0126"};
+  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "duration");
+  o.overrides = {"duration=1", "control_period=0.3"};
+  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "duration");
+  o.overrides = {"metrics.start=50"};
+  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "metrics.start");
+}
+
+TEST(Config, PidIntegratorRunsAtTheControlPeriod) {
+  EXPECT_DOUBLE_EQ(LoadShipped("hover").controller.pid.ts, 0.005);
+  EXPECT_DOUBLE_EQ(LoadShipped("hover", "", {"control_period=0.01"}).controller.pid.ts, 0.01);
+}
+
 TEST(Resolved, ReproducesEveryShippedScenarioBitForBit) {
   const fs::path dir = fs::temp_directory_path() / ("mambosim_resolved_" + std::to_string(::getpid()));
   fs::create_directories(dir);

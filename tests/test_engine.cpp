@@ -1,4 +1,7 @@
 // The CVODE engine against closed forms and against itself at tight tolerances (DESIGN.md §3, §10).
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "io/output.h"
@@ -198,6 +201,42 @@ TEST(Engine, DivergenceAndCrashAreStatuses) {
   EXPECT_EQ(fall.status, RunStatus::kCrashed);
   EXPECT_GT(fall.log.back().x.p_I.z(), 0.0);
   EXPECT_NEAR(fall.end_time, std::sqrt(2.0 / 9.4), 0.05);  // ~0.46 s to fall 1 m at ≈ 9.4 m/s²
+}
+
+TEST(Engine, AnInitialStateOutOfBoundsEndsTheRunAtZero) {
+  ScenarioConfig c = LoadShipped("hover", "", {"reference.position=[0, 0, 0.5]"});  // below ground
+  const RunResult r = RunScenario(c);
+  EXPECT_EQ(r.report.status, RunStatus::kCrashed);
+  EXPECT_EQ(r.sim.end_time, 0.0);
+  ASSERT_EQ(r.sim.log.size(), 1u);
+  EXPECT_NE(r.report.message.find("initial state"), std::string::npos);
+}
+
+TEST(Engine, EmptyMetricsWindowIsNotPerfectTracking) {
+  // GIVEN a run that crashes before the evaluation window starts
+  ScenarioConfig c = LoadShipped("hover", "", {"initial_state.velocity_offset=[0, 0, 5]", "metrics.start=1"});
+  const RunResult r = RunScenario(c);
+  ASSERT_EQ(r.report.status, RunStatus::kCrashed);
+  // THEN no sample is inside and the metrics are NaN (null in metrics.json), not 0.
+  EXPECT_EQ(r.report.metrics.samples, 0);
+  EXPECT_TRUE(std::isnan(r.report.metrics.rmse_position_3d));
+  EXPECT_NE(MetricsJson(r.report).find("\"3d\": null"), std::string::npos);
+}
+
+TEST(Engine, DecimatedCsvKeepsTheLastSample) {
+  ScenarioConfig c = LoadShipped("hover", "", {"duration=1"});
+  const RunResult r = RunScenario(c);
+  const std::string csv = TimeseriesCsv(r.sim.log, 7);  // 201 samples: rows 0, 7, ..., 196, and 200
+  const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_EQ(rows, 200 / 7 + 1 + 1);
+  const auto last_line = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_EQ(last_line.substr(0, 2), "1,");
+}
+
+TEST(Engine, StaticMotorMapLogsTheInitialRotorSpeeds) {
+  ScenarioConfig c = LoadShipped("hover", "", {"vehicle.motor_time_constant=0", "duration=0.1"});
+  const RunResult r = RunScenario(c);
+  EXPECT_NEAR(r.sim.log.front().x.rotor_speed[0], 1809.27, 0.01);
 }
 
 TEST(Engine, IntegratorFailureIsAStatus) {

@@ -95,6 +95,7 @@ class Reader {
   }
 
   bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+  YAML::Node Node(const char* key) const { return node_[key]; }
 
   void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true) {
     const YAML::Node n = Take(key, required);
@@ -222,10 +223,12 @@ class Reader {
     visit(sub, value);
     sub.Finish();
   }
-  /// Reject keys nobody asked for.
+  /// Reject keys nobody asked for, and keys given twice (yaml-cpp keeps the first silently).
   void Finish() const {
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string k = kv.first.Scalar();
+      if (!seen.insert(k).second) Fail(Join(path_, k), kv.first, "key given twice");
       if (!known_.count(k)) {
         std::string all;
         for (const auto& s : known_) all += (all.empty() ? "" : ", ") + s;
@@ -386,6 +389,11 @@ void VisitVehicle(A& a, VehicleConfig& c) {
   a.Num("thrust_coefficient", c.thrust_coefficient, kPositive);
   a.Num("torque_coefficient", c.torque_coefficient, kPositive);
   a.Array4("spin", c.spin, Range(-1, 1));
+  if constexpr (A::kReading) {
+    for (int i = 0; i < 4; ++i)
+      if (c.spin[i] != 1.0 && c.spin[i] != -1.0)
+        a.Fail(fmt::format("vehicle.spin[{}]", i), a.Node("spin"), "expected +1 (clockwise from above) or -1");
+  }
   a.Num("command_to_speed_sq", c.command_to_speed_sq, kPositive);
   a.Num("command_min", c.command_min, kNonNegative);
   a.Num("command_max", c.command_max, kPositive);
@@ -744,6 +752,16 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
     reader.Fail("vehicle.command_max", root["vehicle"]["command_max"], "must exceed vehicle.command_min");
   if (c.metrics.end < c.metrics.start)
     reader.Fail("metrics.end", root["metrics"]["end"], "must not be before metrics.start");
+  if (c.metrics.start > c.sim.duration)
+    reader.Fail("metrics.start", root["metrics"]["start"], fmt::format("is after the end of the run ({} s)", c.sim.duration));
+  // The engine steps whole control periods: a duration between two of them is ambiguous.
+  const double periods = c.sim.duration / c.sim.ts;
+  if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods) || std::round(periods) < 1.0)
+    reader.Fail("duration", root["duration"],
+                fmt::format("must be a whole number (≥ 1) of control periods ({} s), got {} s = {} periods",
+                            c.sim.ts, c.sim.duration, periods));
+  // The PID's forward-Euler integrators run at the control period.
+  c.controller.pid.ts = c.sim.ts;
   // Build the reference now so bad waypoint data is reported as a configuration error, and
   // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
   std::unique_ptr<Reference> ref;
@@ -753,6 +771,12 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
     reader.Fail("reference", root["reference"], e.what());
   }
   const VehicleParams plant = BuildVehicle(c.vehicle);
+  if (Eigen::FullPivLU<Matrix4d>(AllocationMatrix(plant)).rank() < 4)
+    reader.Fail("vehicle", root["vehicle"], "rotor geometry and spin directions cannot produce independent thrust, roll, "
+                                            "pitch and yaw (singular allocation matrix)");
+  const VehicleParams model = BuildControllerModel(plant, c.controller.model);
+  if (Eigen::FullPivLU<Matrix4d>(AllocationMatrix(model)).rank() < 4)
+    reader.Fail("controller.model", root["controller"], "the controller's vehicle model has a singular allocation matrix");
   const double thrust_per_cmd = 4.0 * plant.thrust_coefficient * plant.command_to_speed_sq;
   const ThrustCheck check = CheckThrustLimits(*ref, c.sim.duration, plant.mass, plant.gravity,
                                               thrust_per_cmd * plant.command_min,

@@ -70,7 +70,9 @@ void FormatTimeseries(const std::vector<Sample>& log, int decimation, Sink&& sin
   }
   out.push_back('\n');
   CsvRow row(out);
-  for (std::size_t k = 0; k < log.size(); k += static_cast<std::size_t>(decimation)) {
+  const auto step = static_cast<std::size_t>(decimation);
+  for (std::size_t k = 0; k < log.size(); k = (k + step < log.size() || k + 1 == log.size()) ? k + step : log.size() - 1) {
+    // Every decimation-th sample, and always the last one (the end of the run, or what ended it).
     const Sample& s = log[k];
     const State& x = s.x;
     // Column order: TimeseriesColumns().

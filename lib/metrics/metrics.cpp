@@ -1,6 +1,7 @@
 #include "metrics/metrics.h"
 
 #include <cmath>
+#include <limits>
 
 namespace mambosim {
 
@@ -22,7 +23,14 @@ Metrics ComputeMetrics(const std::vector<Sample>& log, const MetricsWindow& wind
     sum_sq_tau += s.u.tau_B.squaredNorm();
     saturated += s.saturated ? 1 : 0;
   }
-  if (m.samples == 0) return m;
+  if (m.samples == 0) {
+    // Nothing to measure (window beyond the run, or the run ended before it): not "perfect".
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.rmse_position.setConstant(nan);
+    m.rmse_position_3d = m.max_position_error = m.rmse_velocity_3d = m.rms_attitude_error_deg = nan;
+    m.rms_thrust = m.rms_torque = m.saturation_fraction = m.final_position_error = nan;
+    return m;
+  }
   const double n = m.samples;
   m.rmse_position = (sum_sq_p / n).cwiseSqrt();
   m.rmse_position_3d = std::sqrt(sum_sq_p.sum() / n);

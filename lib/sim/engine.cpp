@@ -147,9 +147,22 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
   controller.Reset();
 
   State x = x0;
+  if (const auto end = CheckState(x0, options.bounds)) {
+    // The run cannot start: log the initial state and say why.
+    Sample s;
+    s.x = x0;
+    s.ref = ref.Evaluate(0.0);
+    result.log.push_back(s);
+    result.status = end->first;
+    result.message = fmt::format("t = 0 s (initial state): {}", end->second);
+    result.cvode = integrator.stats();
+    return result;
+  }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * options.ts;
-    if (!with_rotors) x.rotor_speed = RotorSpeedFromCommand(plant, held_cmd);
+    // With the static map (τ_m = 0) rotor speeds follow the held command; before the first
+    // command they are the initial state's.
+    if (!with_rotors && k > 0) x.rotor_speed = RotorSpeedFromCommand(plant, held_cmd);
     Sample s;
     s.t = t;
     s.x = x;
@@ -189,10 +202,16 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
       result.status = end->first;
       result.message = fmt::format("t = {:.4f} s: {}", t_next, end->second);
       // Log the offending state so the CSV shows where the run ended.
+      // No command is computed for it: the held command of the last period is shown.
       Sample last = s;
       last.t = t_next;
       last.x = x;
       last.ref = ref.Evaluate(t_next);
+      try {
+        last.q_ref = FlatToState(last.ref, plant.mass, plant.gravity, options.reference_attitude).q_IB;
+      } catch (const std::exception&) {
+        // keep the previous q_ref: the reference has no attitude at t_next
+      }
       result.log.push_back(last);
       result.end_time = t_next;
       break;
