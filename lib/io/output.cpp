@@ -182,6 +182,11 @@ RunResult RunScenario(const ScenarioConfig& config) {
 void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
                      bool write_timeseries) {
   fs::create_directories(dir);
+  // metrics.json is written last and marks a complete set: an older one goes first, so a failure
+  // part-way never leaves new files beside a stale metrics.json.
+  std::error_code ec;
+  fs::remove(fs::path(dir) / "metrics.json", ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot replace {}: {}", (fs::path(dir) / "metrics.json").string(), ec.message()));
   if (write_timeseries) {
     WriteTimeseriesCsv((fs::path(dir) / "timeseries.csv").string(), result.sim.log, config.output.decimation);
   }

@@ -51,7 +51,8 @@ struct RunResult {
 };
 RunResult RunScenario(const ScenarioConfig& config);
 
-/// Write timeseries.csv, metrics.json and resolved.yaml into `dir` (created if needed).
+/// Write timeseries.csv, metrics.json and resolved.yaml into `dir` (created if needed), each
+/// atomically; metrics.json last, so its presence means the set is complete.
 void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
                      bool write_timeseries = true);
 
