@@ -192,6 +192,16 @@ TEST_F(ConfigErrors, ReviewFindingsAreConfigErrors) {
   EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "metrics.start");
 }
 
+TEST(Config, SectionErrorsCausedByOverridesNameThem) {
+  try {
+    LoadShipped("waypoints_minsnap", "", {"reference.yaw_deg=[0, 30, -170, 90]"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set reference.yaw_deg="), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("4 entries for 7 waypoints"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, PidIntegratorRunsAtTheControlPeriod) {
   EXPECT_DOUBLE_EQ(LoadShipped("hover").controller.pid.ts, 0.005);
   EXPECT_DOUBLE_EQ(LoadShipped("hover", "", {"control_period=0.01"}).controller.pid.ts, 0.01);

@@ -54,6 +54,14 @@ struct Provenance {
   std::map<std::string, std::string> files;      // key-path prefix ("" = root) → file
   std::map<std::string, std::string> overrides;  // key path → "--set k=v"
 
+  /// The --set specs that changed keys below `path`, for errors about the whole section.
+  std::string OverridesBelow(const std::string& path) const {
+    std::string specs;
+    for (const auto& [key, spec] : overrides)
+      if (key.rfind(path + ".", 0) == 0) specs += (specs.empty() ? "" : ", ") + spec;
+    return specs.empty() ? "" : " (after " + specs + ")";
+  }
+
   std::pair<std::string, bool> Origin(const std::string& path) const {
     for (std::string p = path;; ) {
       if (auto it = overrides.find(p); it != overrides.end()) return {it->second, true};
@@ -768,7 +776,7 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
   try {
     ref = BuildReference(c.reference);
   } catch (const std::invalid_argument& e) {
-    reader.Fail("reference", root["reference"], e.what());
+    reader.Fail("reference", root["reference"], e.what() + prov.OverridesBelow("reference"));
   }
   const VehicleParams plant = BuildVehicle(c.vehicle);
   if (Eigen::FullPivLU<Matrix4d>(AllocationMatrix(plant)).rank() < 4)
@@ -781,7 +789,9 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
   const ThrustCheck check = CheckThrustLimits(*ref, c.sim.duration, plant.mass, plant.gravity,
                                               thrust_per_cmd * plant.command_min,
                                               thrust_per_cmd * plant.command_max, c.sim.ts);
-  if (!check.ok) reader.Fail("reference", root["reference"], "the vehicle cannot fly this reference: " + check.message);
+  if (!check.ok)
+    reader.Fail("reference", root["reference"],
+                "the vehicle cannot fly this reference: " + check.message + prov.OverridesBelow("reference"));
   return c;
 }
 
