@@ -566,12 +566,7 @@ void VisitReference(A& a, ReferenceConfig& c) {
 
 template <class A>
 void VisitInitialState(A& a, InitialStateConfig& c) {
-  std::string mode = c.on_reference ? "on_reference" : "level_hover";
-  if constexpr (A::kReading) {
-    a.Enum("mode", c.on_reference, std::vector<std::pair<const char*, bool>>{{"on_reference", true}, {"level_hover", false}}, false);
-  } else {
-    a.Str("mode", mode);
-  }
+  a.Enum("mode", c.on_reference, std::vector<std::pair<const char*, bool>>{{"on_reference", true}, {"level_hover", false}}, false);
   a.Vec3("position_offset", c.position_offset, kAny, false);
   a.Vec3("velocity_offset", c.velocity_offset, kAny, false);
   a.Vec3Deg("attitude_offset_deg", c.attitude_offset, kAny, false);

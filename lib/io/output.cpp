@@ -70,10 +70,7 @@ void FormatTimeseries(const std::vector<Sample>& log, int decimation, Sink&& sin
   }
   out.push_back('\n');
   CsvRow row(out);
-  const auto step = static_cast<std::size_t>(decimation);
-  for (std::size_t k = 0; k < log.size(); k = (k + step < log.size() || k + 1 == log.size()) ? k + step : log.size() - 1) {
-    // Every decimation-th sample, and always the last one (the end of the run, or what ended it).
-    const Sample& s = log[k];
+  auto write_row = [&](const Sample& s) {
     const State& x = s.x;
     // Column order: TimeseriesColumns().
     row << s.t << x.p_I << x.v_I << x.q_IB.w() << x.q_IB.x() << x.q_IB.y() << x.q_IB.z() << x.w_B
@@ -84,7 +81,11 @@ void FormatTimeseries(const std::vector<Sample>& log, int decimation, Sink&& sin
       sink(out);
       out.clear();
     }
-  }
+  };
+  // Every decimation-th sample, and always the last one (the end of the run, or what ended it).
+  const auto step = static_cast<std::size_t>(decimation);
+  for (std::size_t k = 0; k < log.size(); k += step) write_row(log[k]);
+  if (!log.empty() && (log.size() - 1) % step != 0) write_row(log.back());
   sink(out);
 }
 
