@@ -22,6 +22,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/MambosimHelpers.cmake)
+include(cmake/MambosimDeps.cmake)
 
 add_subdirectory(lib)
 add_subdirectory(apps/mambosim)

@@ -24,7 +24,7 @@ mambosim_add_test(test_flatness SOURCES test_flatness.cpp DEPS mambosim::control
 mambosim_add_test(test_error_state SOURCES test_error_state.cpp DEPS mambosim::control LABELS unit)
 mambosim_add_test(test_attitude SOURCES test_attitude.cpp DEPS mambosim::control LABELS unit)
 mambosim_add_test(test_tgelqr SOURCES test_tgelqr.cpp DEPS mambosim::control LABELS unit)
-mambosim_add_test(test_fast_nvector SOURCES test_fast_nvector.cpp DEPS mambosim::integrate SUNDIALS::nvecserial_shared SUNDIALS::cvode_shared LABELS unit)
+mambosim_add_test(test_fast_nvector SOURCES test_fast_nvector.cpp DEPS mambosim::integrate ${MAMBOSIM_SUNDIALS_LIBS} LABELS unit)
 
 # The reference command writes the documented columns (and reference.json for waypoints).
 add_test(NAME cli_reference_waypoints

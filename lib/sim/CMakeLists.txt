@@ -1,1 +1,1 @@
-mambosim_add_library(sim SOURCES engine.cpp DEPS mambosim::integrate mambosim::control mambosim::metrics PRIVATE_DEPS fmt::fmt)
+mambosim_add_library(sim SOURCES engine.cpp DEPS mambosim::integrate mambosim::control mambosim::metrics PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS})

@@ -2,4 +2,4 @@
 # baselines. yaml-cpp stays private (sweep and baseline files are parsed here, like io/ does).
 mambosim_add_library(sweep SOURCES sweep.cpp summary.cpp runner.cpp baseline.cpp
   DEPS mambosim::io
-  PRIVATE_DEPS yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE_DEPS ${MAMBOSIM_YAML_CPP_LIBS} ${MAMBOSIM_FMT_LIBS} nlohmann_json::nlohmann_json Threads::Threads)

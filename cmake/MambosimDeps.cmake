@@ -1,0 +1,59 @@
+# Which builds of the third-party libraries mambosim links.
+#
+# Static (the default): SUNDIALS from Debian's static archives, yaml-cpp's archive, fmt as headers,
+# and the mambosim executable linked fully static. A dynamically linked mambosim spends about 4 ms
+# of every run loading nine shared objects (measured with `hyperfine 'mambosim --version'`), which
+# is a third of a whole paper-lemniscate run; a static one starts in about 1 ms. Sweeps and CI
+# start thousands of processes, so this is the default. MAMBOSIM_STATIC_DEPS=OFF links the shared
+# libraries instead (for distributions without the archives).
+option(MAMBOSIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp and fmt statically and the mambosim executable fully static" ON)
+
+set(_mambosim_sundials_components cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint sunnonlinsolnewton)
+
+# SUNDIALS' own *_static CMake targets cannot be used: Debian's sunlinsoldense_static depends on
+# sunmatrixdense_shared. The archives are linked by path, dependents before their dependencies.
+set(MAMBOSIM_SUNDIALS_LIBS "")
+if(MAMBOSIM_STATIC_DEPS)
+  find_library(MAMBOSIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+  set(_missing "")
+  if(NOT MAMBOSIM_YAML_CPP_ARCHIVE)
+    list(APPEND _missing libyaml-cpp.a)
+  endif()
+  foreach(_c IN LISTS _mambosim_sundials_components)
+    find_library(MAMBOSIM_SUNDIALS_${_c}_ARCHIVE NAMES libsundials_${_c}.a)
+    if(MAMBOSIM_SUNDIALS_${_c}_ARCHIVE)
+      list(APPEND MAMBOSIM_SUNDIALS_LIBS "${MAMBOSIM_SUNDIALS_${_c}_ARCHIVE}")
+    else()
+      list(APPEND _missing libsundials_${_c}.a)
+    endif()
+  endforeach()
+  if(_missing)
+    message(FATAL_ERROR "MAMBOSIM_STATIC_DEPS=ON needs the static archives ${_missing} "
+                        "(Debian: libyaml-cpp-dev, libsundials-dev); configure with -DMAMBOSIM_STATIC_DEPS=OFF to link shared libraries")
+  endif()
+  list(APPEND MAMBOSIM_SUNDIALS_LIBS m)
+else()
+  foreach(_c IN LISTS _mambosim_sundials_components)
+    list(APPEND MAMBOSIM_SUNDIALS_LIBS SUNDIALS::${_c}_shared)
+  endforeach()
+endif()
+
+if(MAMBOSIM_STATIC_DEPS)
+  # yaml-cpp's CMake package describes only its shared library; the archive sits beside it and
+  # its headers are on the system include path.
+  set(MAMBOSIM_YAML_CPP_LIBS "${MAMBOSIM_YAML_CPP_ARCHIVE}")
+  set(MAMBOSIM_FMT_LIBS fmt::fmt-header-only)
+else()
+  set(MAMBOSIM_YAML_CPP_LIBS yaml-cpp)
+  set(MAMBOSIM_FMT_LIBS fmt::fmt)
+endif()
+
+# mambosim_static_executable(TARGET): links TARGET fully static when MAMBOSIM_STATIC_DEPS is on.
+# A static PIE, not plain -static: the latter registers its unwind tables with crtbeginT.o, and
+# the first exception then sorts every FDE in the binary (3 ms; CLI11 throws for --help/--version).
+function(mambosim_static_executable target)
+  if(MAMBOSIM_STATIC_DEPS)
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_link_options(${target} PRIVATE -static-pie)
+  endif()
+endfunction()
