@@ -72,8 +72,14 @@ TEST(Engine, TorqueFreeTumblingConservesMomentumAndEnergy) {
   State x0;
   x0.w_B = Vector3d(3.0, -5.0, 8.0);  // near the unstable intermediate axis too: a real tumble
   SimOptions o = TightOptions(5.0);
+  // The Mambo's principal-axes inertia, and the same body with axes rotated off B's (products of
+  // inertia: the model's general 3×3 solve instead of its per-axis division).
+  const Matrix3d J_principal = v.inertia;
+  const Matrix3d R_tilt = Eigen::AngleAxisd(0.4, Vector3d(1.0, 2.0, -1.0).normalized()).toRotationMatrix();
   // WHEN it tumbles for 5 s (kReinit renormalises q each period; kContinue does not need to)
+  for (const Matrix3d& J_body : {J_principal, Matrix3d(R_tilt * J_principal * R_tilt.transpose())})
   for (CvodeRestart restart : {CvodeRestart::kReinit, CvodeRestart::kContinue}) {
+    v.inertia = J_body;
     o.cvode.restart = restart;
     const SimResult r = Simulate(v, ctrl, ref, x0, o);
     ASSERT_EQ(r.status, RunStatus::kCompleted);
@@ -83,16 +89,17 @@ TEST(Engine, TorqueFreeTumblingConservesMomentumAndEnergy) {
     // THEN the inertial angular momentum vector and the rotational energy stay put, to a bound
     // set by the tolerances (rtol 1e-12 over ~5000 steps of |w| ~ 10 rad/s).
     constexpr double kRelTol = 1e-8;
-    double max_h = 0.0, max_e = 0.0;
+    double max_h = 0.0, max_e = 0.0, max_dw = 0.0;
     for (const Sample& s : r.log) {
       const Vector3d h = s.x.q_IB * (J * s.x.w_B);
       max_h = std::max(max_h, (h - h0).norm() / h0.norm());
       max_e = std::max(max_e, std::abs(0.5 * s.x.w_B.dot(J * s.x.w_B) - e0) / e0);
+      max_dw = std::max(max_dw, (s.x.w_B - x0.w_B).norm());
     }
     EXPECT_LT(max_h, kRelTol);
     EXPECT_LT(max_e, kRelTol);
     // The body really tumbled (the rates changed a lot).
-    EXPECT_GT((r.log.back().x.w_B - x0.w_B).norm(), 1.0);
+    EXPECT_GT(max_dw, 1.0);
   }
 }
 

@@ -66,7 +66,12 @@ StateDerivative CalcTimeDerivatives(const VehicleParams& v, const State& x, cons
   xd.q_IB_dot = 0.5 * Vector4d(q_dot.w(), q_dot.x(), q_dot.y(), q_dot.z());
   // Euler:  J ẇ = τ − w × (J w), all expressed in B.
   const Vector3d tau_B = w.tau_B + d.torque_B;
-  xd.w_B_dot = v.inertia.ldlt().solve(tau_B - x.w_B.cross(v.inertia * x.w_B));
+  const Vector3d J_w_dot = tau_B - x.w_B.cross(v.inertia * x.w_B);
+  // Principal axes (every shipped vehicle): a division, not a 3×3 factorisation per RHS call.
+  const bool principal = v.inertia(0, 1) == 0.0 && v.inertia(0, 2) == 0.0 && v.inertia(1, 2) == 0.0 &&
+                         v.inertia(1, 0) == 0.0 && v.inertia(2, 0) == 0.0 && v.inertia(2, 1) == 0.0;
+  xd.w_B_dot = principal ? Vector3d(J_w_dot.cwiseQuotient(v.inertia.diagonal()))
+                         : Vector3d(v.inertia.ldlt().solve(J_w_dot));
   return xd;
 }
 
