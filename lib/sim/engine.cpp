@@ -1,6 +1,10 @@
 #include "sim/engine.h"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <random>
 
@@ -105,6 +109,16 @@ class Sensor {
   std::deque<State> history_;
 };
 
+// Maps the pages of a fresh buffer in one call instead of one page fault per 4 KiB on first write
+// (a 25 s log is ~2 MB: ~480 faults, 2 ms of a 30 ms run on a VM where a fault costs ~4 µs).
+// Best effort: kernels before 5.14 reject MADV_POPULATE_WRITE and the faults happen as before.
+void PrefaultForWriting(void* data, std::size_t bytes) {
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) / page * page;
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+}
+
 // Why a state ends the run, if it does.
 std::optional<std::pair<RunStatus, std::string>> CheckState(const State& x, const TerminationBounds& b) {
   const bool finite = x.p_I.allFinite() && x.v_I.allFinite() && x.q_IB.coeffs().allFinite() &&
@@ -129,6 +143,7 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
   const bool with_rotors = plant.motor_time_constant > 0.0;
   const auto n_steps = static_cast<long>(std::llround(options.duration / options.ts));
   result.log.reserve(static_cast<size_t>(n_steps + 1));
+  PrefaultForWriting(result.log.data(), result.log.capacity() * sizeof(Sample));
 
   Vector4d held_cmd = Vector4d::Zero();
   const DisturbanceOptions& dist = options.disturbance;
