@@ -31,3 +31,4 @@ add_test(NAME cli_reference_waypoints
   COMMAND ${CMAKE_COMMAND} -DMAMBOSIM=$<TARGET_FILE:mambosim> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_reference -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reference.cmake)
 set_tests_properties(cli_reference_waypoints PROPERTIES LABELS config)
+mambosim_add_test(test_outputs SOURCES test_outputs.cpp DEPS mambosim::io LABELS io)

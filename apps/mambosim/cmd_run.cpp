@@ -100,8 +100,7 @@ void AddRunCommands(CLI::App& app) {
     const std::string out = run_args->out.empty()
                                 ? (fs::path("runs") / fmt::format("{}-{}", config.name, config.controller.name)).string()
                                 : run_args->out;
-    const RunResult result = RunScenario(config);
-    WriteRunOutputs(out, config, result);
+    const RunResult result = RunToDirectory(out, config);
     if (!run_args->quiet) PrintSummary(result.report, out);
     ExitCode() = result.report.status == RunStatus::kCompleted ? kExitOk : kExitRunFailed;
   });

@@ -8,19 +8,11 @@
 #include <vector>
 
 #include "io/config.h"
+#include "io/timeseries.h"
 #include "metrics/metrics.h"
 #include "sim/engine.h"
 
 namespace mambosim {
-
-/// The CSV header, in column order (documented in the README).
-const std::vector<std::string>& TimeseriesColumns();
-
-/// The whole CSV text (header + one row per logged sample, every `decimation`-th).
-std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation);
-
-/// The same CSV streamed to `path` (atomically).
-void WriteTimeseriesCsv(const std::string& path, const std::vector<Sample>& log, int decimation);
 
 /// Everything a finished run reports.
 struct RunReport {
@@ -44,12 +36,19 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 /// Atomic write through a callback that writes to the temporary file and returns success.
 void WriteFileAtomic(const std::string& path, const std::function<bool(std::FILE*)>& write);
 
-/// Build and fly a loaded scenario. Returns the report and the log.
+/// Build and fly a loaded scenario. Returns the report and, if output.keep_log, the log; the
+/// metrics are accumulated as the samples come, and every sample also goes to output.sink.
 struct RunResult {
   RunReport report;
   SimResult sim;
 };
-RunResult RunScenario(const ScenarioConfig& config);
+RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {});
+
+/// What `mambosim run` does: build the scenario (a configuration it rejects writes nothing), fly
+/// it streaming timeseries.csv into `dir` as the samples come (no log is kept), then write
+/// resolved.yaml and metrics.json. The files are the same, byte for byte, as RunScenario followed
+/// by WriteRunOutputs, without holding the 2 MB log of a 25 s run in memory.
+RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries = true);
 
 /// Write timeseries.csv, metrics.json and resolved.yaml into `dir` (created if needed), each
 /// atomically; metrics.json last, so its presence means the set is complete.

@@ -38,6 +38,24 @@ struct Metrics {
   double final_position_error = 0.0;  // m, at the last sample in the window
 };
 
+/// Metrics accumulated sample by sample, so a run can be measured without keeping its log.
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(const MetricsWindow& window) : window_(window) {}
+  /// Takes one sample (ignored outside the window); samples come in time order.
+  void Add(const Sample& s);
+  /// The metrics of the samples added so far (NaN everywhere if none fell in the window).
+  Metrics Result() const;
+
+ private:
+  MetricsWindow window_;
+  int samples_ = 0;
+  Vector3d sum_sq_p_ = Vector3d::Zero();
+  double sum_sq_v_ = 0.0, sum_sq_att_ = 0.0, sum_sq_f_ = 0.0, sum_sq_tau_ = 0.0;
+  double max_p_ = 0.0, final_p_ = 0.0;
+  int saturated_ = 0;
+};
+
 /// Metrics over the samples with window.start ≤ t ≤ window.end.
 Metrics ComputeMetrics(const std::vector<Sample>& log, const MetricsWindow& window);
 

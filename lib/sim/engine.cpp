@@ -138,12 +138,18 @@ std::optional<std::pair<RunStatus, std::string>> CheckState(const State& x, cons
 }  // namespace
 
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
-                   const State& x0, const SimOptions& options) {
+                   const State& x0, const SimOptions& options, const SampleOutput& output) {
   SimResult result;
   const bool with_rotors = plant.motor_time_constant > 0.0;
   const auto n_steps = static_cast<long>(std::llround(options.duration / options.ts));
-  result.log.reserve(static_cast<size_t>(n_steps + 1));
-  PrefaultForWriting(result.log.data(), result.log.capacity() * sizeof(Sample));
+  if (output.keep_log) {
+    result.log.reserve(static_cast<size_t>(n_steps + 1));
+    PrefaultForWriting(result.log.data(), result.log.capacity() * sizeof(Sample));
+  }
+  auto emit = [&](const Sample& sample) {
+    if (output.keep_log) result.log.push_back(sample);
+    if (output.sink) output.sink(sample);
+  };
 
   Vector4d held_cmd = Vector4d::Zero();
   const DisturbanceOptions& dist = options.disturbance;
@@ -167,7 +173,7 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
     Sample s;
     s.x = x0;
     s.ref = ref.Evaluate(0.0);
-    result.log.push_back(s);
+    emit(s);
     result.status = end->first;
     result.message = fmt::format("t = 0 s (initial state): {}", end->second);
     result.cvode = integrator.stats();
@@ -192,7 +198,7 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
     }
     s.saturated = (s.u.motor_cmd.array() <= plant.command_min).any() ||
                   (s.u.motor_cmd.array() >= plant.command_max).any();
-    result.log.push_back(s);
+    emit(s);
     result.end_time = t;
     if (k == n_steps) break;
 
@@ -227,7 +233,7 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
       } catch (const std::exception&) {
         // keep the previous q_ref: the reference has no attitude at t_next
       }
-      result.log.push_back(last);
+      emit(last);
       result.end_time = t_next;
       break;
     }

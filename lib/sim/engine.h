@@ -3,6 +3,7 @@
 /// plant integrated by CVODE exactly to each control instant (DESIGN.md §3).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,7 +63,7 @@ struct SimResult {
   RunStatus status = RunStatus::kCompleted;
   std::string message;        // why the run ended early
   double end_time = 0.0;      // s, last logged instant
-  std::vector<Sample> log;    // one sample per control instant t_k = k Ts, k = 0..N
+  std::vector<Sample> log;    // one sample per control instant t_k = k Ts, k = 0..N (if kept)
   CvodeStats cvode;
 };
 
@@ -81,8 +82,16 @@ State UnpackState(const double* y, bool with_rotors);
 /// Write a derivative in the same layout.
 void PackDerivative(const StateDerivative& d, bool with_rotors, double* ydot);
 
+/// Where a run's samples go: kept in SimResult::log, handed to `sink` as they are made (in time
+/// order, the same samples the log would hold), or both. Streaming them (the CSV writer, metrics)
+/// instead of keeping a 25 s log saves 2 MB of fresh memory per run.
+struct SampleOutput {
+  bool keep_log = true;
+  std::function<void(const Sample&)> sink;
+};
+
 /// Fly `controller` along `ref` from x0 for options.duration on the plant.
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
-                   const State& x0, const SimOptions& options);
+                   const State& x0, const SimOptions& options, const SampleOutput& output = {});
 
 }  // namespace mambosim

@@ -48,7 +48,10 @@ RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, c
     return o;
   }
   try {
-    const RunResult result = RunScenario(config);
+    // Only metrics are needed unless the run's files are saved: no log is kept then.
+    SampleOutput output;
+    output.keep_log = !save_dir.empty();
+    const RunResult result = RunScenario(config, output);
     o.report = result.report;
     o.has_report = true;
     o.status = ToString(result.report.status);

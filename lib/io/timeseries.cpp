@@ -1,0 +1,151 @@
+#include "io/timeseries.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "math/so3.h"
+
+namespace mambosim {
+
+const std::vector<std::string>& TimeseriesColumns() {
+  static const std::vector<std::string> kColumns = {
+      "t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "p", "q", "r",
+      "roll", "pitch", "yaw", "w1", "w2", "w3", "w4", "cmd1", "cmd2", "cmd3", "cmd4",
+      "ref_x", "ref_y", "ref_z", "ref_vx", "ref_vy", "ref_vz", "ref_ax", "ref_ay", "ref_az", "ref_yaw",
+      "thrust_cmd", "tau_x", "tau_y", "tau_z", "ex", "ey", "ez"};
+  return kColumns;
+}
+
+namespace {
+
+constexpr std::size_t kChunk = 64 * 1024;
+constexpr std::size_t kMaxRow = 42 * 32;  // 42 numbers of at most 32 characters
+
+// Appends numbers in shortest round-trip form, comma-separated, to a raw buffer.
+class RowWriter {
+ public:
+  explicit RowWriter(char* out) : out_(out) {}
+  RowWriter& operator<<(double v) {
+    out_ = std::to_chars(out_, out_ + 32, v).ptr;
+    *out_++ = ',';
+    return *this;
+  }
+  RowWriter& operator<<(const Vector3d& v) { return *this << v.x() << v.y() << v.z(); }
+  RowWriter& operator<<(const Vector4d& v) { return *this << v[0] << v[1] << v[2] << v[3]; }
+  /// Replaces the trailing comma by the newline; returns one past it.
+  char* End() {
+    out_[-1] = '\n';
+    return out_;
+  }
+
+ private:
+  char* out_;
+};
+
+}  // namespace
+
+TimeseriesFormatter::TimeseriesFormatter(int decimation, Sink sink)
+    : decimation_(decimation), sink_(std::move(sink)), buf_(kChunk + kMaxRow) {
+  if (decimation_ < 1) throw std::invalid_argument("timeseries decimation must be at least 1");
+  std::string header;
+  for (const std::string& c : TimeseriesColumns()) header += (header.empty() ? "" : ",") + c;
+  header += '\n';
+  std::memcpy(buf_.data(), header.data(), header.size());
+  used_ = header.size();
+}
+
+void TimeseriesFormatter::Add(const Sample& s) {
+  if (added_++ % decimation_ == 0) {
+    WriteRow(s);
+    last_pending_ = false;
+  } else {
+    last_ = s;
+    last_pending_ = true;
+  }
+}
+
+void TimeseriesFormatter::Finish() {
+  if (last_pending_) WriteRow(last_);
+  last_pending_ = false;
+  Flush();
+}
+
+void TimeseriesFormatter::WriteRow(const Sample& s) {
+  const State& x = s.x;
+  // Column order: TimeseriesColumns().
+  RowWriter row(buf_.data() + used_);
+  row << s.t << x.p_I << x.v_I << x.q_IB.w() << x.q_IB.x() << x.q_IB.y() << x.q_IB.z() << x.w_B
+      << EulerZyxFromQuaternion(x.q_IB) << x.rotor_speed << s.u.motor_cmd << s.ref.p_I << s.ref.v_I
+      << s.ref.a_I << s.ref.yaw << s.u.thrust << s.u.tau_B << Vector3d(x.p_I - s.ref.p_I);
+  used_ = static_cast<std::size_t>(row.End() - buf_.data());
+  if (used_ >= kChunk) Flush();
+}
+
+void TimeseriesFormatter::Flush() {
+  if (used_ > 0) sink_(buf_.data(), used_);
+  used_ = 0;
+}
+
+std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
+  std::string all;
+  TimeseriesFormatter f(decimation, [&all](const char* data, std::size_t size) { all.append(data, size); });
+  for (const Sample& s : log) f.Add(s);
+  f.Finish();
+  return all;
+}
+
+TimeseriesCsvWriter::TimeseriesCsvWriter(std::string path, int decimation)
+    : path_(std::move(path)),
+      tmp_(fmt::format("{}.tmp.{}", path_, ::getpid())),
+      formatter_(decimation, [this](const char* data, std::size_t size) { Write(data, size); }) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
+}
+
+TimeseriesCsvWriter::~TimeseriesCsvWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void TimeseriesCsvWriter::Write(const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void TimeseriesCsvWriter::Commit() {
+  formatter_.Finish();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp_, path_, std::strerror(err)));
+  }
+}
+
+void WriteTimeseriesCsv(const std::string& path, const std::vector<Sample>& log, int decimation) {
+  TimeseriesCsvWriter w(path, decimation);
+  for (const Sample& s : log) w.Add(s);
+  w.Commit();
+}
+
+}  // namespace mambosim

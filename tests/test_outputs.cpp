@@ -1,0 +1,114 @@
+// Run outputs: samples streamed while flying (the CSV writer, the metrics) are exactly the logged
+// ones, and `mambosim run`'s streamed files equal the ones written from a kept log (DESIGN.md §8).
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "io/output.h"
+#include "test_helpers.h"
+
+namespace mambosim {
+namespace {
+namespace fs = std::filesystem;
+using testing::LoadShipped;
+
+class Outputs : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mambosim_outputs_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static std::string Read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  // metrics.json without its wall-time line (the only value two runs may not share).
+  static std::string MetricsWithoutWallTime(const fs::path& p) {
+    std::istringstream in(Read(p));
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.find("\"wall_time_s\"") == std::string::npos) out += line + "\n";
+    }
+    return out;
+  }
+
+  fs::path dir_;
+};
+
+// A completed TG-ELQR flight and a hover that crashes part-way (its last sample is the strike).
+std::vector<ScenarioConfig> Cases() {
+  return {LoadShipped("paper_lemniscate", "tgelqr", {"duration=2"}),
+          LoadShipped("hover", "", {"initial_state.velocity_offset=[0, 0, 5]", "output.decimation=7"})};
+}
+
+TEST_F(Outputs, StreamedSamplesAndMetricsEqualTheKeptLogs) {
+  for (const ScenarioConfig& c : Cases()) {
+    const RunResult kept = RunScenario(c);
+    std::vector<Sample> streamed;
+    SampleOutput output;
+    output.keep_log = false;
+    output.sink = [&streamed](const Sample& s) { streamed.push_back(s); };
+    const RunResult lean = RunScenario(c, output);
+    EXPECT_TRUE(lean.sim.log.empty());
+    ASSERT_EQ(streamed.size(), kept.sim.log.size()) << c.name;
+    EXPECT_EQ(TimeseriesCsv(streamed, 1), TimeseriesCsv(kept.sim.log, 1)) << c.name;
+    EXPECT_EQ(lean.report.status, kept.report.status);
+    EXPECT_EQ(kept.report.status, c.name == "hover" ? RunStatus::kCrashed : RunStatus::kCompleted);
+    // Metrics accumulated on the fly equal the ones computed from the log, bit for bit.
+    const Metrics from_log = ComputeMetrics(kept.sim.log, c.metrics);
+    for (const Metrics& m : {kept.report.metrics, lean.report.metrics}) {
+      EXPECT_EQ(m.samples, from_log.samples);
+      EXPECT_EQ(m.rmse_position, from_log.rmse_position);
+      EXPECT_EQ(m.rmse_position_3d, from_log.rmse_position_3d);
+      EXPECT_EQ(m.max_position_error, from_log.max_position_error);
+      EXPECT_EQ(m.final_position_error, from_log.final_position_error);
+      EXPECT_EQ(m.rmse_velocity_3d, from_log.rmse_velocity_3d);
+      EXPECT_EQ(m.rms_attitude_error_deg, from_log.rms_attitude_error_deg);
+      EXPECT_EQ(m.rms_thrust, from_log.rms_thrust);
+      EXPECT_EQ(m.rms_torque, from_log.rms_torque);
+      EXPECT_EQ(m.saturation_fraction, from_log.saturation_fraction);
+    }
+  }
+}
+
+TEST_F(Outputs, RunToDirectoryWritesTheSameFilesAsAKeptLog) {
+  for (const ScenarioConfig& c : Cases()) {
+    const fs::path streamed = dir_ / ("streamed_" + c.name), kept = dir_ / ("kept_" + c.name);
+    const RunResult a = RunToDirectory(streamed.string(), c);
+    EXPECT_TRUE(a.sim.log.empty());
+    const RunResult b = RunScenario(c);
+    WriteRunOutputs(kept.string(), c, b);
+    for (const char* file : {"timeseries.csv", "resolved.yaml"}) {
+      EXPECT_EQ(Read(streamed / file), Read(kept / file)) << c.name << " " << file;
+    }
+    EXPECT_EQ(MetricsWithoutWallTime(streamed / "metrics.json"), MetricsWithoutWallTime(kept / "metrics.json"));
+    // Nothing but the three files (no temporaries left behind).
+    EXPECT_EQ(std::distance(fs::directory_iterator(streamed), fs::directory_iterator()), 3);
+  }
+}
+
+TEST_F(Outputs, AnUnfinishedTimeseriesLeavesNoFile) {
+  const RunResult r = RunScenario(LoadShipped("hover", "", {"duration=1"}));
+  const fs::path path = dir_ / "timeseries.csv";
+  {
+    TimeseriesCsvWriter w(path.string(), 1);
+    for (const Sample& s : r.sim.log) w.Add(s);  // 201 rows: more than the first chunk
+    // destroyed without Commit(), as when the run throws part-way
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_THROW(TimeseriesCsvWriter((dir_ / "missing" / "timeseries.csv").string(), 1), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mambosim
