@@ -90,7 +90,8 @@ struct TgElqrGains {
 /// What one Step computed (for logging and tests).
 struct TgElqrStepInfo {
   FlatState reference;                     // the trajectory generator's output
-  VectorXd error_state;                    // x̃ (9) or (x̃, ξ) (12)
+  // x̃ (9) or (x̃, ξ) (12): sized at run time, stored inline (Step runs at 200 Hz, no allocation).
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kErrorStateDim + 3, 1> error_state;
   InputVector u_ref = InputVector::Zero(); // (F_ref, w_ref)
   InputVector u = InputVector::Zero();     // u_ref − K x̃ (F before clamping at 0)
   Quaterniond q_IB_target = Quaterniond::Identity();
