@@ -12,10 +12,11 @@
 namespace mambosim {
 namespace {
 
-class FastNVector : public ::testing::Test {
+// Every length the kernels special-case (17: the state with motor lag, 13: without) and others.
+class FastNVector : public ::testing::TestWithParam<sunindextype> {
  protected:
-  static constexpr sunindextype kN = 17;
-  // Same operations, same order of summation for reductions of 17 terms: agreement to a few ulp.
+  const sunindextype kN = GetParam();
+  // Same operations, same order of summation for reductions of ≤ 40 terms: agreement to a few ulp.
   static constexpr double kTol = 1e-13;
 
   void SetUp() override {
@@ -55,7 +56,7 @@ class FastNVector : public ::testing::Test {
   std::vector<N_Vector> ref_, fast_;
 };
 
-TEST_F(FastNVector, ElementwiseOperations) {
+TEST_P(FastNVector, ElementwiseOperations) {
   Both([](auto& v) { N_VLinearSum(0.7, v[0], -1.3, v[1], v[2]); }, 2);
   Both([](auto& v) { N_VLinearSum(1.0, v[0], 1.0, v[1], v[0]); }, 0);  // aliased
   Both([](auto& v) { N_VProd(v[0], v[1], v[2]); }, 2);
@@ -68,7 +69,7 @@ TEST_F(FastNVector, ElementwiseOperations) {
   Both([](auto& v) { N_VConst(3.0, v[2]); }, 2);
 }
 
-TEST_F(FastNVector, Reductions) {
+TEST_P(FastNVector, Reductions) {
   EXPECT_NEAR(N_VDotProd(ref_[0], ref_[1]), N_VDotProd(fast_[0], fast_[1]), kTol);
   EXPECT_NEAR(N_VMaxNorm(ref_[0]), N_VMaxNorm(fast_[0]), kTol);
   EXPECT_NEAR(N_VWrmsNorm(ref_[0], ref_[1]), N_VWrmsNorm(fast_[0], fast_[1]), kTol);
@@ -83,7 +84,7 @@ TEST_F(FastNVector, Reductions) {
   ExpectSame(2);
 }
 
-TEST_F(FastNVector, FusedAndArrayOperations) {
+TEST_P(FastNVector, FusedAndArrayOperations) {
   double c[3] = {0.5, -1.5, 2.0};
   Both([&](auto& v) { N_Vector X[3] = {v[2], v[0], v[1]}; N_VLinearCombination(3, c, X, v[2]); }, 2);  // z aliases X[0]
   Both([&](auto& v) { N_Vector Y[2] = {v[1], v[2]}, Z[2] = {v[1], v[3]}; N_VScaleAddMulti(2, c, v[0], Y, Z); }, 3);
@@ -121,13 +122,16 @@ TEST_F(FastNVector, FusedAndArrayOperations) {
   ExpectSame(2);
 }
 
-TEST_F(FastNVector, ClonesInheritTheKernels) {
+TEST_P(FastNVector, ClonesInheritTheKernels) {
   N_Vector clone = N_VClone(fast_[0]);
   EXPECT_EQ(clone->ops->nvlinearsum, fast_[0]->ops->nvlinearsum);
   EXPECT_NE(clone->ops->nvlinearsum, ref_[0]->ops->nvlinearsum);
   EXPECT_EQ(N_VGetVectorID(clone), SUNDIALS_NVEC_SERIAL);
   N_VDestroy(clone);
 }
+
+INSTANTIATE_TEST_SUITE_P(Lengths, FastNVector, ::testing::Values(17, 13, 5, 40),
+                         [](const auto& length) { return "n" + std::to_string(length.param); });
 
 }  // namespace
 }  // namespace mambosim

@@ -12,16 +12,33 @@ namespace {
 inline double* Data(N_Vector v) { return NV_DATA_S(v); }
 inline sunindextype Len(N_Vector v) { return NV_LENGTH_S(v); }
 
+// Calls body(i) for i < n. The engine's state has 17 entries (13 without motor lag): for those
+// lengths the loop has a compile-time trip count and unrolls, which halves the cost of a kernel
+// call on vectors this short.
+template <class Body>
+inline void ForIndex(sunindextype n, Body&& body) {
+  switch (n) {
+    case 17:
+      for (sunindextype i = 0; i < 17; ++i) body(i);
+      break;
+    case 13:
+      for (sunindextype i = 0; i < 13; ++i) body(i);
+      break;
+    default:
+      for (sunindextype i = 0; i < n; ++i) body(i);
+  }
+}
+
 void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   const double *xd = Data(x), *yd = Data(y);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = a * xd[i] + b * yd[i]; });
 }
 void Const(realtype c, N_Vector z) { std::fill(Data(z), Data(z) + Len(z), c); }
 void Prod(N_Vector x, N_Vector y, N_Vector z) {
   const double *xd = Data(x), *yd = Data(y);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = xd[i] * yd[i];
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = xd[i] * yd[i]; });
 }
 void Div(N_Vector x, N_Vector y, N_Vector z) {
   const double *xd = Data(x), *yd = Data(y);
@@ -31,22 +48,22 @@ void Div(N_Vector x, N_Vector y, N_Vector z) {
 void Scale(realtype c, N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = c * xd[i];
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = c * xd[i]; });
 }
 void Abs(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = std::abs(xd[i]);
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = std::abs(xd[i]); });
 }
 void Inv(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = 1.0 / xd[i];
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = 1.0 / xd[i]; });
 }
 void AddConst(N_Vector x, realtype b, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) zd[i] = xd[i] + b;
+  ForIndex(Len(x), [&](sunindextype i) { zd[i] = xd[i] + b; });
 }
 realtype DotProd(N_Vector x, N_Vector y) {
   const double *xd = Data(x), *yd = Data(y);
@@ -63,10 +80,10 @@ realtype MaxNorm(N_Vector x) {
 realtype WSqrSum(N_Vector x, N_Vector w) {
   const double *xd = Data(x), *wd = Data(w);
   double s = 0.0;
-  for (sunindextype i = 0, n = Len(x); i < n; ++i) {
+  ForIndex(Len(x), [&](sunindextype i) {
     const double p = xd[i] * wd[i];
     s += p * p;
-  }
+  });
   return s;
 }
 realtype WSqrSumMask(N_Vector x, N_Vector w, N_Vector id) {
@@ -115,11 +132,11 @@ booleantype InvTest(N_Vector x, N_Vector z) {
 int LinearCombination(int nv, realtype* c, N_Vector* X, N_Vector z) {
   double* zd = Data(z);
   const sunindextype n = Len(z);
-  for (sunindextype i = 0; i < n; ++i) {
+  ForIndex(n, [&](sunindextype i) {
     double s = 0.0;
     for (int j = 0; j < nv; ++j) s += c[j] * Data(X[j])[i];
     zd[i] = s;  // z may alias X[0]: every X[j][i] was read first
-  }
+  });
   return 0;
 }
 int ScaleAddMulti(int nv, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
@@ -128,7 +145,7 @@ int ScaleAddMulti(int nv, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   for (int j = 0; j < nv; ++j) {
     const double* yd = Data(Y[j]);
     double* zd = Data(Z[j]);
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a[j] * xd[i] + yd[i];
+    ForIndex(n, [&](sunindextype i) { zd[i] = a[j] * xd[i] + yd[i]; });
   }
   return 0;
 }
