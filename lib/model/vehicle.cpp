@@ -56,7 +56,9 @@ StateDerivative CalcTimeDerivatives(const VehicleParams& v, const State& x, cons
     omega = omega_cmd;
   }
   const Wrench w = RotorWrench(v, omega);
-  const Matrix3d R_IB = x.q_IB.toRotationMatrix();
+  // The integrator's quaternion drifts off unit norm between renormalisations; the attitude it
+  // represents is q/|q| (toRotationMatrix of a non-unit q would scale the thrust by |q|²).
+  const Matrix3d R_IB = x.q_IB.normalized().toRotationMatrix();
 
   xd.p_I_dot = x.v_I;
   // Newton:  m v̇_I = m g e3 + R_IB (−F e3) + f_dist,I.

@@ -48,8 +48,9 @@ struct SimOptions {
   double ts = 0.005;          // s, control period (200 Hz)
   double duration = 10.0;     // s
   CvodeOptions cvode;
-  // |q| drift beyond which the quaternion is renormalised (always renormalised on kReinit).
-  double quaternion_tolerance = 1e-9;
+  // |q| drift beyond which the quaternion is renormalised, which restarts CVODE (always
+  // renormalised on kReinit). The plant uses q/|q|, so drift below it has no physical effect.
+  double quaternion_tolerance = 1e-6;
   TerminationBounds bounds;
   SensorOptions sensor;
   DisturbanceOptions disturbance;
