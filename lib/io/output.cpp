@@ -114,13 +114,18 @@ RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& outpu
   return r;
 }
 
-// Makes `dir` and removes its metrics.json: that file is written last and marks a complete set,
-// so a failure part-way never leaves new files beside a stale one.
+// Makes `dir` and removes the files of an earlier run there. metrics.json goes first: it is
+// written last and marks a complete set, so a failure part-way never leaves new files beside a
+// stale one. The others go too, so that every new file is renamed onto a free name: on ext4,
+// renaming over an existing file forces the new file's blocks to be allocated at once
+// (auto_da_alloc), which made the close and rename of a 4 MB timeseries.csv cost ~3 ms.
 void StartOutputs(const std::string& dir) {
   fs::create_directories(dir);
-  std::error_code ec;
-  fs::remove(fs::path(dir) / "metrics.json", ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot replace {}: {}", (fs::path(dir) / "metrics.json").string(), ec.message()));
+  for (const char* name : {"metrics.json", "timeseries.csv", "resolved.yaml"}) {
+    std::error_code ec;
+    fs::remove(fs::path(dir) / name, ec);
+    if (ec) throw std::runtime_error(fmt::format("cannot replace {}: {}", (fs::path(dir) / name).string(), ec.message()));
+  }
 }
 
 void FinishOutputs(const std::string& dir, const ScenarioConfig& config, const RunReport& report) {
