@@ -1,12 +1,18 @@
-// Google Benchmark micro-benchmarks: plant derivative, controller steps, one engine control period.
+// Google Benchmark micro-benchmarks: plant derivative, controller steps, one engine control period,
+// the timeseries.csv writer and its number formatting.
+#include <charconv>
 #include <cmath>
-
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 
 #include "io/config.h"
+#include "io/number_format.h"
 #include "io/output.h"
 #include "integrate/cvode_integrator.h"
 #include "model/vehicle.h"
@@ -145,6 +151,78 @@ void BM_TimeseriesCsv(benchmark::State& st) {
   st.counters["rows"] = static_cast<double>(r.sim.log.size());
 }
 BENCHMARK(BM_TimeseriesCsv)->Unit(benchmark::kMillisecond);
+
+// What `mambosim run` writes: the TG-ELQR paper_lemniscate log (5001 rows) to a file, atomically.
+void BM_WriteTimeseriesCsv(benchmark::State& st) {
+  const RunResult r = RunScenario(Load("paper_lemniscate", "tgelqr"));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("mambosim_bench_" + std::to_string(::getpid()) + ".csv")).string();
+  for (auto _ : st) WriteTimeseriesCsv(path, r.sim.log, 1);
+  std::filesystem::remove(path);
+  st.counters["rows"] = static_cast<double>(r.sim.log.size());
+}
+BENCHMARK(BM_WriteTimeseriesCsv)->Unit(benchmark::kMillisecond);
+
+// The 210,042 numbers of that log's CSV, parsed back, in file order.
+std::vector<double> LoggedNumbers() {
+  const RunResult r = RunScenario(Load("paper_lemniscate", "tgelqr"));
+  const std::string csv = TimeseriesCsv(r.sim.log, 1);
+  std::vector<double> numbers;
+  for (const char* p = csv.c_str() + csv.find('\n') + 1; *p != '\0';) {
+    char* end = nullptr;
+    numbers.push_back(std::strtod(p, &end));
+    p = end + 1;  // past ',' or '\n'
+  }
+  return numbers;
+}
+
+// Time per number, shown in seconds (e.g. 13.5n).
+benchmark::Counter PerNumber(std::size_t count) {
+  return benchmark::Counter(static_cast<double>(count),
+                            benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// Shortest round-trip formatting of those numbers, each followed by a comma.
+template <class Format>
+void FormatNumbers(benchmark::State& st, Format format) {
+  const std::vector<double> numbers = LoggedNumbers();
+  std::vector<char> buf(25 * numbers.size() + kFormatShortestBufferSize);
+  for (auto _ : st) {
+    char* p = buf.data();
+    for (double v : numbers) {
+      p = format(p, v);
+      *p++ = ',';
+    }
+    benchmark::DoNotOptimize(p);
+    benchmark::ClobberMemory();
+  }
+  st.counters["per_number"] = PerNumber(numbers.size());
+}
+void BM_FormatShortest(benchmark::State& st) { FormatNumbers(st, FormatShortest); }
+BENCHMARK(BM_FormatShortest)->Unit(benchmark::kMillisecond);
+// The previous formatter, for comparison (same digits; fixed/exponent choice differs from fmt's).
+void BM_ToChars(benchmark::State& st) {
+  FormatNumbers(st, [](char* p, double v) { return std::to_chars(p, p + kFormatShortestBufferSize, v).ptr; });
+}
+BENCHMARK(BM_ToChars)->Unit(benchmark::kMillisecond);
+
+// The same numbers a row of 42 at a time, as the CSV writer calls it.
+void BM_FormatShortestList(benchmark::State& st) {
+  const std::vector<double> numbers = LoggedNumbers();
+  constexpr std::size_t kRow = 42;
+  std::vector<char> buf(25 * numbers.size() + kFormatShortestBufferSize);
+  for (auto _ : st) {
+    char* p = buf.data();
+    for (std::size_t i = 0; i + kRow <= numbers.size(); i += kRow) {
+      p = FormatShortestList(p, numbers.data() + i, kRow, ',');
+      *p++ = '\n';
+    }
+    benchmark::DoNotOptimize(p);
+    benchmark::ClobberMemory();
+  }
+  st.counters["per_number"] = PerNumber(numbers.size());
+}
+BENCHMARK(BM_FormatShortestList)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mambosim

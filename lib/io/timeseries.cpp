@@ -3,14 +3,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cassert>
 #include <cerrno>
-#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "io/number_format.h"
+#include "math/check.h"
 #include "math/so3.h"
 
 namespace mambosim {
@@ -26,28 +28,33 @@ const std::vector<std::string>& TimeseriesColumns() {
 
 namespace {
 
+// 64 KiB chunks: `mambosim run`, which streams while flying, took 0.6 ms longer with 256 KiB and
+// 3 ms longer with 1 MiB (the buffer's fresh pages), though fewer writes saved ~0.3 ms in `bench`.
 constexpr std::size_t kChunk = 64 * 1024;
-constexpr std::size_t kMaxRow = 42 * 32;  // 42 numbers of at most 32 characters
+constexpr std::size_t kColumnCount = 42;
+constexpr std::size_t kMaxRow = 25 * kColumnCount + kFormatShortestBufferSize;  // FormatShortestList's bound
 
-// Appends numbers in shortest round-trip form, comma-separated, to a raw buffer.
-class RowWriter {
+// A row's numbers in column order, written in one FormatShortestList call (shortest round-trip
+// form, comma-separated).
+class Row {
  public:
-  explicit RowWriter(char* out) : out_(out) {}
-  RowWriter& operator<<(double v) {
-    out_ = std::to_chars(out_, out_ + 32, v).ptr;
-    *out_++ = ',';
+  Row& operator<<(double v) {
+    assert(n_ < kColumnCount);
+    values_[n_++] = v;
     return *this;
   }
-  RowWriter& operator<<(const Vector3d& v) { return *this << v.x() << v.y() << v.z(); }
-  RowWriter& operator<<(const Vector4d& v) { return *this << v[0] << v[1] << v[2] << v[3]; }
-  /// Replaces the trailing comma by the newline; returns one past it.
-  char* End() {
-    out_[-1] = '\n';
-    return out_;
+  Row& operator<<(const Vector3d& v) { return *this << v.x() << v.y() << v.z(); }
+  Row& operator<<(const Vector4d& v) { return *this << v[0] << v[1] << v[2] << v[3]; }
+  /// Writes the row and its newline at out (kMaxRow bytes); returns one past the newline.
+  char* WriteTo(char* out) const {
+    char* end = FormatShortestList(out, values_, n_, ',');
+    *end++ = '\n';
+    return end;
   }
 
  private:
-  char* out_;
+  double values_[kColumnCount];
+  std::size_t n_ = 0;
 };
 
 }  // namespace
@@ -55,6 +62,7 @@ class RowWriter {
 TimeseriesFormatter::TimeseriesFormatter(int decimation, Sink sink)
     : decimation_(decimation), sink_(std::move(sink)), buf_(kChunk + kMaxRow) {
   if (decimation_ < 1) throw std::invalid_argument("timeseries decimation must be at least 1");
+  MAMBOSIM_CHECK(TimeseriesColumns().size() == kColumnCount, "Row holds one value per column");
   std::string header;
   for (const std::string& c : TimeseriesColumns()) header += (header.empty() ? "" : ",") + c;
   header += '\n';
@@ -81,11 +89,11 @@ void TimeseriesFormatter::Finish() {
 void TimeseriesFormatter::WriteRow(const Sample& s) {
   const State& x = s.x;
   // Column order: TimeseriesColumns().
-  RowWriter row(buf_.data() + used_);
+  Row row;
   row << s.t << x.p_I << x.v_I << x.q_IB.w() << x.q_IB.x() << x.q_IB.y() << x.q_IB.z() << x.w_B
       << EulerZyxFromQuaternion(x.q_IB) << x.rotor_speed << s.u.motor_cmd << s.ref.p_I << s.ref.v_I
       << s.ref.a_I << s.ref.yaw << s.u.thrust << s.u.tau_B << Vector3d(x.p_I - s.ref.p_I);
-  used_ = static_cast<std::size_t>(row.End() - buf_.data());
+  used_ = static_cast<std::size_t>(row.WriteTo(buf_.data() + used_) - buf_.data());
   if (used_ >= kChunk) Flush();
 }
 
@@ -96,6 +104,9 @@ void TimeseriesFormatter::Flush() {
 
 std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
   std::string all;
+  // About 20 chars per number: one allocation instead of a doubling series (each a fresh mapping
+  // whose page faults cost more than the formatting).
+  if (decimation >= 1) all.reserve((log.size() / static_cast<std::size_t>(decimation) + 2) * kColumnCount * 20);
   TimeseriesFormatter f(decimation, [&all](const char* data, std::size_t size) { all.append(data, size); });
   for (const Sample& s : log) f.Add(s);
   f.Finish();

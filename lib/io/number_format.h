@@ -1,0 +1,20 @@
+#pragma once
+/// Shortest round-trip text of doubles, byte-identical to fmt 9's `fmt::format("{}", v)`: the
+/// form DESIGN.md requires for every number of the CSV outputs (parsing it gives the same double).
+
+#include <cstddef>
+
+namespace mambosim {
+
+/// Writable bytes FormatShortest needs at `out`: the text is at most 24 chars, the rest is scratch.
+inline constexpr std::size_t kFormatShortestBufferSize = 40;
+
+/// Writes v exactly as fmt::format("{}", v) would (no terminating NUL); returns one past the last
+/// char. Needs kFormatShortestBufferSize writable bytes at out.
+char* FormatShortest(char* out, double v);
+
+/// values[0..count) as FormatShortest writes them, separated by `separator` (none after the last);
+/// returns one past the last char. Needs 25 · count + kFormatShortestBufferSize writable bytes.
+char* FormatShortestList(char* out, const double* values, std::size_t count, char separator);
+
+}  // namespace mambosim
