@@ -35,7 +35,7 @@ struct BenchResult {
   std::string scenario, controller, status, message;
   int repeats = 0;
   double simulated_time = 0.0;  // s
-  Stats load, simulate, write;  // s
+  Stats load, simulate, write, streamed;  // s
   long steps = 0, rhs_evals = 0;
   std::uintmax_t timeseries_bytes = 0;
 };
@@ -68,6 +68,15 @@ BenchResult BenchOne(const std::string& scenario, const LoadOptions& lo, int rep
     b.rhs_evals = r.report.cvode.rhs_evals;
   }
   b.timeseries_bytes = fs::file_size(out / "timeseries.csv");
+  // What `mambosim run` does once the configuration is loaded: fly while streaming the CSV, then
+  // write the other files (RunToDirectory).
+  std::vector<double> streamed;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    RunToDirectory(out.string(), config);
+    streamed.push_back(Seconds(t0, Clock::now()));
+  }
+  b.streamed = Summarize(streamed);
   b.load = Summarize(load);
   b.simulate = Summarize(sim);
   b.write = Summarize(write);
@@ -89,6 +98,7 @@ nlohmann::ordered_json ToJson(const BenchResult& b) {
           {"real_time_factor", b.simulated_time / b.simulate.median},
           {"write_outputs_wall_s", stats(b.write)},
           {"load_config_wall_s", stats(b.load)},
+          {"run_streamed_wall_s", stats(b.streamed)},
           {"timeseries_bytes", b.timeseries_bytes},
           {"cvode_steps", b.steps},
           {"cvode_rhs_evals", b.rhs_evals},
@@ -107,6 +117,9 @@ void PrintText(const BenchResult& b, int warmup) {
              ms(b.write.median), ms(b.write.min), ms(b.write.max), static_cast<double>(b.timeseries_bytes) / 1e6);
   fmt::print("  load config    median {:8.2f} ms  min {:8.2f}  max {:8.2f}\n", ms(b.load.median), ms(b.load.min),
              ms(b.load.max));
+  fmt::print("  run, streamed  median {:8.2f} ms  min {:8.2f}  max {:8.2f}   real-time factor {:.0f}x (as `mambosim run`"
+             " after loading)\n",
+             ms(b.streamed.median), ms(b.streamed.min), ms(b.streamed.max), b.simulated_time / b.streamed.median);
   const double sim_s = std::max(b.simulated_time, 1e-300);
   fmt::print("  CVODE          {:.0f} steps, {:.0f} RHS evaluations per simulated second ({} steps, {} RHS in total)\n",
              static_cast<double>(b.steps) / sim_s, static_cast<double>(b.rhs_evals) / sim_s, b.steps, b.rhs_evals);
@@ -134,7 +147,9 @@ void AddBenchCommands(CLI::App& app) {
   bench->add_flag("--json", a->json, "Print JSON (an array, one object per scenario and controller)");
   bench->footer(
       "simulate: the engine only (RunScenario's wall time, no file output); write outputs: timeseries.csv,\n"
-      "metrics.json and resolved.yaml to a temporary directory; load config: parsing and validation.\n"
+      "metrics.json and resolved.yaml to a temporary directory; load config: parsing and validation;\n"
+      "run, streamed: what `mambosim run` does after loading (fly while streaming timeseries.csv, then\n"
+      "write the other files). Process start-up is not included: time whole commands with hyperfine.\n"
       "Exit codes: 0 all runs completed; 1 a run did not complete; 2 bad input.");
   bench->callback([a] {
     struct Case {
