@@ -177,6 +177,25 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
 
 INSTANTIATE_TEST_SUITE_P(Controllers, EngineAccuracy, ::testing::Values("pid", "tgelqr"));
 
+TEST(Engine, TheSmallestShippedMetricIsIntegrationAccurate) {
+  // GIVEN the most integration-sensitive figure of the README's table: TG-ELQR with integral
+  // action on the yawing circle, ~9 µm RMSE (restarting CVODE for quaternion drift once made
+  // it 0.46 mm of integration error)
+  const ScenarioConfig c = LoadShipped("circle_yaw", "tgelqr_integral");
+  const RunResult nominal = RunScenario(c);
+  ScenarioConfig tight = c;
+  tight.sim.cvode.rtol = 1e-11;
+  tight.sim.cvode.atol = 1e-11;
+  tight.sim.cvode.restart = CvodeRestart::kReinit;
+  const RunResult reference = RunScenario(tight);
+  ASSERT_EQ(nominal.report.status, RunStatus::kCompleted);
+  ASSERT_EQ(reference.report.status, RunStatus::kCompleted);
+  // THEN the default integrator's RMSE is the tight one's to within 10 % (measured: 4.3 %).
+  const double tight_rmse = reference.report.metrics.rmse_position_3d;
+  EXPECT_LT(tight_rmse, 2e-5);
+  EXPECT_NEAR(nominal.report.metrics.rmse_position_3d, tight_rmse, 0.1 * tight_rmse);
+}
+
 TEST(Engine, DeterministicBitForBit) {
   ScenarioConfig c = LoadShipped("paper_lemniscate");
   c.sim.sensor.position_noise = 0.01;  // seeded noise: still deterministic
