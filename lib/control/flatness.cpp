@@ -24,10 +24,12 @@ FlatState FlatToState(const FlatOutput& f, double mass, double gravity, Attitude
   s.v_I = f.v_I;
   s.thrust = mass * a_bar_norm;
 
+  // The heading frame C (yaw only): x_c, y_c in I.
+  const double cos_yaw = std::cos(f.yaw), sin_yaw = std::sin(f.yaw);
+  const Vector3d x_c(cos_yaw, sin_yaw, 0.0);
+  const Vector3d y_c(-sin_yaw, cos_yaw, 0.0);
   Matrix3d R_IB;
   if (mode == AttitudeMode::kHeading) {
-    const Vector3d x_c(std::cos(f.yaw), std::sin(f.yaw), 0.0);
-    const Vector3d y_c(-std::sin(f.yaw), std::cos(f.yaw), 0.0);
     const Vector3d y_c_cross_z = y_c.cross(z_B);
     const double n = y_c_cross_z.norm();
     if (!(n > 1e-9)) {
@@ -61,8 +63,6 @@ FlatState FlatToState(const FlatOutput& f, double mass, double gravity, Attitude
   if (mode == AttitudeMode::kHeading) {
     // ZYX heading: x_b ⟂ y_c, so d/dt (x_b·y_c) = 0 gives the yaw rate (paper Eq. 7's r = 0 is
     // wrong): r = (ψ̇ (x_c·x_b) + q (y_c·z_B)) / (y_c·y_b).
-    const Vector3d x_c(std::cos(f.yaw), std::sin(f.yaw), 0.0);
-    const Vector3d y_c(-std::sin(f.yaw), std::cos(f.yaw), 0.0);
     r = (f.yaw_rate * x_c.dot(x_b) + q * y_c.dot(z_B)) / y_c.dot(y_b);
   } else {
     // Minimum tilt: q = Exp(θ n) with n ⟂ e3 keeps its quaternion z component at 0, so the z
