@@ -109,6 +109,9 @@ class SweepReader {
     }
     if (!n.IsScalar()) Fail(n, key, fmt::format("expected a value (number, string or list), got {}", Show(n)));
     const std::string& s = n.Scalar();
+    if (s.find_first_of("\r\n") != std::string::npos) {
+      Fail(n, key, "expected a one-line value (journal.csv and summary.csv hold one run per line)");
+    }
     if (n.Tag() == "!") {  // quoted: a string, re-quoted if plain YAML would read it differently
       const bool plain = !s.empty() && s.find_first_of(":#[]{},\"'\n\\") == std::string::npos &&
                          s.front() != ' ' && s.back() != ' ';
