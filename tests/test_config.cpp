@@ -229,5 +229,18 @@ TEST(Resolved, ReproducesEveryShippedScenarioBitForBit) {
   fs::remove_all(dir);
 }
 
+TEST(Resolved, StringsWithQuotesBackslashesAndLineBreaksRoundTrip) {
+  // GIVEN a scenario name no plain YAML scalar could hold
+  ScenarioConfig c = LoadShipped("hover");
+  c.name = "a \"quoted\" C:\\path\n\tline 2 \x01 é";
+  // WHEN resolved.yaml is written and read back
+  const fs::path file = fs::temp_directory_path() / ("mambosim_quoted_" + std::to_string(::getpid()) + ".yaml");
+  WriteFileAtomic(file.string(), ResolvedYaml(c));
+  const ScenarioConfig again = LoadScenario(file.string());
+  fs::remove(file);
+  // THEN the name comes back byte for byte
+  EXPECT_EQ(again.name, c.name);
+}
+
 }  // namespace
 }  // namespace mambosim

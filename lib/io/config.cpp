@@ -301,11 +301,14 @@ class Reader {
   std::set<std::string> known_;
 };
 
-/// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form.
+/// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form. Block
+/// mappings indented by two spaces, number lists in flow style, strings double-quoted: the layout
+/// yaml-cpp's Emitter produced, written directly (the Emitter checks every scalar with regular
+/// expressions: 3.3M instructions per resolved.yaml, a tenth of a run's fixed cost).
 class Writer {
  public:
   static constexpr bool kReading = false;
-  explicit Writer(YAML::Emitter& out) : out_(out) {}
+  explicit Writer(std::string& out) : out_(out) {}
 
   bool Has(const char*) const { return true; }
   void Num(const char* key, double& v, const Bounds& = kAny, bool = true) { Put(key, Fmt(v)); }
@@ -314,9 +317,7 @@ class Writer {
   void U64(const char* key, std::uint64_t& v, bool = true) { Put(key, fmt::format("{}", v)); }
   void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true) { Put(key, Fmt(ToDegrees(v_rad))); }
   void Bool(const char* key, bool& v, bool = true) { Put(key, v ? "true" : "false"); }
-  void Str(const char* key, std::string& v, bool = true) {
-    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
-  }
+  void Str(const char* key, std::string& v, bool = true) { Put(key, DoubleQuoted(v)); }
   template <class E>
   void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true) {
     for (const auto& [name, value] : names)
@@ -334,25 +335,30 @@ class Writer {
     else PutList(key, v, 1.0 / scale);
   }
   void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true) {
-    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
-    for (const auto& p : v) {
-      out_ << YAML::Flow << YAML::BeginSeq << Fmt(p.x()) << Fmt(p.y()) << Fmt(p.z()) << YAML::EndSeq;
+    if (v.empty()) {
+      Put(key, "[]");
+      return;
     }
-    out_ << YAML::EndSeq;
+    Line(std::string(key) + ":");
+    for (const auto& p : v) Line("  - " + FlowList({p.x(), p.y(), p.z()}));
   }
   void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny) {
-    if (v) Put(key, Fmt(*v));
-    else out_ << YAML::Key << key << YAML::Value << YAML::Null;
+    Put(key, v ? Fmt(*v) : std::string("~"));
   }
   void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny) {
     if (v) Vec3(key, *v);
-    else out_ << YAML::Key << key << YAML::Value << YAML::Null;
+    else Put(key, "~");
   }
   template <class T, class F>
   void Section(const char* key, T& value, F&& visit, bool = true) {
-    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    Line(std::string(key) + ":");
+    const std::size_t header_end = out_.size();
+    indent_ += 2;
     visit(*this, value);
-    out_ << YAML::EndMap;
+    indent_ -= 2;
+    if (out_.size() == header_end) {  // nothing inside: an empty mapping
+      out_.insert(header_end - 1, " {}");
+    }
   }
 
  private:
@@ -369,18 +375,51 @@ class Writer {
     }
     return v_rad / kDeg;
   }
+  /// A YAML double-quoted scalar: backslash escapes for the quote, the backslash and control
+  /// characters; other bytes (UTF-8 included) as they are.
+  static std::string DoubleQuoted(const std::string& s) {
+    std::string q = "\"";
+    for (const char c : s) {
+      switch (c) {
+        case '"': q += "\\\""; break;
+        case '\\': q += "\\\\"; break;
+        case '\n': q += "\\n"; break;
+        case '\t': q += "\\t"; break;
+        case '\r': q += "\\r"; break;
+        default:
+          if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+            q += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+          } else {
+            q += c;
+          }
+      }
+    }
+    return q + "\"";
+  }
+  static std::string FlowList(const std::vector<double>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Fmt(v[i]);
+    return s + "]";
+  }
   void PutDegList(const char* key, const std::vector<double>& v) {
-    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double x : v) out_ << Fmt(ToDegrees(x));
-    out_ << YAML::EndSeq;
+    std::vector<double> deg;
+    for (double x : v) deg.push_back(ToDegrees(x));
+    Put(key, FlowList(deg));
   }
-  void Put(const char* key, const std::string& s) { out_ << YAML::Key << key << YAML::Value << s; }
+  void Put(const char* key, const std::string& text) { Line(std::string(key) + ": " + text); }
   void PutList(const char* key, const std::vector<double>& v, double scale) {
-    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double x : v) out_ << Fmt(x * scale);
-    out_ << YAML::EndSeq;
+    std::vector<double> scaled;
+    for (double x : v) scaled.push_back(x * scale);
+    Put(key, FlowList(scaled));
   }
-  YAML::Emitter& out_;
+  void Line(const std::string& text) {
+    out_.append(static_cast<std::size_t>(indent_), ' ');
+    out_ += text;
+    out_ += '\n';
+  }
+
+  std::string& out_;
+  int indent_ = 0;
 };
 
 // ---- The schema: one visitor per struct serves both reading and writing. ----
@@ -792,13 +831,10 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
 
 std::string ResolvedYaml(const ScenarioConfig& config) {
   ScenarioConfig c = config;
-  YAML::Emitter out;
-  out << YAML::BeginMap;
+  std::string out = "# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n";
   Writer w(out);
   VisitScenario(w, c);
-  out << YAML::EndMap;
-  return std::string("# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n") +
-         out.c_str() + "\n";
+  return out;
 }
 
 VehicleParams BuildVehicle(const VehicleConfig& c) {
