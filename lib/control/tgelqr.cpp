@@ -116,6 +116,7 @@ TgElqrController::TgElqrController(const TgElqrParams& params, const VehiclePara
 
 void TgElqrController::Reset() {
   K_ = K0_;
+  K_yaw_ = std::numeric_limits<double>::quiet_NaN();
   integral_I_.setZero();
   q_IB_cmd_ = Quaterniond::Identity();
   w_B_cmd_prev_.setZero();
@@ -186,7 +187,12 @@ ControlOutput TgElqrController::Step(double t, const State& x, const FlatOutput&
   }
 
   if (params_.linearisation == Linearisation::kHover) {
-    RotateHoverGain(EulerZyxFromQuaternion(fs.q_IB).z(), &K_);
+    // The rotation depends on the reference heading only: redone when it changes.
+    const double yaw = EulerZyxFromQuaternion(fs.q_IB).z();
+    if (yaw != K_yaw_) {
+      RotateHoverGain(yaw, &K_);
+      K_yaw_ = yaw;
+    }
   } else if (steps_ % params_.relinearise_every == 0) {
     info.gain_updated = ResolveGain(fs);
     info.gain_update_failed = !info.gain_updated;

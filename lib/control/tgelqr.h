@@ -6,6 +6,8 @@
 ///   → attitude PD towards (q_target, w_cmd = u[1:3]) → τ_B (attitude.h)
 ///   → Mixer::Commands(F, τ_B), saturated to the motor command range.
 
+#include <limits>
+
 #include <Eigen/Core>
 
 #include "control/attitude.h"
@@ -160,6 +162,7 @@ class TgElqrController final : public Controller {
 
   // Controller state, cleared by Reset().
   GainMatrix K_ = GainMatrix::Zero();   // gain in use
+  double K_yaw_ = std::numeric_limits<double>::quiet_NaN();  // rad: kHover, the heading K_ was rotated to
   Vector3d integral_I_ = Vector3d::Zero();  // m·s
   Quaterniond q_IB_cmd_ = Quaterniond::Identity();
   Vector3d w_B_cmd_prev_ = Vector3d::Zero();
