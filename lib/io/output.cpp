@@ -1,17 +1,12 @@
 #include "io/output.h"
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <optional>
-#include <fstream>
+#include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -46,30 +41,6 @@ std::string MetricsJson(const RunReport& r) {
                 {"error_test_failures", r.cvode.error_test_failures},
                 {"nonlinear_failures", r.cvode.nonlinear_failures}, {"reinits", r.cvode.reinits}, {"fallback_reinits", r.cvode.fallback_reinits}};
   return j.dump(2) + "\n";
-}
-
-void WriteFileAtomic(const std::string& path, const std::function<bool(std::FILE*)>& write) {
-  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-  const bool ok = write(f);
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}", tmp));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, ec.message()));
-  }
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  WriteFileAtomic(path, [&content](std::FILE* f) {
-    return std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  });
 }
 
 namespace {

@@ -2,11 +2,10 @@
 /// Run outputs: timeseries.csv, metrics.json, resolved.yaml (DESIGN.md §8). Every file is written
 /// to a temporary name and renamed, so an interrupted run never leaves a truncated file.
 
-#include <cstdio>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "io/config.h"
 #include "io/timeseries.h"
 #include "metrics/metrics.h"
@@ -29,12 +28,6 @@ struct RunReport {
 
 /// metrics.json text.
 std::string MetricsJson(const RunReport& r);
-
-/// Write `content` to `path` atomically (temp file in the same directory, then rename).
-void WriteFileAtomic(const std::string& path, const std::string& content);
-
-/// Atomic write through a callback that writes to the temporary file and returns success.
-void WriteFileAtomic(const std::string& path, const std::function<bool(std::FILE*)>& write);
 
 /// Build and fly a loaded scenario. Returns the report and, if output.keep_log, the log; the
 /// metrics are accumulated as the samples come, and every sample also goes to output.sink.

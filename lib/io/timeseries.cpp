@@ -1,15 +1,8 @@
 #include "io/timeseries.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cassert>
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "io/number_format.h"
 #include "math/check.h"
@@ -114,43 +107,12 @@ std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation) {
 }
 
 TimeseriesCsvWriter::TimeseriesCsvWriter(std::string path, int decimation)
-    : path_(std::move(path)),
-      tmp_(fmt::format("{}.tmp.{}", path_, ::getpid())),
-      formatter_(decimation, [this](const char* data, std::size_t size) { Write(data, size); }) {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
-}
-
-TimeseriesCsvWriter::~TimeseriesCsvWriter() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(tmp_.c_str());
-  }
-}
-
-void TimeseriesCsvWriter::Write(const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-}
+    : file_(std::move(path)),
+      formatter_(decimation, [this](const char* data, std::size_t size) { file_.Write(data, size); }) {}
 
 void TimeseriesCsvWriter::Commit() {
   formatter_.Finish();
-  const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    ::unlink(tmp_.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp_.c_str());
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp_, path_, std::strerror(err)));
-  }
+  file_.Commit();
 }
 
 void WriteTimeseriesCsv(const std::string& path, const std::vector<Sample>& log, int decimation) {

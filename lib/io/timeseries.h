@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "metrics/metrics.h"
 
 namespace mambosim {
@@ -48,7 +49,6 @@ std::string TimeseriesCsv(const std::vector<Sample>& log, int decimation);
 class TimeseriesCsvWriter {
  public:
   TimeseriesCsvWriter(std::string path, int decimation);
-  ~TimeseriesCsvWriter();
   TimeseriesCsvWriter(const TimeseriesCsvWriter&) = delete;
   TimeseriesCsvWriter& operator=(const TimeseriesCsvWriter&) = delete;
   void Add(const Sample& s) { formatter_.Add(s); }
@@ -56,10 +56,7 @@ class TimeseriesCsvWriter {
   void Commit();
 
  private:
-  void Write(const char* data, std::size_t size);
-
-  std::string path_, tmp_;
-  int fd_ = -1;
+  AtomicFile file_;  // before formatter_, whose sink writes to it
   TimeseriesFormatter formatter_;
 };
 
