@@ -14,15 +14,8 @@ namespace fs = std::filesystem;
 using testing::LoadShipped;
 using testing::SourcePath;
 
-class ConfigErrors : public ::testing::Test {
+class ConfigErrors : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("mambosim_config_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A scenario that uses the shipped vehicle and controller, with `body` appended.
   std::string Write(const std::string& body, const std::string& name = "s.yaml") {
     const fs::path p = dir_ / name;
@@ -47,8 +40,6 @@ class ConfigErrors : public ::testing::Test {
     ADD_FAILURE() << "no ConfigError for " << path;
     return ConfigError("", 0, "", "");
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ConfigErrors, GoodFileLoads) { EXPECT_NO_THROW(LoadScenario(Write(kGood))); }
@@ -88,10 +79,7 @@ TEST_F(ConfigErrors, OutOfRangeAndNonFinite) {
 TEST_F(ConfigErrors, ErrorsInsideIncludedFilesNameThatFile) {
   // A vehicle file with a bad mass: the error names the vehicle file and its line.
   const fs::path vehicle = dir_ / "bad_vehicle.yaml";
-  std::ifstream in(SourcePath("configs/vehicles/mambo.yaml"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = testing::ReadFile(SourcePath("configs/vehicles/mambo.yaml"));
   const auto at = text.find("mass: 0.063");
   text.replace(at, 11, "mass: -0.063");
   std::ofstream(vehicle) << text;

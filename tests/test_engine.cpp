@@ -130,6 +130,15 @@ double MaxPositionGap(const SimResult& a, const SimResult& b) {
   return gap;
 }
 
+// The same run as a reference: re-initialised every period (each period then a smooth
+// initial-value problem) at rtol = atol = 1e-11.
+ScenarioConfig TightReference(ScenarioConfig c) {
+  c.sim.cvode.rtol = 1e-11;
+  c.sim.cvode.atol = 1e-11;
+  c.sim.cvode.restart = CvodeRestart::kReinit;
+  return c;
+}
+
 class EngineAccuracy : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
@@ -138,10 +147,7 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
   // period then a smooth initial-value problem) at rtol = atol = 1e-11, with BDF and with Adams
   ScenarioConfig c = LoadShipped("paper_lemniscate", GetParam());
   const RunResult nominal = RunScenario(c);
-  ScenarioConfig tight = c;
-  tight.sim.cvode.rtol = 1e-11;
-  tight.sim.cvode.atol = 1e-11;
-  tight.sim.cvode.restart = CvodeRestart::kReinit;
+  ScenarioConfig tight = TightReference(c);
   const RunResult tight_adams = RunScenario(tight);
   tight.sim.cvode.method = CvodeMethod::kBdf;
   const RunResult tight_bdf = RunScenario(tight);
@@ -183,11 +189,7 @@ TEST(Engine, TheSmallestShippedMetricIsIntegrationAccurate) {
   // it 0.46 mm of integration error)
   const ScenarioConfig c = LoadShipped("circle_yaw", "tgelqr_integral");
   const RunResult nominal = RunScenario(c);
-  ScenarioConfig tight = c;
-  tight.sim.cvode.rtol = 1e-11;
-  tight.sim.cvode.atol = 1e-11;
-  tight.sim.cvode.restart = CvodeRestart::kReinit;
-  const RunResult reference = RunScenario(tight);
+  const RunResult reference = RunScenario(TightReference(c));
   ASSERT_EQ(nominal.report.status, RunStatus::kCompleted);
   ASSERT_EQ(reference.report.status, RunStatus::kCompleted);
   // THEN the default integrator's RMSE is the tight one's to within 10 % (measured: 4.3 %).

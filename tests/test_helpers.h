@@ -1,6 +1,14 @@
 #pragma once
-// Shared test fixtures: load the shipped configs (the real ones, not copies).
+// Shared test fixtures: load the shipped configs (the real ones, not copies), a fresh directory
+// per test, whole-file reads.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "io/config.h"
 
@@ -18,5 +26,28 @@ inline ScenarioConfig LoadShipped(const std::string& scenario, const std::string
 }
 
 inline VehicleParams MamboParams() { return BuildVehicle(LoadShipped("hover").vehicle); }
+
+/// The whole contents of a file ("" if it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fixture whose tests each get an empty directory dir_, removed afterwards.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("mambosim_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path dir_;
+};
 
 }  // namespace mambosim::testing

@@ -17,33 +17,19 @@ namespace {
 namespace fs = std::filesystem;
 using testing::LoadShipped;
 
-class Outputs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("mambosim_outputs_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+using testing::ReadFile;
 
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+class Outputs : public testing::TempDirTest {
+ protected:
   // metrics.json without its wall-time line (the only value two runs may not share).
   static std::string MetricsWithoutWallTime(const fs::path& p) {
-    std::istringstream in(Read(p));
+    std::istringstream in(ReadFile(p));
     std::string line, out;
     while (std::getline(in, line)) {
       if (line.find("\"wall_time_s\"") == std::string::npos) out += line + "\n";
     }
     return out;
   }
-
-  fs::path dir_;
 };
 
 // A completed TG-ELQR flight and a hover that crashes part-way (its last sample is the strike).
@@ -90,7 +76,7 @@ TEST_F(Outputs, RunToDirectoryWritesTheSameFilesAsAKeptLog) {
     const RunResult b = RunScenario(c);
     WriteRunOutputs(kept.string(), c, b);
     for (const char* file : {"timeseries.csv", "resolved.yaml"}) {
-      EXPECT_EQ(Read(streamed / file), Read(kept / file)) << c.name << " " << file;
+      EXPECT_EQ(ReadFile(streamed / file), ReadFile(kept / file)) << c.name << " " << file;
     }
     EXPECT_EQ(MetricsWithoutWallTime(streamed / "metrics.json"), MetricsWithoutWallTime(kept / "metrics.json"));
     // Nothing but the three files (no temporaries left behind).

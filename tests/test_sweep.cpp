@@ -22,20 +22,12 @@ namespace {
 namespace fs = std::filesystem;
 using testing::SourcePath;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::ReadFile;
 
-class SweepTest : public ::testing::Test {
+class SweepTest : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("mambosim_sweep_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     // A 1 s step response: short, but with non-trivial metrics.
     std::ofstream(dir_ / "base.yaml") << "name: quick_step\n"
                                       << "duration: 1.0\n"
@@ -44,7 +36,6 @@ class SweepTest : public ::testing::Test {
                                       << "reference:\n  type: step\n  position: [0, 0, -1]\n"
                                       << "  step: [0.2, 0, 0]\n  step_time: 0.2\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string WriteSweep(const std::string& body, const std::string& name = "sweep.yaml") {
     const fs::path p = dir_ / name;
@@ -82,8 +73,6 @@ class SweepTest : public ::testing::Test {
       "  parameters:\n"
       "    sensor.position_noise: {uniform: [0.0, 0.002]}\n"
       "    sensor.seed: {integer: [1, 1000]}\n";
-
-  fs::path dir_;
 };
 
 TEST_F(SweepTest, GridIsCartesianProductFirstKeySlowest) {
@@ -211,7 +200,7 @@ TEST_F(SweepTest, ResultsDoNotDependOnJobs) {
   const SweepOutcome b = RunSweep(spec, Options("jobs2", 2));
   EXPECT_EQ(a.rows, 6);
   EXPECT_TRUE(a.AllCompleted());
-  EXPECT_EQ(ReadText(a.summary_path), ReadText(b.summary_path));
+  EXPECT_EQ(ReadFile(a.summary_path), ReadFile(b.summary_path));
 }
 
 TEST_F(SweepTest, MergedShardsEqualUnshardedByteForByte) {
@@ -228,9 +217,9 @@ TEST_F(SweepTest, MergedShardsEqualUnshardedByteForByte) {
   const SweepOutcome merged = MergeSweeps(shard_dirs, (dir_ / "merged").string());
   EXPECT_TRUE(merged.missing.empty());
   EXPECT_TRUE(merged.AllCompleted());
-  EXPECT_EQ(ReadText(whole.summary_path), ReadText(merged.summary_path));
+  EXPECT_EQ(ReadFile(whole.summary_path), ReadFile(merged.summary_path));
   // Wall times are kept per run, beside the summary.
-  const std::string timing = ReadText(dir_ / "merged" / "timing.csv");
+  const std::string timing = ReadFile(dir_ / "merged" / "timing.csv");
   EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'), 7);
 }
 
@@ -258,7 +247,7 @@ TEST_F(SweepTest, ResumeAfterCrashRerunsOnlyMissingRuns) {
   // THEN only the 4 missing runs ran and the summary is the uninterrupted one
   EXPECT_EQ(r.skipped, 2);
   EXPECT_EQ(r.ran, 4);
-  EXPECT_EQ(ReadText(whole.summary_path), ReadText(r.summary_path));
+  EXPECT_EQ(ReadFile(whole.summary_path), ReadFile(r.summary_path));
   // A second resume has nothing to do.
   EXPECT_EQ(RunSweep(spec, o).ran, 0);
   // Without --resume, or with another sweep, the directory is refused.
@@ -364,7 +353,7 @@ TEST_F(BaselineTest, UpdateFillsMissingValuesThenTheCasePasses) {
   EXPECT_FALSE(CheckBaseline(c, run).pass);
   // WHEN updated
   UpdateBaseline(c, run.report);
-  const std::string text = ReadText(file);
+  const std::string text = ReadFile(file);
   EXPECT_NE(text.find("# justification stays"), std::string::npos);
   EXPECT_NE(text.find("# comment stays"), std::string::npos);
   c = LoadBaseline(file.string());
