@@ -11,7 +11,6 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-
 namespace mambosim {
 namespace fs = std::filesystem;
 
