@@ -12,22 +12,7 @@ namespace mambosim {
 namespace {
 using testing::LoadShipped;
 using testing::MamboParams;
-
-/// Holds one motor command forever: the plant's open-loop response.
-class ConstantCommand final : public Controller {
- public:
-  explicit ConstantCommand(const Vector4d& cmd) : cmd_(cmd) {}
-  ControlOutput Step(double, const State&, const FlatOutput&) override {
-    ControlOutput u;
-    u.motor_cmd = cmd_;
-    return u;
-  }
-  void Reset() override {}
-  std::string Name() const override { return "constant"; }
-
- private:
-  Vector4d cmd_;
-};
+using testing::ConstantCommand;
 
 SimOptions TightOptions(double duration) {
   SimOptions o;

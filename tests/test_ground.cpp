@@ -17,22 +17,7 @@
 namespace mambosim {
 namespace {
 using testing::LoadShipped;
-
-/// Holds one motor command forever: the plant's open-loop response.
-class ConstantCommand final : public Controller {
- public:
-  explicit ConstantCommand(const Vector4d& cmd) : cmd_(cmd) {}
-  ControlOutput Step(double, const State&, const FlatOutput&) override {
-    ControlOutput u;
-    u.motor_cmd = cmd_;
-    return u;
-  }
-  void Reset() override {}
-  std::string Name() const override { return "constant"; }
-
- private:
-  Vector4d cmd_;
-};
+using testing::ConstantCommand;
 
 const std::string kGround = "ground={}";
 

@@ -1,6 +1,6 @@
 #pragma once
 // Shared test fixtures: load the shipped configs (the real ones, not copies), a fresh directory
-// per test, whole-file reads.
+// per test, whole-file reads, an open-loop controller.
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/controller.h"
 #include "io/config.h"
 
 namespace mambosim::testing {
@@ -24,6 +25,22 @@ inline ScenarioConfig LoadShipped(const std::string& scenario, const std::string
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
   return LoadScenario(SourcePath("scenarios/" + scenario + ".yaml"), o);
 }
+
+/// Holds one motor command forever: the plant's open-loop response.
+class ConstantCommand final : public Controller {
+ public:
+  explicit ConstantCommand(const Vector4d& cmd) : cmd_(cmd) {}
+  ControlOutput Step(double, const State&, const FlatOutput&) override {
+    ControlOutput u;
+    u.motor_cmd = cmd_;
+    return u;
+  }
+  void Reset() override {}
+  std::string Name() const override { return "constant"; }
+
+ private:
+  Vector4d cmd_;
+};
 
 inline VehicleParams MamboParams() { return BuildVehicle(LoadShipped("hover").vehicle); }
 
