@@ -353,7 +353,7 @@ def plot_sweep(d, metrics, out, formats, written):
         per_group = {g: [] for g in groups}
         for r in summary:
             g = tuple(r[k] for k in by)
-            if r["status"] == "completed" and r.get(metric, "") != "" and g in per_group:
+            if r["status"] in ("completed", "landed") and r.get(metric, "") != "" and g in per_group:
                 per_group[g].append(float(r[metric]))
         fig, ax = plt.subplots(1, 2, figsize=(12, 5))
         data = [per_group[g] for g in groups]

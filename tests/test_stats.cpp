@@ -2,11 +2,15 @@
 // rule (a failed run never makes its group look better). The cross-check of a whole real sweep
 // against numpy/scipy is tests/stats_crosscheck.py.
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sweep/stats.h"
+#include "sweep/summary.h"
+#include "test_helpers.h"
 
 namespace mambosim {
 namespace {
@@ -95,6 +99,42 @@ TEST(RankGroups, FailuresCountBeforeTheMetric) {
   EXPECT_EQ(g[1].rank, 3);
   EXPECT_EQ(g[0].rank, 4);
   EXPECT_EQ(g[2].rank, 5);
+}
+
+using StatsDirTest = testing::TempDirTest;
+
+TEST_F(StatsDirTest, ALandedRunCountsAsCompleted) {
+  // GIVEN a sweep directory whose group "a" has a completed run (rmse 0.1), a landed one (0.3:
+  // it flew its full duration and ended on the ground, ground contact on) and a crashed one (0.01
+  // over the part it flew), and whose group "b" has two completed runs (0.2)
+  std::ofstream(dir_ / "sweep.json") << R"({"name": "landing", "grid_parameters": ["g"]})";
+  const std::vector<std::string> header = SummaryHeader({"g"});
+  auto row = [&](int id, const std::string& group, const std::string& status, double rmse) {
+    std::vector<std::string> f(header.size());
+    f[0] = std::to_string(id);
+    f[1] = group;
+    f[2] = status;
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == "rmse_3d_m") f[i] = FormatNumber(rmse);
+    return CsvLine(f) + "\n";
+  };
+  std::ofstream(dir_ / "summary.csv") << CsvLine(header) + "\n" << row(0, "a", kStatusCompleted, 0.1)
+                                      << row(1, "a", kStatusLanded, 0.3) << row(2, "a", "crashed", 0.01)
+                                      << row(3, "b", kStatusCompleted, 0.2) << row(4, "b", kStatusCompleted, 0.2);
+  // WHEN its statistics are computed
+  const SweepStats s = ComputeSweepStats(dir_.string());
+  ASSERT_EQ(s.groups.size(), 2u);
+  const GroupStats& a = s.groups[0];
+  // THEN the landed run is one of the completed runs of "a" and in its statistics, the crashed
+  // run is apart, and "a" (2 of 3 ran to the end) ranks after "b" (2 of 2) despite its lower mean
+  EXPECT_EQ(a.runs, 3);
+  EXPECT_EQ(a.completed, 2);
+  EXPECT_EQ(a.statuses.at(kStatusLanded), 1);
+  EXPECT_EQ(a.metrics.at("rmse_3d_m").n, 2);
+  EXPECT_NEAR(a.metrics.at("rmse_3d_m").mean, 0.2, kRoundOff);
+  EXPECT_EQ(a.not_completed.at("rmse_3d_m").n, 1);
+  EXPECT_EQ(a.rank, 2);
+  EXPECT_EQ(s.groups[1].rank, 1);
 }
 
 }  // namespace

@@ -248,7 +248,7 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
       acc.back().g.values = key;
     }
     Acc& a = acc[it->second];
-    const bool completed = f[status_col] == kStatusCompleted;
+    const bool completed = RanToEnd(f[status_col]);  // completed, or landed (README "Statistics")
     ++a.g.runs;
     ++s.runs;
     a.g.completed += completed ? 1 : 0;

@@ -38,7 +38,7 @@ MetricStats ComputeStats(std::vector<double> values);
 struct GroupStats {
   std::vector<std::string> values;        // of the grouping columns
   int runs = 0;
-  int completed = 0;
+  int completed = 0;                      // ran to their end: completed, or landed (ground on)
   std::map<std::string, int> statuses;    // runs per status
   std::map<std::string, MetricStats> metrics;        // over the completed runs
   std::map<std::string, MetricStats> not_completed;  // over the part flown by the others
