@@ -77,6 +77,15 @@ if(NOT after STREQUAL anchored OR last_stdout MATCHES "updated")
 endif()
 file(WRITE ${WORK}/bl_docs.yaml "scenario: ${hover}\nmetrics:\n  rmse_x_m: {abs_tol: 1}\n---\nscenario: x\n")
 expect(baseline_two_documents 2 "bl_docs.yaml:5: a second YAML document" regress ${WORK}/bl_docs.yaml)
+# A ',' where a value should begin: yaml-cpp 0.7's LoadAll never returned on it (the fuzz finding
+# kept in fuzz/regressions/scenario); every YAML reader refuses it at its line, at once.
+set(comma_finding ${SOURCE}/fuzz/regressions/scenario/comma_at_line_start_yaml_cpp_loadall_never_returns.yaml)
+expect(comma_scenario 2 "comma_at_line_start_yaml_cpp_loadall_never_returns.yaml:3: a ','" validate ${comma_finding})
+file(WRITE ${WORK}/comma_sweep.yaml "# a sweep\n, grid: []\n")
+expect(comma_sweep 2 "comma_sweep.yaml:2: a ','" sweep ${WORK}/comma_sweep.yaml --dry-run)
+file(WRITE ${WORK}/comma_baseline.yaml "scenario: ${hover}\n...\n,\n")
+expect(comma_baseline 2 "comma_baseline.yaml:3: a ','" regress ${WORK}/comma_baseline.yaml)
+expect(comma_set 2 "--set duration=,: duration: a ','" validate ${hover} --set duration=,)
 # A non-finite controller output ends the run controller_failed (exit 1) with valid outputs.
 expect(nonfinite 1 "" run ${hover} --set sensor.attitude_noise=1e308 --set duration=1 --out nonfinite --quiet)
 file(READ ${WORK}/nonfinite/metrics.json metrics)

@@ -166,6 +166,58 @@ TEST_F(InputFileTest, ASecondYamlDocumentIsRefusedAtItsLine) {
   EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
 }
 
+TEST_F(InputFileTest, ACommaWhereAValueShouldBeginIsRefusedAtItsLine) {
+  // yaml-cpp 0.7 reports an empty document at such a ',' without consuming it, so its LoadAll
+  // returns never and grows without bound; outside [ ] and { } no YAML value can start with ','.
+  struct Case {
+    std::string text;
+    int line;
+  };
+  const std::vector<Case> cases = {
+      {",\n", 1},                             // the whole file
+      {"[a]\n,\n", 2},                       // after a flow collection: the next document starts at it
+      {"- a\n,\n", 2},                       // at column 0 it ends the block sequence first
+      {"---\n,\n", 2},                       // after a document start
+      {"&anchor ,\n", 1},                     // after node properties
+      {"# comment\n,] more\n", 2},          // the fuzz finding's shape: comments, then a ','
+      {"a: 1\n...\n,\n", 3},                 // after a document end
+  };
+  for (const auto& c : cases) {
+    const std::string p = Write("comma.yaml", c.text);
+    const ConfigError e = FileLoadError(p);
+    EXPECT_EQ(e.file(), p);
+    EXPECT_EQ(e.line(), c.line) << ::testing::PrintToString(c.text) << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot start with ','"), std::string::npos) << e.what();
+  }
+  // Inside a block mapping yaml-cpp refuses it itself, at its line.
+  const ConfigError in_map = FileLoadError(Write("in_map.yaml", Scenario() + ",] more\n"));
+  EXPECT_EQ(in_map.line(), 5) << in_map.what();
+  EXPECT_NE(std::string(in_map.what()).find("YAML syntax error"), std::string::npos) << in_map.what();
+  // A ',' inside a value, or where a flow collection expects one, is YAML as before.
+  EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", Scenario() + "name: \"a, b\"\n")));
+  EXPECT_EQ(LoadScenario(Write("ok2.yaml", Scenario() + "name: a, b\n")).name, "a, b");
+}
+
+TEST(FuzzFinding, TheScenarioOnWhichYamlCppNeverReturnedIsAConfigErrorAtItsLine) {
+  // fuzz/regressions/scenario: 265 bytes found by the scenario fuzz target; line 3 starts with ','.
+  const std::string p = SourcePath("fuzz/regressions/scenario/comma_at_line_start_yaml_cpp_loadall_never_returns.yaml");
+  const ConfigError e = FileLoadError(p);
+  EXPECT_EQ(e.line(), 3) << e.what();
+  EXPECT_NE(std::string(e.what()).find("cannot start with ','"), std::string::npos) << e.what();
+}
+
+TEST(SetValue, ACommaValueOrASecondDocumentIsRefusedNamingTheOverride) {
+  const ConfigError comma = LoadError("hover", {"duration=,"});
+  EXPECT_EQ(comma.file(), "--set duration=,");
+  EXPECT_EQ(comma.key(), "duration");
+  EXPECT_EQ(comma.line(), 0);
+  EXPECT_NE(std::string(comma.what()).find("cannot start with ','"), std::string::npos) << comma.what();
+  // yaml-cpp's Load would keep 1 and drop the second document without a word.
+  const ConfigError two = LoadError("hover", {"duration=1\n---\n2"});
+  EXPECT_EQ(two.key(), "duration");
+  EXPECT_NE(std::string(two.what()).find("a second YAML document"), std::string::npos) << two.what();
+}
+
 TEST_F(InputFileTest, InvalidUtf8IsRefusedWithFileLineAndKey) {
   // GIVEN a scenario whose line 1 is a name with a byte that is not UTF-8 (0xFF never is)
   const std::string p = Write("s.yaml", Scenario("name: caf\xff\n"));

@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "control/pid.h"
@@ -948,12 +949,7 @@ void ApplyOverride(YAML::Node root, const std::string& spec, Provenance& prov) {
   }
   if (value.find_first_not_of(" \t") == std::string::npos)
     throw ConfigError(origin, 0, key, "expected a value after '=' (null or ~ for none)");
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin, 0, key, fmt::format("value is not valid YAML: {}", e.msg));
-  }
+  const YAML::Node parsed = ParseYamlDocument(value, origin, key);
   // Walk with fresh handles (yaml-cpp's operator= on a Node rebinds identity): build the path.
   std::vector<YAML::Node> chain{root};
   std::string path;
@@ -1023,18 +1019,80 @@ YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_f
                       fmt::format("invalid UTF-8 (byte 0x{:02X} at column {}): the file must be UTF-8 text",
                                   static_cast<unsigned char>(text[bad]), column));
   }
-  std::vector<YAML::Node> documents;
+  return ParseYamlDocument(text, Printable(path), "");
+}
+
+namespace {
+
+/// Where each document yaml-cpp's event parser reads begins, and where its first node is.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  YAML::Mark start;       // the document's first token
+  YAML::Mark first_node;  // its first node (null() until one is seen)
+
+  void OnDocumentStart(const YAML::Mark& m) override {
+    start = m;
+    first_node = YAML::Mark::null_mark();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { Node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { Node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { Node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& m) {
+    if (first_node.is_null()) first_node = m;
+  }
+};
+
+}  // namespace
+
+YAML::Node ParseYamlDocument(const std::string& text, const std::string& origin, const std::string& key) {
+  const auto fail = [&](const YAML::Mark& m, const std::string& what) {
+    return ConfigError(origin, key.empty() && !m.is_null() ? m.line + 1 : 0, key, what);
+  };
+  // yaml-cpp 0.7 leaves a token that cannot begin a node (found: only a ',' outside [ ] and { })
+  // unconsumed at the top of a document and reports an empty document; every further document
+  // then starts at the same token, so its LoadAll never returns and grows without bound
+  // (yaml-cpp issue 1040; upstream's LoadAll stops at such a document since pull request 1319,
+  // after 0.8.0). The documents are therefore counted here
+  // through its event parser, which returns after each one: a document starting where the
+  // previous one did is that token. Two documents suffice to refuse a second one, a third to tell
+  // a stuck second one from a real one.
   try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(Printable(path), e.mark.line + 1, "", fmt::format("YAML syntax error: {}", e.msg));
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentMarks marks;
+    YAML::Mark previous = YAML::Mark::null_mark(), second_node = YAML::Mark::null_mark();
+    for (int documents = 0; documents < 3 && parser.HandleNextDocument(marks); ++documents) {
+      if (documents > 0 && marks.start.pos == previous.pos) {
+        const auto at = static_cast<std::size_t>(marks.start.pos);
+        const std::string token = at < text.size() ? Printable(text.substr(at, 1)) : "end of text";
+        throw fail(marks.start, token == ","
+            ? fmt::format("a ',' at column {} where a value should begin: outside [ ] and {{ }} a value "
+                          "cannot start with ','; quote it if it is part of the value", marks.start.column + 1)
+            : fmt::format("'{}' at column {} cannot begin a value, and the YAML parser does not get past it",
+                          token, marks.start.column + 1));
+      }
+      if (documents == 1) second_node = marks.first_node.is_null() ? marks.start : marks.first_node;
+      previous = marks.start;
+    }
+    // yaml-cpp's Load keeps the first document and drops the rest without a word.
+    if (!second_node.is_null())
+      throw fail(second_node, "a second YAML document ('---'): one " + std::string(key.empty() ? "file" : "value") +
+                                  " holds one document");
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw fail(e.mark, fmt::format(key.empty() ? "YAML syntax error: {}" : "value is not valid YAML: {}", e.msg));
   }
-  // yaml-cpp's Load keeps the first document and drops the rest without a word.
-  if (documents.size() > 1) {
-    const int line = documents[1].Mark().line >= 0 ? documents[1].Mark().line + 1 : 0;
-    throw ConfigError(Printable(path), line, "", "a second YAML document ('---'): one file holds one document");
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 namespace {

@@ -13,4 +13,10 @@ namespace mambosim {
 YAML::Node LoadYamlFile(const std::string& path, const std::string& referenced_from = "",
                         const std::string& key = "");
 
+/// `text` as one YAML document, for every YAML text mambosim reads (files through LoadYamlFile,
+/// --set values). Errors are ConfigErrors naming `origin`: with the line when `key` is empty (a
+/// file), else with `key` (a --set KEY=VALUE). Refuses a second document, and a ',' where a value
+/// should begin outside [ ] and { }, on which yaml-cpp 0.7's LoadAll never returns.
+YAML::Node ParseYamlDocument(const std::string& text, const std::string& origin, const std::string& key);
+
 }  // namespace mambosim
