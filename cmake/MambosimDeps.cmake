@@ -72,6 +72,32 @@ else()
   set(MAMBOSIM_FMT_LIBS fmt::fmt)
 endif()
 
+# NLopt, the derivative-free optimisers of `mambosim tune` (lib/tune). Debian ships it only as a
+# shared library; a static mambosim links the position-independent archive that
+# scripts/build-nlopt builds from Debian's source package (MAMBOSIM_NLOPT_ROOT, passed by
+# scripts/build; empty: an archive on the system path, if the distribution has one).
+set(MAMBOSIM_NLOPT_ROOT "" CACHE PATH "Prefix of the NLopt static archive built by scripts/build-nlopt")
+if(MAMBOSIM_STATIC_DEPS)
+  if(MAMBOSIM_NLOPT_ROOT)
+    find_library(MAMBOSIM_NLOPT_ARCHIVE NAMES libnlopt.a HINTS "${MAMBOSIM_NLOPT_ROOT}/lib" NO_DEFAULT_PATH NO_CACHE)
+    set(MAMBOSIM_NLOPT_INCLUDE_DIRS "${MAMBOSIM_NLOPT_ROOT}/include")
+  else()
+    find_library(MAMBOSIM_NLOPT_ARCHIVE NAMES libnlopt.a NO_CACHE)
+    set(MAMBOSIM_NLOPT_INCLUDE_DIRS "")
+  endif()
+  if(NOT MAMBOSIM_NLOPT_ARCHIVE)
+    message(FATAL_ERROR "MAMBOSIM_STATIC_DEPS=ON needs NLopt's static archive libnlopt.a, which Debian does not ship: "
+                        "run scripts/build-nlopt and pass its output as -DMAMBOSIM_NLOPT_ROOT=... (scripts/build does), "
+                        "or configure with -DMAMBOSIM_STATIC_DEPS=OFF to link Debian's libnlopt.so")
+  endif()
+  message(STATUS "NLopt: static archive ${MAMBOSIM_NLOPT_ARCHIVE}")
+  set(MAMBOSIM_NLOPT_LIBS "${MAMBOSIM_NLOPT_ARCHIVE}" m)
+else()
+  find_package(NLopt 2.7 REQUIRED)
+  set(MAMBOSIM_NLOPT_LIBS NLopt::nlopt)
+  set(MAMBOSIM_NLOPT_INCLUDE_DIRS "")
+endif()
+
 # mambosim_static_executable(TARGET): links TARGET fully static when MAMBOSIM_STATIC_DEPS is on.
 # A static PIE, not plain -static: the latter registers its unwind tables with crtbeginT.o, and
 # the first exception then sorts every FDE in the binary (3 ms; CLI11 throws for --help/--version).
