@@ -182,6 +182,39 @@ std::string FirstValue(const RandomParameter& p) {
 
 }  // namespace
 
+std::string HashText(const std::string& text) { return fmt::format("{:016x}", Fnv1a64(text)); }
+
+std::vector<double> ResolvedNumbers(const std::string& resolved_yaml, const std::string& key, bool* is_list) {
+  YAML::Node n = YAML::Load(resolved_yaml);
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    n.reset(n.IsMap() ? n[part] : YAML::Node(YAML::NodeType::Undefined));  // reset: = would assign into the tree
+    if (!n.IsDefined() || dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  auto number = [](const YAML::Node& x, double& v) {
+    if (!x.IsScalar()) return false;
+    char* end = nullptr;
+    v = std::strtod(x.Scalar().c_str(), &end);
+    return !x.Scalar().empty() && *end == '\0' && std::isfinite(v);
+  };
+  std::vector<double> out;
+  double v = 0.0;
+  if (is_list) *is_list = false;
+  if (n.IsDefined() && n.IsSequence() && n.size() > 0) {
+    if (is_list) *is_list = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!number(n[i], v)) return {};
+      out.push_back(v);
+    }
+  } else if (n.IsDefined() && number(n, v)) {
+    out.push_back(v);
+  }
+  return out;
+}
+
 /// The base value of every `{scale: ...}` parameter, from the base scenario resolved with the
 /// fixed controller and overrides (README "Parameter sweeps").
 void ResolveScaleBases(SweepSpec& spec, const std::vector<std::string>& search_dirs) {
@@ -192,46 +225,21 @@ void ResolveScaleBases(SweepSpec& spec, const std::vector<std::string>& search_d
   lo.search_dirs = search_dirs;
   lo.controller = spec.controller;
   for (const auto& [k, v] : spec.overrides) lo.overrides.push_back(k + "=" + v);
-  YAML::Node resolved;
+  std::string resolved;
   try {
-    resolved = YAML::Load(ResolvedYaml(LoadScenario(spec.scenario, lo)));
+    resolved = ResolvedYaml(LoadScenario(spec.scenario, lo));
   } catch (const ConfigError& e) {
     throw ConfigError(spec.file, spec.scenario_line, "scenario",
                       fmt::format("loading the base values of the scaled parameters: {}", e.what()));
   }
   for (auto& p : spec.random) {
     if (!p.scale) continue;
-    YAML::Node n = resolved;
-    std::size_t start = 0;
-    for (;;) {
-      const auto dot = p.key.find('.', start);
-      const std::string part = p.key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      n.reset(n.IsMap() ? n[part] : YAML::Node(YAML::NodeType::Undefined));  // reset: = would assign into the tree
-      if (!n.IsDefined() || dot == std::string::npos) break;
-      start = dot + 1;
-    }
-    auto number = [](const YAML::Node& x, double& v) {
-      if (!x.IsScalar()) return false;
-      char* end = nullptr;
-      v = std::strtod(x.Scalar().c_str(), &end);
-      return !x.Scalar().empty() && *end == '\0' && std::isfinite(v);
-    };
-    double v = 0.0;
-    if (n.IsDefined() && n.IsSequence() && n.size() > 0) {
-      p.base_is_list = true;
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        if (!number(n[i], v)) p.base.clear();
-        if (!number(n[i], v)) break;
-        p.base.push_back(v);
-      }
-    } else if (n.IsDefined() && number(n, v)) {
-      p.base.push_back(v);
-    }
+    p.base = ResolvedNumbers(resolved, p.key, &p.base_is_list);
     if (p.base.empty())
       throw ConfigError(spec.file, p.line, p.key,
                         fmt::format("scale needs a number or a list of numbers in the base scenario {} (with the "
-                                    "sweep's controller and overrides); it has {}",
-                                    spec.scenario, n.IsDefined() ? "another kind of value" : "no such key"));
+                                    "sweep's controller and overrides); it has no such key, or another kind of value",
+                                    spec.scenario));
   }
 }
 
@@ -511,7 +519,7 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
 
 std::string SweepBaseFingerprint(const SweepSpec& spec, const std::string& resolved_probes) {
   const std::string text = "mambosim sweep base v1\n" + Join(ParameterColumns(spec), "\x1f") + "\n" + resolved_probes;
-  return fmt::format("{:016x}", Fnv1a64(text));
+  return HashText(text);
 }
 
 std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>& runs,
@@ -523,7 +531,7 @@ std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>&
     text += fmt::format("{}\t{}\t{}\n", run.id, lo.controller, Join(lo.overrides, "\x1f"));
   }
   text += resolved_probes;
-  return fmt::format("{:016x}", Fnv1a64(text));
+  return HashText(text);
 }
 
 }  // namespace mambosim

@@ -117,4 +117,12 @@ std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepRun>&
 /// list: equal for a sweep whose only change is more random samples, which --resume then extends.
 std::string SweepBaseFingerprint(const SweepSpec& spec, const std::string& resolved_probes);
 
+/// Stable 64-bit hash (FNV-1a) of `text` as 16 hex digits: the fingerprints' hash.
+std::string HashText(const std::string& text);
+
+/// The numbers at dotted `key` of a resolved configuration (ResolvedYaml text): one number, or
+/// the components of a list of numbers (then `*is_list` is set). Empty when the key is absent or
+/// holds anything else.
+std::vector<double> ResolvedNumbers(const std::string& resolved_yaml, const std::string& key, bool* is_list = nullptr);
+
 }  // namespace mambosim
