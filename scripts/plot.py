@@ -4,7 +4,8 @@
 Usage: scripts/plot.py DIR... --out FIG_DIR [--label TEXT]... [--metric NAME]... [--format png,pdf]
 
 Each DIR is a run directory (timeseries.csv, metrics.json, resolved.yaml, as `mambosim run` writes
-them) or a sweep directory (summary.csv, stats.csv, sweep.json, as `mambosim sweep` writes them).
+them), a sweep directory (summary.csv, stats.csv, sweep.json, as `mambosim sweep` writes them) or a
+tune directory (as `mambosim tune` writes it).
 
 Runs, drawn together (one colour per run, the reference black and dashed on top):
   path3d       3-D path (north, east, altitude) with the reference
@@ -22,6 +23,11 @@ Sweeps, one set per sweep directory, for each --metric (default rmse_3d_m), from
                                 parameter, one line per value of the others
   <sweep>_<metric>_heatmap      the mean over the first two grouping parameters
   <sweep>_<metric>_box          box plot of the completed runs per group, and their CDFs
+
+Tunes (a `mambosim tune` output directory: tune.json, history.csv, held_out_initial/, held_out_best/):
+  <tune>_convergence            the objective of every evaluation and the best so far
+  <tune>_held_out               the tune's metric and saturation fraction of the initial and the best
+                                parameters on the held-out samples: box plots and CDFs
 """
 import argparse
 import csv
@@ -378,6 +384,70 @@ def plot_sweep(d, metrics, out, formats, written):
         save(fig, out, f"{safe(name)}_{metric}_box", formats, written)
 
 
+def plot_tune(d, out, formats, written):
+    try:
+        with open(os.path.join(d, "tune.json")) as f:
+            meta = json.load(f)
+    except (OSError, ValueError) as e:
+        raise PlotError(f"{d}: tune.json: {e}")
+    if "best" not in meta:
+        raise PlotError(f"{d}: the tune has not finished (tune.json has no best; mambosim tune --resume)")
+    name = meta.get("name", os.path.basename(os.path.normpath(d)))
+    metric = meta["objective"]["metric"]
+    unit = UNITS.get(metric, "")
+    history = read_csv(os.path.join(d, "history.csv"))
+    ev = np.array([int(r["evaluation"]) for r in history])
+    obj = np.array([fnum(r["objective"]) for r in history])
+    best = np.array([fnum(r["best_objective"]) for r in history])
+    o = meta["objective"]
+    stat = o["statistic"]
+    what = f"{stat} {metric}" + (f" + {o['saturation_weight']:g} × mean saturation" if o["saturation_weight"] else "")
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot(ev, obj, "o", ms=4, alpha=0.6, label="evaluation")
+    ax.step(ev, best, where="post", lw=1.5, color="k", label="best so far")
+    ax.plot([0], [obj[0]], "s", ms=8, mfc="none", mec="r", label=f"initial ({obj[0]:.3g} {unit})")
+    b = meta["best"]["evaluation"]
+    ax.plot([b], [obj[b]], "*", ms=12, color="r", label=f"best ({obj[b]:.3g} {unit}, evaluation {b})")
+    if np.all(obj > 0) and obj.max() / obj.min() > 30:
+        ax.set_yscale("log")
+    ax.set(xlabel="evaluation", ylabel=f"objective [{unit}]",
+           title=f"{name}: {meta['algorithm']}, objective = {what}\nover {history[0]['runs']} runs per evaluation")
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    save(fig, out, f"{safe(name)}_convergence", formats, written)
+
+    groups = []
+    for which, label in (("initial", "initial"), ("best", f"best (evaluation {b})")):
+        summary = read_csv(os.path.join(d, f"held_out_{which}", "summary.csv"))
+        done = [r for r in summary if r["status"] in ("completed", "landed")]
+        groups.append((f"{label}\n{len(done)}/{len(summary)} completed", done))
+    fig, ax = plt.subplots(2, 2, figsize=(12, 8))
+    for row, (col, col_unit) in enumerate(((metric, unit), ("saturation_fraction", UNITS["saturation_fraction"]))):
+        data = [[fnum(r[col]) for r in done] for _, done in groups]
+        ax[row, 0].boxplot(data, vert=True, whis=(5, 95), showmeans=True)
+        ax[row, 0].set_xticks([1, 2])
+        ax[row, 0].set_xticklabels([g for g, _ in groups], fontsize=8)
+        ax[row, 0].set(ylabel=f"{col} [{col_unit}]", title=f"held-out samples: {col} (box p25–p75, whiskers p5–p95, ▲ mean)")
+        for (g, _), v in zip(groups, data):
+            if v:
+                xs = np.sort(v)
+                ax[row, 1].step(xs, np.arange(1, len(xs) + 1) / len(xs), where="post", lw=1.5, label=g.replace("\n", ", "))
+        ax[row, 1].set(xlabel=f"{col} [{col_unit}]", ylabel="fraction of runs ≤ x", title=f"empirical CDF of {col}")
+        values = [v for g in data for v in g if v > 0]
+        if values and max(values) / min(values) > 30:
+            ax[row, 0].set_yscale("log")
+            ax[row, 1].set_xscale("log")
+        ax[row, 1].legend(fontsize=8, loc="lower right")
+        for a in ax[row]:
+            a.grid(True, alpha=0.3)
+    h = meta["held_out"]
+    fig.suptitle(f"{name}: initial vs best on {h['samples']} held-out samples (seed {h['seed']}); objective "
+                 f"{meta['initial']['held_out']['objective']:.3g} → {meta['best']['held_out']['objective']:.3g} {unit}")
+    fig.tight_layout()
+    save(fig, out, f"{safe(name)}_held_out", formats, written)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dirs", nargs="+", help="run or sweep directories")
@@ -390,15 +460,18 @@ def main():
     if not formats or any(f not in ("png", "pdf") for f in formats):
         print(f"plot.py: --format: expected png and/or pdf, got '{args.format}'", file=sys.stderr)
         return 2
-    runs, sweeps = [], []
+    runs, sweeps, tunes = [], [], []
     try:
         for d in args.dirs:
-            if os.path.isfile(os.path.join(d, "summary.csv")):
+            if os.path.isfile(os.path.join(d, "tune.json")):
+                tunes.append(d)
+            elif os.path.isfile(os.path.join(d, "summary.csv")):
                 sweeps.append(d)
             elif os.path.isfile(os.path.join(d, "timeseries.csv")):
                 runs.append(load_run(d))
             else:
-                raise PlotError(f"{d}: neither a run directory (timeseries.csv) nor a sweep directory (summary.csv)")
+                raise PlotError(f"{d}: neither a run directory (timeseries.csv), a sweep directory (summary.csv) "
+                                f"nor a tune directory (tune.json)")
         if args.label and len(args.label) != len(runs):
             raise PlotError(f"--label given {len(args.label)} times for {len(runs)} run directories")
         os.makedirs(args.out, exist_ok=True)
@@ -407,6 +480,8 @@ def main():
             plot_runs(runs, args.label or default_labels(runs), args.out, formats, written)
         for d in sweeps:
             plot_sweep(d, args.metric or ["rmse_3d_m"], args.out, formats, written)
+        for d in tunes:
+            plot_tune(d, args.out, formats, written)
     except PlotError as e:
         print(f"plot.py: {e}", file=sys.stderr)
         return 2

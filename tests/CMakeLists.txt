@@ -96,6 +96,8 @@ add_test(NAME npy_matches_csv_decimated
           --set output.decimation=7)
 set_tests_properties(npy_matches_csv npy_matches_csv_decimated PROPERTIES LABELS io)
 mambosim_add_test(test_stats SOURCES test_stats.cpp DEPS mambosim::sweep LABELS sweep)
+# tune: the known optimum of a small closed-loop problem, resume, tune-file errors (a few seconds).
+mambosim_add_test(test_tune SOURCES test_tune.cpp DEPS mambosim::tune LABELS sweep)
 # mambosim stats against numpy/scipy on real sweeps (pid_mass_wind; one with failing runs).
 add_test(NAME stats_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stats_crosscheck.py $<TARGET_FILE:mambosim>

@@ -95,6 +95,16 @@ if(NOT status STREQUAL "controller_failed" OR series MATCHES "nan")
   set(failures "${failures}\nnonfinite: status ${status}, or NaN in timeseries.csv")
 endif()
 
+# A bad tune file: exit 2 naming file, line and key, nothing written (the default --out is tunes/<name>).
+file(WRITE ${WORK}/tune_runs.yaml "scenario: ${hover}\ncontroller: tgelqr\nrandom:\n  samples: 2\n  seed: 1\n  parameters:\n    vehicle.mass: {scale: {normal: [1, 0.1]}}\n")
+file(WRITE ${WORK}/tune_bad.yaml "sweep: tune_runs.yaml\nparameters:\n  controller.lqr.max_error.q: {min: 0.1, max: 10}\nobjective: {failure_value: 10}\noptimizer: {algorithm: sbplx, max_evaluations: 3}\nheld_out: {seed: 2}\n")
+expect(tune_key 2 "tune_bad.yaml:3: parameters.controller.lqr.max_error.q: not a number" tune tune_bad.yaml)
+file(WRITE ${WORK}/tune_seed.yaml "sweep: tune_runs.yaml\nparameters:\n  controller.lqr.max_error.z: {min: 0.1, max: 10}\nobjective: {failure_value: 10}\noptimizer: {algorithm: sbplx, max_evaluations: 3}\nheld_out: {seed: 1}\n")
+expect(tune_seed 2 "tune_seed.yaml:6: held_out.seed: equals the sweep's random seed" tune tune_seed.yaml)
+if(EXISTS ${WORK}/tunes)
+  set(failures "${failures}\ntune: a bad tune file wrote ${WORK}/tunes")
+endif()
+
 if(failures)
   message(FATAL_ERROR "${failures}")
 endif()

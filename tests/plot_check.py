@@ -4,7 +4,8 @@
 Usage: plot_check.py MAMBOSIM SOURCE_DIR WORK_DIR
 
 Flies the paper lemniscate (shortened to 6 s) with both controllers and with a heavier PID plant,
-and the pid_mass_wind sweep; renders the run and sweep figures as PNG and PDF; checks each file
+the pid_mass_wind sweep and a small tune (the plant mass under TG-ELQR, 6 evaluations); renders the
+run, sweep and tune figures as PNG and PDF; checks each file
 exists, is not trivially small and has a valid PNG / PDF header; checks the default labels say
 what differs between the runs; and checks bad input exits 2 writing nothing.
 """
@@ -55,12 +56,26 @@ def main():
     sweep = work / "pid_mass_wind"
     run(mambosim, "sweep", source / "scenarios/sweeps/pid_mass_wind.yaml", "--out", sweep, "--quiet")
 
+    tune = work / "tune"
+    tune_dir = work / "tune_files"
+    tune_dir.mkdir()
+    (tune_dir / "runs.yaml").write_text(
+        f"scenario: {scenario}\ncontroller: tgelqr\noverrides:\n  controller.model: nominal\n  duration: 4\n"
+        "random:\n  samples: 2\n  seed: 3\n  parameters:\n    vehicle.inertia: {scale: {normal: [1, 0.05]}}\n")
+    (tune_dir / "mass.yaml").write_text(
+        "name: mass_check\nsweep: runs.yaml\nparameters:\n  vehicle.mass: {min: 0.04, max: 0.09, initial: 0.08}\n"
+        "objective: {metric: rmse_3d_m, failure_value: 10}\noptimizer: {algorithm: sbplx, max_evaluations: 6}\n"
+        "held_out: {seed: 4}\n")
+    run(mambosim, "tune", tune_dir / "mass.yaml", "--out", tune, "--quiet")
+
     errors = []
     figs = work / "figs"
-    out = run("/usr/bin/python3", plot, *runs, sweep, "--out", figs).stdout.split()
+    out = run("/usr/bin/python3", plot, *runs, sweep, tune, "--out", figs).stdout.split()
     expected = [figs / f"{n}.{e}" for n in RUN_FIGURES for e in ("png", "pdf")]
     for kind in ("rmse_3d_m_vs_vehicle_mass", "rmse_3d_m_heatmap", "rmse_3d_m_box"):
         expected += [figs / f"pid_mass_wind_{kind}.{e}" for e in ("png", "pdf")]
+    for kind in ("convergence", "held_out"):
+        expected += [figs / f"mass_check_{kind}.{e}" for e in ("png", "pdf")]
     for p in expected:
         check_file(errors, p)
     if sorted(out) != sorted(map(str, expected)):

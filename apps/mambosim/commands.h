@@ -43,6 +43,7 @@ int& ExitCode();
 void AddRunCommands(CLI::App& app);       // run, validate, compare  (cmd_run.cpp)
 void AddAnalysisCommands(CLI::App& app);  // gains, reference        (cmd_analysis.cpp)
 void AddSweepCommands(CLI::App& app);     // sweep, merge, regress   (cmd_sweep.cpp)
+void AddTuneCommands(CLI::App& app);      // tune                    (cmd_tune.cpp)
 void AddBenchCommands(CLI::App& app);     // bench                   (cmd_bench.cpp)
 
 }  // namespace mambosim::app

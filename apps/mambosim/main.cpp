@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   app::AddRunCommands(app);
   app::AddAnalysisCommands(app);
   app::AddSweepCommands(app);
+  app::AddTuneCommands(app);
   app::AddBenchCommands(app);
   InstallInterruptHandlers();
   try {

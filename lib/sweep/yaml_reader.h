@@ -1,6 +1,6 @@
 #pragma once
-// Internal to lib/sweep (yaml-cpp is a private dependency): a strict YAML reader for sweep and
-// baseline files. Every error is a ConfigError naming the file, the key path and the line.
+// Internal to lib/sweep and lib/tune (yaml-cpp is their private dependency): a strict YAML reader
+// for sweep, baseline and tune files. Every error is a ConfigError naming the file, the key path and the line.
 
 #include <algorithm>
 #include <cctype>
