@@ -438,7 +438,7 @@ def plot_tune(d, out, formats, written):
         if values and max(values) / min(values) > 30:
             ax[row, 0].set_yscale("log")
             ax[row, 1].set_xscale("log")
-        ax[row, 1].legend(fontsize=8, loc="lower right")
+        ax[row, 1].legend(fontsize=8, loc="best")
         for a in ax[row]:
             a.grid(True, alpha=0.3)
     h = meta["held_out"]
