@@ -14,7 +14,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "sweep/runner.h"
+#include "sweep/merge.h"
 #include "sweep/summary.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

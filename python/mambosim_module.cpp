@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cstddef>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -16,6 +15,7 @@
 
 #include "io/config.h"
 #include "io/output.h"
+#include "io/text_file.h"
 #include "io/timeseries.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
@@ -71,14 +71,6 @@ py::dict ParseTimeseries(const std::string& csv) {
   return out;
 }
 
-std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Flies `config`. With `out` non-empty, exactly what `mambosim run --out OUT` does (the same
 // files); otherwise the same run, its timeseries.csv formatted in memory.
 py::dict Run(const ScenarioConfig& config, const std::string& out) {
@@ -89,7 +81,7 @@ py::dict Run(const ScenarioConfig& config, const std::string& out) {
     py::gil_scoped_release release;
     if (!out.empty()) {
       const RunResult r = RunToDirectory(out, config);
-      csv = ReadWholeFile(out + "/timeseries.csv");
+      csv = ReadInputFile(out + "/timeseries.csv");
       metrics_json = MetricsJson(r.report);
       status = r.report.status;
       message = r.report.message;

@@ -14,6 +14,7 @@
 #include "io/dir_lock.h"
 #include "io/io_error.h"
 #include "io/output.h"
+#include "sweep/merge.h"
 #include "sweep/runner.h"
 #include "sweep/summary.h"
 #include "sweep/sweep.h"
@@ -117,6 +118,15 @@ TEST_F(SweepSizeTest, MalformedSweepJsonIsAConfigErrorNamingTheKey) {
   EXPECT_EQ(edit("\"columns\": [", "\"columns\": [\"x\", "), "columns");
   EXPECT_EQ(edit("\"fingerprint\": \"", "\"fingerprint\": 1, \"f\": \""), "fingerprint");
   EXPECT_EQ(edit("\"total_runs\": 2", "\"total_runs\": 2"), "(accepted)");
+  // The stored parameter list must be the one the columns hold.
+  EXPECT_EQ(edit("\"parameters\": [\n    \"sensor.seed\"", "\"parameters\": [\n    \"sensor.sed\""), "columns");
+  EXPECT_EQ(edit("\"parameters\": [\n    \"sensor.seed\"\n  ]", "\"parameters\": \"sensor.seed\""), "parameters");
+  // A sweep.json written before the list was stored (no "parameters") still merges: its
+  // parameters come from its columns, and the merged sweep.json stores them.
+  EXPECT_EQ(edit("  \"parameters\": [\n    \"sensor.seed\"\n  ],\n", ""), "(accepted)");
+  const std::string merged = testing::ReadFile(dir_ / "merged" / "sweep.json");
+  EXPECT_NE(merged.find("\"parameters\": [\n    \"sensor.seed\"\n  ],\n  \"columns\""), std::string::npos) << merged;
+  EXPECT_EQ(testing::ReadFile(dir_ / "merged" / "summary.csv"), testing::ReadFile(dir_ / "out" / "summary.csv"));
 }
 
 class LockTest : public testing::TempDirTest {};

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "sweep/baseline.h"
+#include "sweep/merge.h"
 #include "sweep/runner.h"
 #include "sweep/summary.h"
 #include "sweep/sweep.h"

@@ -10,12 +10,15 @@
 #include <fmt/ranges.h>
 
 #include "commands.h"
+#include "io/atomic_file.h"
 #include "io/text_file.h"
 #include "sweep/baseline.h"
+#include "sweep/merge.h"
 #include "sweep/runner.h"
 #include "sweep/stats.h"
 #include "sweep/summary.h"
 #include "sweep/sweep.h"
+#include "sweep/thread_pool.h"
 
 namespace mambosim::app {
 namespace {
@@ -281,7 +284,7 @@ void AddSweepCommands(CLI::App& app) {
         updates.emplace_back(i, UpdatedBaselineText(ReadInputFile(cases[i].file), cases[i], outcomes[i].report));
       }
       for (const auto& [i, text] : updates) {
-        if (text != ReadInputFile(cases[i].file)) WriteFileDurable(cases[i].file, text);
+        if (text != ReadInputFile(cases[i].file)) WriteFileAtomic(cases[i].file, text, Durability::kSyncFileAndDirectory);
         fmt::print("updated {} ({} metrics)\n", cases[i].file, cases[i].metrics.size());
       }
     } else {

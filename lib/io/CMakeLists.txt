@@ -1,1 +1,1 @@
-mambosim_add_library(io SOURCES atomic_file.cpp config.cpp dir_lock.cpp io_error.cpp number_format.cpp output.cpp text_file.cpp timeseries.cpp DEPS mambosim::sim PRIVATE_DEPS ${MAMBOSIM_YAML_CPP_LIBS} ${MAMBOSIM_FMT_LIBS} nlohmann_json::nlohmann_json)
+mambosim_add_library(io SOURCES atomic_file.cpp config.cpp dir_lock.cpp io_error.cpp number_format.cpp output.cpp posix_file.cpp text_file.cpp timeseries.cpp DEPS mambosim::sim PRIVATE_DEPS ${MAMBOSIM_YAML_CPP_LIBS} ${MAMBOSIM_FMT_LIBS} nlohmann_json::nlohmann_json)

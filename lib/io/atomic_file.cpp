@@ -5,16 +5,17 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <stdexcept>
+#include <filesystem>
 
 #include <fmt/format.h>
 
 #include "io/io_error.h"
+#include "io/posix_file.h"
 
 namespace mambosim {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(fmt::format("{}.tmp.{}", path_, ::getpid())) {
+AtomicFile::AtomicFile(std::string path, Durability durability)
+    : path_(std::move(path)), tmp_(fmt::format("{}.tmp.{}", path_, ::getpid())), durability_(durability) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) ThrowIoError("cannot write", tmp_);
 }
@@ -26,22 +27,14 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::Write(const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) ThrowIoError("cannot write", tmp_);
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-}
+void AtomicFile::Write(const char* data, std::size_t size) { WriteAll(fd_, data, size, tmp_); }
 
 void AtomicFile::WriteAt(std::size_t offset, const std::string& bytes) {
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::pwrite(fd_, bytes.data() + done, bytes.size() - done, static_cast<off_t>(offset + done));
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp_, std::strerror(errno)));
+    if (n <= 0) ThrowIoError("cannot write", tmp_);
     done += static_cast<std::size_t>(n);
   }
 }
@@ -49,22 +42,26 @@ void AtomicFile::WriteAt(std::size_t offset, const std::string& bytes) {
 void AtomicFile::Commit() {
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0) {
+  auto fail = [this](const std::string& what, const std::string& path) {
     const int err = errno;
     ::unlink(tmp_.c_str());
     errno = err;
-    ThrowIoError("cannot write", tmp_);
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    ThrowIoError(what, path);
+  };
+  if (durability_ != Durability::kAtomic && ::fsync(fd) != 0) {
     const int err = errno;
-    ::unlink(tmp_.c_str());
+    ::close(fd);
     errno = err;
-    ThrowIoError(fmt::format("cannot rename {} to", tmp_), path_);
+    fail("cannot sync", tmp_);
   }
+  if (::close(fd) != 0) fail("cannot write", tmp_);
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail(fmt::format("cannot rename {} to", tmp_), path_);
+  if (durability_ == Durability::kSyncFileAndDirectory)
+    SyncDirectory(std::filesystem::path(path_).parent_path().string());
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  AtomicFile f(path);
+void WriteFileAtomic(const std::string& path, const std::string& content, Durability durability) {
+  AtomicFile f(path, durability);
   f.Write(content);
   f.Commit();
 }

@@ -1,18 +1,27 @@
 #pragma once
 /// A file written under a temporary name in its directory and renamed into place: an interrupted
-/// write never leaves a truncated file under the final name.
+/// write never leaves a truncated file under the final name. The project's one temp-then-rename
+/// writer: outputs derived from other files are atomic; what a crash must not lose (a sweep's
+/// journal and sweep.json, an updated baseline) is durable too.
 
 #include <cstddef>
 #include <string>
 
 namespace mambosim {
 
+/// How far Commit() goes beyond the atomic rename.
+enum class Durability {
+  kAtomic,                // rename only: a crash may lose the file, never truncate it
+  kSyncFile,              // fsync the data before the rename
+  kSyncFileAndDirectory,  // and fsync the directory after it, which makes the new name durable
+};
+
 /// Writes go to `path`.tmp.<pid>; Commit() closes it and renames it to `path`. Destroyed without
 /// Commit() (an exception part way), it removes the temporary. Errors throw IoError (io/io_error.h)
 /// naming the file.
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string path);
+  explicit AtomicFile(std::string path, Durability durability = Durability::kAtomic);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -21,15 +30,17 @@ class AtomicFile {
   void Write(const std::string& text) { Write(text.data(), text.size()); }
   /// Overwrites bytes already written, at `offset` from the start (a header completed at the end).
   void WriteAt(std::size_t offset, const std::string& bytes);
-  /// Closes the temporary and moves it into place.
+  /// Closes the temporary (synced first, if durable) and moves it into place.
   void Commit();
 
  private:
   std::string path_, tmp_;
+  Durability durability_;
   int fd_ = -1;
 };
 
-/// Write `content` to `path` atomically (an AtomicFile).
-void WriteFileAtomic(const std::string& path, const std::string& content);
+/// Write `content` to `path` atomically (an AtomicFile), as durably as asked.
+void WriteFileAtomic(const std::string& path, const std::string& content,
+                     Durability durability = Durability::kAtomic);
 
 }  // namespace mambosim

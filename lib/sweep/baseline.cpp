@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "sweep/runner.h"
+#include "io/atomic_file.h"
 #include "sweep/yaml_reader.h"
 
 namespace mambosim {
@@ -235,7 +235,7 @@ std::string UpdatedBaselineText(const std::string& text, const BaselineCase& c, 
 void UpdateBaseline(const BaselineCase& c, const RunReport& report) {
   const std::string text = ReadInputFile(c.file);
   const std::string updated = UpdatedBaselineText(text, c, report);
-  if (updated != text) WriteFileDurable(c.file, updated);
+  if (updated != text) WriteFileAtomic(c.file, updated, Durability::kSyncFileAndDirectory);
 }
 
 }  // namespace mambosim

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -15,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/config.h"
 #include "io/number_format.h"
+#include "io/text_file.h"
 #include "sweep/summary.h"
 
 namespace mambosim {
@@ -72,12 +72,10 @@ double StudentTCdf(double t, double dof) {
   return t >= 0.0 ? 1.0 - tail : tail;
 }
 
+/// The whole of a sweep directory's file `path`.
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, 0, "", "cannot open file (is its directory a sweep directory?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  if (!fs::exists(path)) throw ConfigError(path, 0, "", "no such file (is its directory a sweep directory?)");
+  return ReadInputFile(path);
 }
 
 bool ParseDouble(const std::string& s, double& v) {

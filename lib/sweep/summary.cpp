@@ -1,9 +1,11 @@
 #include "sweep/summary.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/number_format.h"
 
@@ -157,6 +159,29 @@ std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& va
     if (c == '\n' || c == '\r') c = ' ';
   f.push_back(msg);
   return CsvLine(f);
+}
+
+SweepOutcome WriteSummaryFiles(const std::string& out_dir, const std::vector<std::string>& params,
+                               const std::map<int, std::string>& rows) {
+  SweepOutcome o;
+  std::string summary = CsvLine(SummaryHeader(params)) + "\n";
+  std::string timing = fmt::format("run_id,{}\n", kWallColumn);
+  std::vector<std::string> fields;
+  const std::size_t status_col = StatusColumn(params);
+  for (const auto& [id, line] : rows) {
+    const std::size_t cut = line.rfind(',');  // wall time is the last field, a bare number
+    summary += line.substr(0, cut) + "\n";
+    timing += fmt::format("{},{}\n", id, line.substr(cut + 1));
+    SplitCsvLine(line, fields);
+    ++o.statuses[fields[status_col]];
+    if (RanToEnd(fields[status_col])) ++o.completed;
+    ++o.rows;
+  }
+  // Derived from the durable journal: atomic (never a truncated file), not worth an fsync.
+  o.summary_path = (std::filesystem::path(out_dir) / "summary.csv").string();
+  WriteFileAtomic(o.summary_path, summary);
+  WriteFileAtomic((std::filesystem::path(out_dir) / "timing.csv").string(), timing);
+  return o;
 }
 
 }  // namespace mambosim

@@ -2,6 +2,7 @@
 /// One run as a row of summary.csv: the metric columns (shared with regression baselines), CSV
 /// quoting, and running a scenario without letting any failure escape.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,5 +70,29 @@ std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& va
 
 /// Join fields with commas, each quoted as needed.
 std::string CsvLine(const std::vector<std::string>& fields);
+
+/// The journal's last column, and timing.csv's: the run's wall time, s (a measurement, kept out of
+/// summary.csv so that it is byte-identical whatever the machine, --jobs or sharding).
+inline constexpr const char* kWallColumn = "wall_time_s";
+
+/// Rows per status and where the summary went (a sweep, or a merge).
+struct SweepOutcome {
+  int total = 0;      // runs in the whole sweep
+  int selected = 0;   // runs in this shard
+  int skipped = 0;    // already in the journal (--resume)
+  int ran = 0;        // run by this call
+  int rows = 0;       // rows in summary.csv
+  int completed = 0;  // rows with status completed
+  std::vector<int> missing;             // run ids of the shard with no row (merge: of the sweep)
+  std::map<std::string, int> statuses;  // rows per status
+  std::string summary_path;
+  /// Every run of the slice has a row, and every row completed.
+  bool AllCompleted() const { return missing.empty() && completed == rows; }
+};
+
+/// OUT_DIR/summary.csv and OUT_DIR/timing.csv from journal rows (by run id, each ending in its
+/// wall time); rows, completed, statuses and summary_path of the outcome filled in.
+SweepOutcome WriteSummaryFiles(const std::string& out_dir, const std::vector<std::string>& parameters,
+                               const std::map<int, std::string>& rows);
 
 }  // namespace mambosim

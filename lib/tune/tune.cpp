@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <nlopt.h>
 
+#include "io/atomic_file.h"
 #include "io/config.h"
 #include "io/dir_lock.h"
 #include "io/io_error.h"
@@ -507,7 +508,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
   for (const auto& p : spec.parameters)
     plist.push_back({{"key", p.key}, {"min", p.min}, {"max", p.max}, {"log", p.log}, {"initial", p.initial}});
   meta["parameters"] = plist;
-  WriteFileDurable(json_path, meta.dump(2) + "\n");
+  WriteFileAtomic(json_path, meta.dump(2) + "\n", Durability::kSyncFileAndDirectory);
 
   const std::vector<std::string> header = HistoryHeader(spec);
   std::string history_text = CsvLine(header) + "\n";
@@ -542,7 +543,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     best = std::min(best, e.value.objective);
     if (o.history.empty() || e.value.objective < o.history[o.best].value.objective) o.best = o.history.size();
     history_text += HistoryRow(spec, e, best) + "\n";
-    WriteFileDurable(history_path, history_text);
+    WriteFileAtomic(history_path, history_text, Durability::kSyncFileAndDirectory);
     if (options.progress)
       fmt::print(stderr, "tune {}: evaluation {}/{}: objective {:.6g} ({}/{} completed){}; best {:.6g} (evaluation {})\n",
                  spec.name, e.index + 1, spec.optimizer.max_evaluations, e.value.objective, e.value.completed,
@@ -620,7 +621,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
   o.held_out_initial = held_out(o.history.front().values, "initial", o.held_out_initial_sweep);
   o.held_out_best = held_out(o.history[o.best].values, "best", o.held_out_best_sweep);
 
-  WriteFileDurable((out / "best.yaml").string(), BestYaml(spec, o));
+  WriteFileAtomic((out / "best.yaml").string(), BestYaml(spec, o), Durability::kSyncFileAndDirectory);
   const TuneEvaluation& b = o.history[o.best];
   nlohmann::ordered_json best_values = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) best_values[spec.parameters[i].key] = b.values[i];
@@ -630,7 +631,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
                   {"held_out", ObjectiveJson(o.held_out_best)}};
   meta["initial"] = {{"tuning", ObjectiveJson(o.history.front().value)}, {"held_out", ObjectiveJson(o.held_out_initial)}};
   meta["held_out"] = {{"seed", spec.held_out_seed}, {"samples", spec.held_out_samples}};
-  WriteFileDurable(json_path, meta.dump(2) + "\n");
+  WriteFileAtomic(json_path, meta.dump(2) + "\n", Durability::kSyncFileAndDirectory);
   return o;
 }
 
