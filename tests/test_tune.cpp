@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -127,12 +129,21 @@ TEST_F(TuneTest, FindsTheMassTheControllerBelieves) {
   EXPECT_EQ(o.held_out_best.completed, 2);
   EXPECT_NE(ReadFile(dir_ / "out" / "best.yaml").find("vehicle.mass: " + ParameterText(spec.parameters[0], best.values[0])),
             std::string::npos);
-  // AND every evaluation is a row of history.csv and a sweep directory
+  // AND every evaluation is a row of history.csv, every distinct point a sweep directory, and a
+  // point Subplex revisits has the result of its first evaluation
   std::ifstream history(dir_ / "out" / "history.csv");
   int lines = 0;
   for (std::string l; std::getline(history, l);) ++lines;
   EXPECT_EQ(lines, 1 + static_cast<int>(o.history.size()));
-  EXPECT_TRUE(fs::exists(dir_ / "out" / "evals" / "0000" / "summary.csv"));
+  std::map<double, double> objective_at;
+  for (const TuneEvaluation& e : o.history) {
+    const bool first = objective_at.emplace(e.values[0], e.value.objective).second;
+    EXPECT_EQ(objective_at[e.values[0]], e.value.objective);
+    char name[8];
+    std::snprintf(name, sizeof name, "%04d", e.index);
+    EXPECT_EQ(fs::exists(dir_ / "out" / "evals" / name / "summary.csv"), first) << e.index;
+  }
+  EXPECT_LT(objective_at.size(), o.history.size());  // Subplex revisited points here
   EXPECT_TRUE(fs::exists(dir_ / "out" / "held_out_best" / "stats.csv"));
 }
 

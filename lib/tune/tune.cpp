@@ -527,9 +527,23 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
       throw std::runtime_error(fmt::format("{}: evaluation {} holds other parameter values than the optimiser asks for "
                                            "now; choose another --out",
                                            history_path, e.index));
+    // Values the optimiser evaluated before (Subplex and Nelder–Mead revisit points) have that
+    // result: the runs are deterministic, so flying them again would give the same numbers.
+    int earlier = -1;
+    for (const TuneEvaluation& h : o.history) {
+      bool equal = true;
+      for (std::size_t i = 0; equal && i < values.size(); ++i)
+        equal = ParameterText(spec.parameters[i], h.values[i]) == ParameterText(spec.parameters[i], values[i]);
+      if (equal) {
+        earlier = h.index;
+        break;
+      }
+    }
     if (same) {
       e.value = it->second.value;
       e.replayed = true;
+    } else if (earlier >= 0) {
+      e.value = o.history[static_cast<std::size_t>(earlier)].value;
     } else {
       SweepOptions so;
       so.jobs = options.jobs;
@@ -547,7 +561,11 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     if (options.progress)
       fmt::print(stderr, "tune {}: evaluation {}/{}: objective {:.6g} ({}/{} completed){}; best {:.6g} (evaluation {})\n",
                  spec.name, e.index + 1, spec.optimizer.max_evaluations, e.value.objective, e.value.completed,
-                 e.value.runs, e.replayed ? ", from history.csv" : "", best,
+                 e.value.runs,
+                 e.replayed     ? std::string(", from history.csv")
+                 : earlier >= 0 ? fmt::format(", the values of evaluation {}", earlier)
+                                : std::string(),
+                 best,
                  o.best < o.history.size() ? o.history[o.best].index : e.index);
     o.history.push_back(e);
     return e.value.objective;

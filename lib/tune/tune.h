@@ -113,7 +113,8 @@ struct TuneOutcome {
   SweepOutcome held_out_initial_sweep, held_out_best_sweep;
 };
 
-/// Run the tune into options.out_dir: evals/NNNN/ (one sweep directory per evaluation),
+/// Run the tune into options.out_dir: evals/NNNN/ (one sweep directory per evaluation at values
+/// not evaluated before; a revisited point takes the earlier result),
 /// history.csv, tune.json, best.yaml, held_out_initial/ and held_out_best/ (sweep directories on
 /// the held-out samples). Throws std::runtime_error if out_dir holds another tune, or holds results
 /// without --resume; Interrupted on SIGINT/SIGTERM (finished evaluations are kept).
