@@ -9,6 +9,7 @@ mambosim_add_test(test_config SOURCES test_config.cpp DEPS mambosim::io LABELS c
 mambosim_add_test(test_tgelqr_flight SOURCES test_tgelqr_flight.cpp DEPS mambosim::io LABELS physics)
 mambosim_add_test(test_sweep SOURCES test_sweep.cpp DEPS mambosim::sweep LABELS sweep)
 mambosim_add_test(test_robustness SOURCES test_robustness.cpp DEPS mambosim::sweep LABELS io)
+mambosim_add_test(test_registry SOURCES test_registry.cpp DEPS mambosim::sweep LABELS config)
 # Regression of tracking metrics against tests/baselines (README there explains the tolerances),
 # and the negative case: a tampered baseline must fail with exit code 1.
 add_test(NAME regress_baselines COMMAND mambosim regress ${PROJECT_SOURCE_DIR}/tests/baselines)
@@ -108,3 +109,14 @@ add_test(NAME plot_figures
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_check.py $<TARGET_FILE:mambosim>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_figures)
 set_tests_properties(plot_figures PROPERTIES LABELS io)
+
+# The library surface: install this build, build examples/custom_controller against the installed
+# package and fly it (tests/example_consumer.cmake). The static release/CI build only: the
+# sanitizer build's archives need the sanitizer runtime in every consumer.
+if(MAMBOSIM_STATIC_DEPS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME example_custom_controller
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_consumer -DCXX=${CMAKE_CXX_COMPILER}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/example_consumer.cmake)
+  set_tests_properties(example_custom_controller PROPERTIES LABELS install)
+endif()

@@ -363,6 +363,8 @@ class Writer {
     for (const auto& [name, value] : names)
       if (value == v) Put(key, name);
   }
+  /// A name of letters, digits and _ (a registered controller type), unquoted like an Enum's.
+  void Name(const char* key, const std::string& v) { Put(key, v); }
   void Vec3(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) { PutList(key, {v.x(), v.y(), v.z()}, 1.0); }
   void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) {
     PutDegList(key, {v.x(), v.y(), v.z()});
@@ -578,9 +580,33 @@ void VisitModelOverride(A& a, ModelOverride& m) {
 const std::vector<std::pair<const char*, ControllerType>> kControllerTypes = {
     {"pid", ControllerType::kPid}, {"tgelqr", ControllerType::kTgElqr}};
 
+/// The built-in types, then every registered one (control/registry.h).
+std::vector<std::pair<const char*, ControllerType>> ControllerTypeNames() {
+  std::vector<std::pair<const char*, ControllerType>> names = kControllerTypes;
+  for (const std::string& t : RegisteredControllerTypes())
+    names.emplace_back(FindRegisteredController(t)->type.c_str(), ControllerType::kRegistered);
+  return names;
+}
+
+/// A registered controller's `params:`: each declared key once, absent ones at their default.
+template <class A>
+void VisitRegisteredParams(A& a, const ControllerFactory& f, ControllerParameters& p) {
+  for (const ControllerParameter& d : f.parameters) {
+    double& v = p.emplace(d.name, d.default_value).first->second;
+    a.Num(d.name.c_str(), v, Bounds{d.min, d.max, false, false}, false);
+  }
+}
+
 template <class A>
 void VisitController(A& a, ControllerConfig& c) {
-  a.Enum("type", c.type, kControllerTypes);
+  if constexpr (A::kReading) {
+    a.Enum("type", c.type, ControllerTypeNames());
+    if (c.type == ControllerType::kRegistered) c.registered_type = a.Node("type").Scalar();
+  } else if (c.type == ControllerType::kRegistered) {
+    a.Name("type", c.registered_type);
+  } else {
+    a.Enum("type", c.type, kControllerTypes);
+  }
   a.Str("name", c.name, false);
   if constexpr (A::kReading) {
     const YAML::Node m = a.Node("model");
@@ -598,8 +624,15 @@ void VisitController(A& a, ControllerConfig& c) {
   }
   if (c.type == ControllerType::kPid) {
     a.Section("gains", c.pid, [](auto& s, PidParams& p) { VisitPid(s, p); });
-  } else {
+  } else if (c.type == ControllerType::kTgElqr) {
     VisitTgElqr(a, c.tgelqr);
+  } else {
+    const ControllerFactory& f = *FindRegisteredController(c.registered_type);
+    // An absent section is every default: filled here, so resolved.yaml and the factory see them.
+    if (!a.Has("params")) {
+      for (const ControllerParameter& d : f.parameters) c.params.emplace(d.name, d.default_value);
+    }
+    a.Section("params", c.params, [&f](auto& s, ControllerParameters& p) { VisitRegisteredParams(s, f, p); }, false);
   }
 }
 
@@ -1149,7 +1182,9 @@ ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provena
   if (c.controller.name.empty()) {
     const auto it = prov.files.find("controller");
     c.controller.name = it != prov.files.end() ? fs::path(it->second).stem().string()
-                                               : (c.controller.type == ControllerType::kPid ? "pid" : "tgelqr");
+                                               : c.controller.type == ControllerType::kPid      ? "pid"
+                                               : c.controller.type == ControllerType::kTgElqr ? "tgelqr"
+                                                                                              : c.controller.registered_type;
   }
   // Names become output directories (runs/<scenario>-<controller>/).
   if (const std::string why = PathNameProblem(c.name); !why.empty())
@@ -1438,6 +1473,13 @@ std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const Veh
   switch (c.type) {
     case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
     case ControllerType::kTgElqr: return std::make_unique<TgElqrController>(c.tgelqr, model);
+    case ControllerType::kRegistered: {
+      const ControllerFactory* f = FindRegisteredController(c.registered_type);
+      if (!f) throw std::invalid_argument("controller type '" + c.registered_type + "' is not registered");
+      std::unique_ptr<Controller> controller = f->make(c.params, model);
+      if (!controller) throw std::invalid_argument("controller type '" + c.registered_type + "': its factory made none");
+      return controller;
+    }
   }
   throw std::invalid_argument("unknown controller type");
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/pid.h"
+#include "control/registry.h"
 #include "control/tgelqr.h"
 #include "io/timeseries.h"
 #include "sim/engine.h"
@@ -105,13 +106,16 @@ struct InitialStateConfig {
   Vector3d rate_offset = Vector3d::Zero();      // rad/s
 };
 
-enum class ControllerType { kPid, kTgElqr };
+/// kRegistered: a library user's controller (control/registry.h), named by `registered_type`.
+enum class ControllerType { kPid, kTgElqr, kRegistered };
 
 struct ControllerConfig {
   ControllerType type = ControllerType::kPid;
   std::string name;          // file stem or type name, for output directories
   PidParams pid;
   TgElqrParams tgelqr;
+  std::string registered_type;      // kRegistered: the registry's type name
+  ControllerParameters params;      // kRegistered: its `params:` (every declared key, defaults filled)
   ModelOverride model;
 };
 
