@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "io/config.h"
+#include "io/number_format.h"
 #include "io/text_file.h"
 #include "io/yaml_file.h"
 
@@ -163,7 +164,7 @@ class SweepReader {
     }
     if (IsIntegerText(s)) return s.front() == '+' ? s.substr(1) : s;  // exact (seeds exceed 2^53)
     double v = 0.0;
-    if (ParseNumber(n, v)) return fmt::format("{}", v);
+    if (ParseNumber(n, v)) return FormatShortestString(v);  // the project's one number writer
     if (s.empty()) Fail(n, key, "expected a value, got nothing");
     return s;
   }
