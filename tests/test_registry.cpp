@@ -11,6 +11,7 @@
 #include "control/registry.h"
 #include "io/config.h"
 #include "io/output.h"
+#include "sweep/baseline.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
 #include "test_helpers.h"
@@ -123,6 +124,29 @@ TEST_F(RegistryTest, SweepsOverARegisteredControllersParameters) {
   const SweepOutcome s = RunSweep(LoadSweep(sweep.string()), o);
   EXPECT_EQ(s.rows, 2);
   EXPECT_EQ(s.completed, 2);
+}
+
+TEST_F(RegistryTest, RegressionBaselinesNameARegisteredController) {
+  // GIVEN a baseline case flown with the registered controller, its value recorded from one run.
+  const fs::path file = dir_ / "geometric.yaml";
+  auto write = [&](const std::string& value) {
+    std::ofstream(file) << "scenario: " << testing::SourcePath("scenarios/paper_lemniscate.yaml") << "\ncontroller: "
+                        << kGeometricYaml << "\noverrides: {duration: 2}\nmetrics:\n  rmse_3d_m: {value: " << value
+                        << ", rel_tol: 1.0e-3, abs_tol: 1.0e-6}\n";
+  };
+  write("null");
+  const BaselineCase unrecorded = LoadBaseline(file.string());
+  CheckBaselineCase(unrecorded, {});
+  const RunOutcome first = RunBaselineCase(unrecorded, {});
+  ASSERT_EQ(first.status, "completed") << first.message;
+  const double rmse = first.report.metrics.rmse_position_3d;
+  // WHEN it is checked against that value, and against one 1 % off THEN the first passes, the second regresses.
+  write(FormatNumber(rmse));
+  const BaselineCase c = LoadBaseline(file.string());
+  EXPECT_TRUE(CheckBaseline(c, RunBaselineCase(c, {})).pass);
+  write(FormatNumber(rmse * 1.01));
+  const BaselineCase off = LoadBaseline(file.string());
+  EXPECT_FALSE(CheckBaseline(off, RunBaselineCase(off, {})).pass);
 }
 
 }  // namespace
