@@ -46,16 +46,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace mambosim;
   static const fuzz::Sandbox box;
   static const RunReport report = SyntheticReport();
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string text = fuzz::Text(data, size);
   const std::string path = box.Write("tests/baselines/fuzz.yaml", text);
-  BaselineCase c;
-  try {
-    c = LoadBaseline(path);
-  } catch (const ConfigError&) {
-    return 0;
-  } catch (const std::exception& e) {
-    fuzz::UnexpectedException("LoadBaseline", e);
-  }
+  const auto loaded = fuzz::Accepted("LoadBaseline", [&] { return LoadBaseline(path); });
+  if (!loaded) return 0;
+  const BaselineCase& c = *loaded;
   std::string updated;
   try {
     updated = UpdatedBaselineText(text, c, report);

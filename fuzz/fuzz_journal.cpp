@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   namespace fs = std::filesystem;
   static const fuzz::Sandbox box;
   static const std::string kSeparator = "\n==> journal.csv <==\n";
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string text = fuzz::Text(data, size);
   const std::size_t cut = text.find(kSeparator);
   box.Write("shard/sweep.json", text.substr(0, cut));
   box.Write("shard/journal.csv", cut == std::string::npos ? "" : text.substr(cut + kSeparator.size()));

@@ -14,19 +14,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mambosim;
   static const fuzz::Sandbox box;
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string text = fuzz::Text(data, size);
   LoadOptions options = fuzz::OptionsFromComments(text);
   options.search_dirs = {box.root().string()};
   const std::string path = box.Write("scenarios/fuzz.yaml", text);
-  ScenarioConfig c;
-  try {
-    c = LoadScenario(path, options);
-  } catch (const ConfigError&) {
-    return 0;
-  } catch (const std::exception& e) {
-    fuzz::UnexpectedException("LoadScenario", e);
-  }
-  const std::string resolved = ResolvedYaml(c);
+  const auto c = fuzz::Accepted("LoadScenario", [&] { return LoadScenario(path, options); });
+  if (!c) return 0;
+  const std::string resolved = ResolvedYaml(*c);
   const std::string again_path = box.Write("scenarios/fuzz_resolved.yaml", resolved);
   ScenarioConfig again;
   try {

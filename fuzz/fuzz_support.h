@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -33,6 +34,24 @@ namespace fs = std::filesystem;
 /// An exception that is not part of the contract: name its dynamic type in the finding.
 [[noreturn]] inline void UnexpectedException(const std::string& where, const std::exception& e) {
   Finding(where + " threw " + typeid(e).name() + " instead of a ConfigError", e.what());
+}
+
+/// The fuzzer's input bytes as text.
+inline std::string Text(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// What `load()` returns, or nothing when it refuses the input with a ConfigError (the loaders'
+/// contract); any other exception is a finding, named after `where`.
+template <class Load>
+auto Accepted(const std::string& where, Load&& load) -> std::optional<decltype(load())> {
+  try {
+    return load();
+  } catch (const ConfigError&) {
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    UnexpectedException(where, e);
+  }
 }
 
 /// A temporary directory laid out like the repository: configs/ → the source tree's configs,

@@ -23,16 +23,11 @@ constexpr long long kMaxExpandedRuns = 20000;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mambosim;
   static const fuzz::Sandbox box;
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string text = fuzz::Text(data, size);
   const std::string path = box.Write("scenarios/sweeps/fuzz.yaml", text);
-  SweepSpec spec;
-  try {
-    spec = LoadSweep(path);
-  } catch (const ConfigError&) {
-    return 0;
-  } catch (const std::exception& e) {
-    fuzz::UnexpectedException("LoadSweep", e);
-  }
+  const auto loaded = fuzz::Accepted("LoadSweep", [&] { return LoadSweep(path); });
+  if (!loaded) return 0;
+  const SweepSpec& spec = *loaded;
   std::string probes;
   try {
     probes = CheckSweepParameters(spec, {box.root().string()});

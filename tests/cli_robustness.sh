@@ -54,6 +54,14 @@ grid:
 EOF
 }
 
+# signal_expect SIGNAL PID CODE WHAT: send SIGNAL to the background job PID; it must exit with CODE.
+signal_expect() {
+  kill -"$1" "$2"
+  wait "$2"
+  local rc=$?
+  [ "$rc" -eq "$3" ] || fail "$4: exit $rc after SIG$1, expected $3"
+}
+
 # Wait until FILE exists (up to ~10 s).
 wait_for() {
   for _ in $(seq 200); do [ -e "$1" ] && return 0; sleep 0.05; done
@@ -124,10 +132,7 @@ for group in $groups; do
       "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --set duration=1 --out "$WORK/lock" --quiet
     run_expect 4 "being written by another mambosim process" \
       "$MAMBOSIM" reference "$SRC/scenarios/hover.yaml" --out "$WORK/lock"
-    kill -TERM "$first"
-    wait "$first"
-    rc=$?
-    [ "$rc" -eq 143 ] || fail "SIGTERM'ed sweep: exit $rc, expected 143"
+    signal_expect TERM "$first" 143 "the locking sweep"
     [ -e "$WORK/lock/.mambosim.lock" ] && fail "lock file left after the sweep ended"
     no_temporaries "$WORK/lock"
     [ -e "$WORK/lock/metrics.json" ] && fail "a refused run wrote into the sweep directory"
@@ -137,10 +142,7 @@ for group in $groups; do
     "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --set duration=3600 --out "$WORK/sig-run" --quiet >/dev/null 2>&1 &
     pid=$!
     wait_for "$WORK/sig-run/timeseries.csv.tmp.$pid"
-    kill -INT "$pid"
-    wait "$pid"
-    rc=$?
-    [ "$rc" -eq 130 ] || fail "SIGINT'ed run: exit $rc, expected 130"
+    signal_expect INT "$pid" 130 "run"
     no_temporaries "$WORK/sig-run"
     [ -e "$WORK/sig-run/metrics.json" ] || [ -e "$WORK/sig-run/timeseries.csv" ] && fail "SIGINT'ed run left outputs"
     # A FIFO as the scenario no longer blocks at all: it is refused before it is opened for
@@ -152,10 +154,7 @@ for group in $groups; do
     "$MAMBOSIM" sweep "$WORK/sig.yaml" --out "$WORK/sig-sweep" --jobs 1 --save-runs --quiet >/dev/null 2>&1 &
     pid=$!
     wait_for "$WORK/sig-sweep/runs/0001/metrics.json"
-    kill -INT "$pid"
-    wait "$pid"
-    rc=$?
-    [ "$rc" -eq 130 ] || fail "SIGINT'ed sweep: exit $rc, expected 130"
+    signal_expect INT "$pid" 130 "sweep"
     no_temporaries "$WORK/sig-sweep"
     rows=$(($(wc -l <"$WORK/sig-sweep/journal.csv") - 1))
     { [ "$rows" -ge 2 ] && [ "$rows" -lt 12 ]; } || fail "SIGINT'ed sweep journal holds $rows rows (expected 2..11)"

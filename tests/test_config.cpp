@@ -14,6 +14,7 @@ namespace mambosim {
 namespace {
 namespace fs = std::filesystem;
 using testing::LoadShipped;
+using testing::ScenarioLoadError;
 using testing::SourcePath;
 
 class ConfigErrors : public testing::TempDirTest {
@@ -31,24 +32,13 @@ class ConfigErrors : public testing::TempDirTest {
       "reference:\n"
       "  type: hover\n"
       "  position: [0, 0, -1]\n";
-
-  // The error thrown by loading `path`.
-  static ConfigError ErrorOf(const std::string& path, const LoadOptions& o = {}) {
-    try {
-      LoadScenario(path, o);
-    } catch (const ConfigError& e) {
-      return e;
-    }
-    ADD_FAILURE() << "no ConfigError for " << path;
-    return ConfigError("", 0, "", "");
-  }
 };
 
 TEST_F(ConfigErrors, GoodFileLoads) { EXPECT_NO_THROW(LoadScenario(Write(kGood))); }
 
 TEST_F(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
   const std::string p = Write(std::string(kGood) + "  amplitud: 3\n");
-  const ConfigError e = ErrorOf(p);
+  const ConfigError e = ScenarioLoadError(p);
   EXPECT_EQ(e.file(), p);
   EXPECT_EQ(e.key(), "reference.amplitud");
   EXPECT_EQ(e.line(), 7);
@@ -57,24 +47,24 @@ TEST_F(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
 }
 
 TEST_F(ConfigErrors, WrongType) {
-  const ConfigError e = ErrorOf(Write("duration: fast\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  const ConfigError e = ScenarioLoadError(Write("duration: fast\nreference: {type: hover, position: [0, 0, -1]}\n"));
   EXPECT_EQ(e.key(), "duration");
   EXPECT_EQ(e.line(), 3);
   EXPECT_NE(std::string(e.what()).find("'fast'"), std::string::npos) << e.what();
-  const ConfigError v = ErrorOf(Write("duration: 2\nreference: {type: hover, position: [0, -1]}\n"));
+  const ConfigError v = ScenarioLoadError(Write("duration: 2\nreference: {type: hover, position: [0, -1]}\n"));
   EXPECT_EQ(v.key(), "reference.position");
   EXPECT_NE(std::string(v.what()).find("3 numbers"), std::string::npos) << v.what();
 }
 
 TEST_F(ConfigErrors, OutOfRangeAndNonFinite) {
-  const ConfigError e = ErrorOf(Write(std::string(kGood) + "integrator: {rtol: 0.5}\n"));
+  const ConfigError e = ScenarioLoadError(Write(std::string(kGood) + "integrator: {rtol: 0.5}\n"));
   EXPECT_EQ(e.key(), "integrator.rtol");
   EXPECT_EQ(e.line(), 7);
-  const ConfigError neg = ErrorOf(Write("duration: -1\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  const ConfigError neg = ScenarioLoadError(Write("duration: -1\nreference: {type: hover, position: [0, 0, -1]}\n"));
   EXPECT_EQ(neg.key(), "duration");
-  const ConfigError inf = ErrorOf(Write("duration: .inf\nreference: {type: hover, position: [0, 0, -1]}\n"));
+  const ConfigError inf = ScenarioLoadError(Write("duration: .inf\nreference: {type: hover, position: [0, 0, -1]}\n"));
   EXPECT_EQ(inf.key(), "duration");
-  const ConfigError nan = ErrorOf(Write("duration: 1\nreference: {type: hover, position: [0, .nan, -1]}\n"));
+  const ConfigError nan = ScenarioLoadError(Write("duration: 1\nreference: {type: hover, position: [0, .nan, -1]}\n"));
   EXPECT_EQ(nan.key(), "reference.position[1]");
 }
 
@@ -87,37 +77,37 @@ TEST_F(ConfigErrors, ErrorsInsideIncludedFilesNameThatFile) {
   std::ofstream(vehicle) << text;
   const fs::path scen = dir_ / "s.yaml";
   std::ofstream(scen) << "vehicle: bad_vehicle.yaml\ncontroller: " << SourcePath("configs/controllers/pid.yaml") << "\n" << kGood;
-  const ConfigError e = ErrorOf(scen.string());
+  const ConfigError e = ScenarioLoadError(scen.string());
   EXPECT_EQ(e.file(), vehicle.string());
   EXPECT_EQ(e.key(), "vehicle.mass");
   EXPECT_EQ(e.line(), static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n')) + 1);
 }
 
 TEST_F(ConfigErrors, MissingRequiredKey) {
-  const ConfigError e = ErrorOf(Write("reference: {type: hover, position: [0, 0, -1]}\n"));
+  const ConfigError e = ScenarioLoadError(Write("reference: {type: hover, position: [0, 0, -1]}\n"));
   EXPECT_EQ(e.key(), "duration");
   EXPECT_NE(std::string(e.what()).find("missing required key"), std::string::npos);
 }
 
 TEST_F(ConfigErrors, YamlSyntaxError) {
-  const ConfigError e = ErrorOf(Write("duration: 2\nreference: {type: hover, position: [0, 0, -1]\n"));
+  const ConfigError e = ScenarioLoadError(Write("duration: 2\nreference: {type: hover, position: [0, 0, -1]\n"));
   EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
   EXPECT_GT(e.line(), 0);
 }
 
 TEST_F(ConfigErrors, MissingFiles) {
-  const ConfigError e = ErrorOf((dir_ / "nope.yaml").string());
+  const ConfigError e = ScenarioLoadError((dir_ / "nope.yaml").string());
   EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   const fs::path scen = dir_ / "s.yaml";
   std::ofstream(scen) << "vehicle: no_such_vehicle.yaml\n" << kGood;
-  const ConfigError v = ErrorOf(scen.string());
+  const ConfigError v = ScenarioLoadError(scen.string());
   EXPECT_EQ(v.file(), scen.string());
   EXPECT_EQ(v.key(), "vehicle");
   EXPECT_NE(std::string(v.what()).find("no_such_vehicle.yaml"), std::string::npos);
 }
 
 TEST_F(ConfigErrors, BadEnumListsTheChoices) {
-  const ConfigError e = ErrorOf(Write(std::string(kGood) + "integrator: {method: rk4}\n"));
+  const ConfigError e = ScenarioLoadError(Write(std::string(kGood) + "integrator: {method: rk4}\n"));
   EXPECT_EQ(e.key(), "integrator.method");
   EXPECT_NE(std::string(e.what()).find("adams, bdf"), std::string::npos) << e.what();
 }
@@ -125,19 +115,19 @@ TEST_F(ConfigErrors, BadEnumListsTheChoices) {
 TEST_F(ConfigErrors, OverridesAreValidatedAndNamed) {
   LoadOptions o;
   o.overrides = {"vehicle.mas=0.07"};
-  const ConfigError e = ErrorOf(Write(kGood), o);
+  const ConfigError e = ScenarioLoadError(Write(kGood), o);
   EXPECT_EQ(e.key(), "vehicle.mas");
   EXPECT_EQ(e.file(), "--set vehicle.mas=0.07");
   o.overrides = {"vehicle.mass=heavy"};
-  EXPECT_EQ(ErrorOf(Write(kGood), o).file(), "--set vehicle.mass=heavy");
+  EXPECT_EQ(ScenarioLoadError(Write(kGood), o).file(), "--set vehicle.mass=heavy");
   o.overrides = {"vehicle.mass=0.07"};
   EXPECT_DOUBLE_EQ(LoadScenario(Write(kGood), o).vehicle.mass, 0.07);
   o.overrides = {"novalue"};
-  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("KEY=VALUE"), std::string::npos);
+  EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("KEY=VALUE"), std::string::npos);
 }
 
 TEST_F(ConfigErrors, OutputFormatIsCsvOrNpy) {
-  const ConfigError e = ErrorOf(Write(std::string(kGood) + "output:\n  format: hdf5\n"));
+  const ConfigError e = ScenarioLoadError(Write(std::string(kGood) + "output:\n  format: hdf5\n"));
   EXPECT_EQ(e.key(), "output.format");
   EXPECT_EQ(e.line(), 8);
   EXPECT_NE(std::string(e.what()).find("expected one of csv, npy"), std::string::npos) << e.what();
@@ -149,22 +139,22 @@ TEST_F(ConfigErrors, ControllerSelectionByName) {
   LoadOptions o;
   o.controller = "no_such_controller";
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
-  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("no_such_controller"), std::string::npos);
+  EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("no_such_controller"), std::string::npos);
   o.controller = "pid";
   EXPECT_EQ(LoadScenario(Write(kGood), o).controller.name, "pid");
 }
 
 TEST_F(ConfigErrors, WaypointErrorsAndInfeasibleTrajectoriesAreConfigErrors) {
   const std::string head = "duration: 5\nreference:\n  type: waypoints\n";
-  const ConfigError one = ErrorOf(Write(head + "  waypoints: [[0, 0, -1]]\n"));
+  const ConfigError one = ScenarioLoadError(Write(head + "  waypoints: [[0, 0, -1]]\n"));
   EXPECT_EQ(one.key(), "reference");
   EXPECT_NE(std::string(one.what()).find("at least 2 waypoints"), std::string::npos) << one.what();
-  const ConfigError dup = ErrorOf(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [1, 0, -1]]\n"));
+  const ConfigError dup = ScenarioLoadError(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [1, 0, -1]]\n"));
   EXPECT_NE(std::string(dup.what()).find("[2]"), std::string::npos) << dup.what();
-  const ConfigError times = ErrorOf(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [2, 0, -1]]\n  times: [0, 2, 2]\n"));
+  const ConfigError times = ScenarioLoadError(Write(head + "  waypoints: [[0, 0, -1], [1, 0, -1], [2, 0, -1]]\n  times: [0, 2, 2]\n"));
   EXPECT_NE(std::string(times.what()).find("times[2]"), std::string::npos) << times.what();
   // A 2 m climb in 1 s needs more thrust than the Mambo has: said where and by how much.
-  const ConfigError fast = ErrorOf(Write(head + "  waypoints: [[0, 0, -0.5], [0, 0, -2.5]]\n  times: [0, 1]\n"));
+  const ConfigError fast = ScenarioLoadError(Write(head + "  waypoints: [[0, 0, -0.5], [0, 0, -2.5]]\n  times: [0, 1]\n"));
   EXPECT_EQ(fast.key(), "reference");
   EXPECT_NE(std::string(fast.what()).find("cannot fly"), std::string::npos) << fast.what();
   EXPECT_NE(std::string(fast.what()).find("exceeds the maximum"), std::string::npos) << fast.what();
@@ -176,19 +166,19 @@ TEST_F(ConfigErrors, ReviewFindingsAreConfigErrors) {
   // the metrics window must overlap the run.
   LoadOptions o;
   o.overrides = {"vehicle.spin=[1, 0, 1, -1]"};
-  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "vehicle.spin[1]");
+  EXPECT_EQ(ScenarioLoadError(Write(kGood), o).key(), "vehicle.spin[1]");
   o.overrides = {"vehicle.spin=[1, 1, 1, 1]"};
-  EXPECT_NE(std::string(ErrorOf(Write(kGood), o).what()).find("singular allocation"), std::string::npos);
-  const ConfigError dup = ErrorOf(Write(std::string(kGood) + "duration: 3.0\n"));
+  EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("singular allocation"), std::string::npos);
+  const ConfigError dup = ScenarioLoadError(Write(std::string(kGood) + "duration: 3.0\n"));
   EXPECT_EQ(dup.key(), "duration");
   EXPECT_EQ(dup.line(), 7);
   EXPECT_NE(std::string(dup.what()).find("twice"), std::string::npos);
   o.overrides = {"duration=0.0126"};
-  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "duration");
+  EXPECT_EQ(ScenarioLoadError(Write(kGood), o).key(), "duration");
   o.overrides = {"duration=1", "control_period=0.3"};
-  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "duration");
+  EXPECT_EQ(ScenarioLoadError(Write(kGood), o).key(), "duration");
   o.overrides = {"metrics.start=50"};
-  EXPECT_EQ(ErrorOf(Write(kGood), o).key(), "metrics.start");
+  EXPECT_EQ(ScenarioLoadError(Write(kGood), o).key(), "metrics.start");
 }
 
 TEST(Config, SectionErrorsCausedByOverridesNameThem) {

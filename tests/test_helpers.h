@@ -44,6 +44,17 @@ class ConstantCommand final : public Controller {
 
 inline VehicleParams MamboParams() { return BuildVehicle(LoadShipped("hover").vehicle); }
 
+/// The ConfigError that loading the scenario file `path` throws (fails the test if none).
+inline ConfigError ScenarioLoadError(const std::string& path, const LoadOptions& o = {}) {
+  try {
+    LoadScenario(path, o);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for " << path;
+  return ConfigError("", 0, "", "");
+}
+
 /// The whole contents of a file ("" if it cannot be read).
 inline std::string ReadFile(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -28,6 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::LoadShipped;
 using testing::SourcePath;
+using testing::ScenarioLoadError;
 
 /// The ConfigError that loading `scenario` with these overrides throws (fails the test if none).
 ConfigError LoadError(const std::string& scenario, const std::vector<std::string>& overrides,
@@ -38,16 +39,6 @@ ConfigError LoadError(const std::string& scenario, const std::vector<std::string
     return e;
   }
   ADD_FAILURE() << "no ConfigError for " << scenario << " with " << ::testing::PrintToString(overrides);
-  return ConfigError("", 0, "", "");
-}
-
-ConfigError FileLoadError(const std::string& path, const LoadOptions& o = {}) {
-  try {
-    LoadScenario(path, o);
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ConfigError for " << path;
   return ConfigError("", 0, "", "");
 }
 
@@ -96,7 +87,7 @@ TEST(OverrideErrors, AFileErrorIsStillTheFilesWithItsLine) {
                    << "\nreference: {type: hover, position: [0, 0, -1]}\n";
   LoadOptions o;
   o.overrides = {"reference.position=[0, 0, -2]"};
-  const ConfigError e = FileLoadError(f.string(), o);
+  const ConfigError e = ScenarioLoadError(f.string(), o);
   // THEN the file and its line are named, not the override
   EXPECT_EQ(e.file(), f.string());
   EXPECT_EQ(e.line(), 3);
@@ -131,28 +122,28 @@ TEST_F(InputFileTest, AFifoIsRefusedWithoutBlocking) {
   const std::string fifo = (dir_ / "pipe.yaml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
   // WHEN it is loaded as a scenario THEN it is refused at once, naming what it is
-  const ConfigError e = FileLoadError(fifo);
+  const ConfigError e = ScenarioLoadError(fifo);
   EXPECT_EQ(e.file(), fifo);
   EXPECT_NE(std::string(e.what()).find("a FIFO"), std::string::npos) << e.what();
 }
 
 TEST_F(InputFileTest, ADirectoryIsNamedAsOne) {
-  const ConfigError e = FileLoadError(dir_.string());
+  const ConfigError e = ScenarioLoadError(dir_.string());
   EXPECT_NE(std::string(e.what()).find("expected a regular file, this is a directory"), std::string::npos) << e.what();
 }
 
 TEST_F(InputFileTest, ASymlinkLoopSaysWhy) {
   fs::create_symlink(dir_ / "b.yaml", dir_ / "a.yaml");
   fs::create_symlink(dir_ / "a.yaml", dir_ / "b.yaml");
-  const ConfigError e = FileLoadError((dir_ / "a.yaml").string());
+  const ConfigError e = ScenarioLoadError((dir_ / "a.yaml").string());
   EXPECT_NE(std::string(e.what()).find(std::strerror(ELOOP)), std::string::npos) << e.what();
-  const ConfigError missing = FileLoadError((dir_ / "none.yaml").string());
+  const ConfigError missing = ScenarioLoadError((dir_ / "none.yaml").string());
   EXPECT_NE(std::string(missing.what()).find(std::strerror(ENOENT)), std::string::npos) << missing.what();
 }
 
 TEST_F(InputFileTest, AMissingReferencedFileNamesTheReferenceAndTheReason) {
   const std::string p = Write("s.yaml", "duration: 1.0\nvehicle: nothere.yaml\n");
-  const ConfigError e = FileLoadError(p);
+  const ConfigError e = ScenarioLoadError(p);
   EXPECT_EQ(e.file(), p);
   EXPECT_EQ(e.key(), "vehicle");
   EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos) << e.what();
@@ -161,7 +152,7 @@ TEST_F(InputFileTest, AMissingReferencedFileNamesTheReferenceAndTheReason) {
 TEST_F(InputFileTest, ASecondYamlDocumentIsRefusedAtItsLine) {
   // yaml-cpp's Load would keep the first document and drop the second without a word.
   const std::string p = Write("s.yaml", Scenario() + "---\nduration: 2.0\n");
-  const ConfigError e = FileLoadError(p);
+  const ConfigError e = ScenarioLoadError(p);
   EXPECT_EQ(e.line(), 6) << e.what();  // where the second document's content starts
   EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
 }
@@ -184,13 +175,13 @@ TEST_F(InputFileTest, ACommaWhereAValueShouldBeginIsRefusedAtItsLine) {
   };
   for (const auto& c : cases) {
     const std::string p = Write("comma.yaml", c.text);
-    const ConfigError e = FileLoadError(p);
+    const ConfigError e = ScenarioLoadError(p);
     EXPECT_EQ(e.file(), p);
     EXPECT_EQ(e.line(), c.line) << ::testing::PrintToString(c.text) << ": " << e.what();
     EXPECT_NE(std::string(e.what()).find("cannot start with ','"), std::string::npos) << e.what();
   }
   // Inside a block mapping yaml-cpp refuses it itself, at its line.
-  const ConfigError in_map = FileLoadError(Write("in_map.yaml", Scenario() + ",] more\n"));
+  const ConfigError in_map = ScenarioLoadError(Write("in_map.yaml", Scenario() + ",] more\n"));
   EXPECT_EQ(in_map.line(), 5) << in_map.what();
   EXPECT_NE(std::string(in_map.what()).find("YAML syntax error"), std::string::npos) << in_map.what();
   // A ',' inside a value, or where a flow collection expects one, is YAML as before.
@@ -201,7 +192,7 @@ TEST_F(InputFileTest, ACommaWhereAValueShouldBeginIsRefusedAtItsLine) {
 TEST(FuzzFinding, TheScenarioOnWhichYamlCppNeverReturnedIsAConfigErrorAtItsLine) {
   // fuzz/regressions/scenario: 265 bytes found by the scenario fuzz target; line 3 starts with ','.
   const std::string p = SourcePath("fuzz/regressions/scenario/comma_at_line_start_yaml_cpp_loadall_never_returns.yaml");
-  const ConfigError e = FileLoadError(p);
+  const ConfigError e = ScenarioLoadError(p);
   EXPECT_EQ(e.line(), 3) << e.what();
   EXPECT_NE(std::string(e.what()).find("cannot start with ','"), std::string::npos) << e.what();
 }
@@ -221,14 +212,14 @@ TEST(SetValue, ACommaValueOrASecondDocumentIsRefusedNamingTheOverride) {
 TEST_F(InputFileTest, InvalidUtf8IsRefusedWithFileLineAndKey) {
   // GIVEN a scenario whose line 1 is a name with a byte that is not UTF-8 (0xFF never is)
   const std::string p = Write("s.yaml", Scenario("name: caf\xff\n"));
-  const ConfigError e = FileLoadError(p);
+  const ConfigError e = ScenarioLoadError(p);
   EXPECT_EQ(e.file(), p);
   EXPECT_EQ(e.line(), 1);
   EXPECT_EQ(e.key(), "name");
   EXPECT_NE(std::string(e.what()).find("invalid UTF-8 (byte 0xFF at column 10)"), std::string::npos) << e.what();
   // The same for a nested value, and for an override's value.
   const std::string nested = Write("n.yaml", Scenario() + "disturbance: {force: [0, 0, 0]}\nsensor:\n  seed: \xc3\x28\n");
-  const ConfigError n = FileLoadError(nested);
+  const ConfigError n = ScenarioLoadError(nested);
   EXPECT_EQ(n.line(), 7);
   EXPECT_EQ(n.key(), "sensor.seed");
   const ConfigError o = LoadError("hover", {"name=caf\xc3"});

@@ -143,6 +143,15 @@ show_logs() {  # JOB...
 
 # The pid of shard K's sweep process, found by its unique --out argument in /proc: cheaper than
 # asking Slurm (scontrol listpids), which on a busy machine can take longer than a task's runs.
+# Wait for the submitted array and its merge to end, then show their states and logs.
+await_submission() {
+  wait_jobs_done "$array_job" "$merge_job"
+  note "task and merge states"
+  show_jobs "$array_job" "$merge_job"
+  note "job logs"
+  show_logs "$array_job" "$merge_job"
+}
+
 shard_pid() {  # K
   pgrep -f -- "--out $work/slurm/shard-$1 --resume" || true
 }
@@ -212,11 +221,7 @@ run_slurm() {
 
   # 1. The array and its merge, undisturbed.
   submit "first"
-  wait_jobs_done "$array_job" "$merge_job"
-  note "task and merge states"
-  show_jobs "$array_job" "$merge_job"
-  note "job logs"
-  show_logs "$array_job" "$merge_job"
+  await_submission
   check_tasks_completed
   [[ "$(job_state "$merge_job")" == COMPLETED ]] || fail "merge job $merge_job ended $(job_state "$merge_job")"
   check_identical "$work/slurm/merged/summary.csv"
@@ -231,11 +236,7 @@ run_slurm() {
     wait_jobs_done "$array_job" "$merge_job"
     ((attempt < 3)) || fail "no array task was caught with some but not all of its runs done, in 3 arrays"
   done
-  wait_jobs_done "$array_job" "$merge_job"
-  note "task and merge states"
-  show_jobs "$array_job" "$merge_job"
-  note "job logs"
-  show_logs "$array_job" "$merge_job"
+  await_submission
   local state k ids missing
   state=$(job_state "${array_job}_$cancelled_task")
   [[ "$state" == CANCELLED ]] || fail "array task ${array_job}_$cancelled_task ended $state, not CANCELLED"
@@ -255,11 +256,7 @@ run_slurm() {
 
   # 3. The same command again: only the missing runs fly, the result is the unsharded one.
   submit "re-submission, same arguments"
-  wait_jobs_done "$array_job" "$merge_job"
-  note "task and merge states"
-  show_jobs "$array_job" "$merge_job"
-  note "job logs"
-  show_logs "$array_job" "$merge_job"
+  await_submission
   check_tasks_completed
   [[ "$(job_state "$merge_job")" == COMPLETED ]] || fail "merge job $merge_job ended $(job_state "$merge_job")"
   local expect flown log
