@@ -80,6 +80,10 @@ endforeach()
 
 # Bad input: errors name where they are, nothing half-runs (README "Exit codes").
 mambosim_add_test(test_input_errors SOURCES test_input_errors.cpp DEPS mambosim::sweep LABELS config)
+# main()'s exception → exit code mapping, compiled from the app's own source (exit 3 has no input).
+mambosim_add_test(test_exit_codes SOURCES test_exit_codes.cpp ${PROJECT_SOURCE_DIR}/apps/mambosim/exit_code.cpp
+                  DEPS mambosim::io ${MAMBOSIM_FMT_LIBS} LABELS io)
+target_include_directories(test_exit_codes PRIVATE ${PROJECT_SOURCE_DIR}/apps/mambosim)
 add_test(NAME cli_input_errors
   COMMAND ${CMAKE_COMMAND} -DMAMBOSIM=$<TARGET_FILE:mambosim> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_input_errors -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_input_errors.cmake)

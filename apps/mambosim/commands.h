@@ -1,26 +1,17 @@
 #pragma once
 // Subcommand registration. Each command file adds its CLI11 subcommand and a callback; the
 // callback may throw (ConfigError, std::runtime_error), main() turns that into a message and an
-// exit code. Exit codes (README "Exit codes"):
-//   0 success; 1 a run ended early / a regression failed / a sweep had failing runs;
-//   2 bad input (configuration or command line); 3 internal error; 4 I/O error (disk full, permission
-//   denied, ...); 128 + signal number when interrupted (130 SIGINT, 143 SIGTERM).
+// exit code (exit_code.h).
 
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "exit_code.h"
 #include "io/config.h"
 
 namespace mambosim::app {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitRunFailed = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitInternal = 3;
-inline constexpr int kExitIoError = 4;
-inline constexpr int kExitInterruptedBase = 128;  // + signal number
 
 /// Upper bound of --jobs: more threads than this only cost memory (each run is one thread).
 inline constexpr int kMaxJobs = 1024;

@@ -1,10 +1,6 @@
 // mambosim: thin command line — parse → load config → build → run → write. No physics here.
 
-#include <cstdio>
-#include <filesystem>
-
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "commands.h"
 #include "io/io_error.h"
@@ -34,19 +30,6 @@ LoadOptions MakeLoadOptions(const CommonOptions& o) {
   return lo;
 }
 
-int InterruptedExit(int signal) {
-  fmt::print(stderr, "mambosim: interrupted (signal {}); finished work is kept, nothing half-written\n", signal);
-  return kExitInterruptedBase + signal;
-}
-
-// A failure after SIGINT/SIGTERM is the signal's doing (a blocking open or read cut short with
-// EINTR, say): it is reported as the interruption.
-int Failed(const char* kind, const char* what, int code) {
-  if (const int signal = PendingInterrupt(); signal != 0) return InterruptedExit(signal);
-  fmt::print(stderr, "mambosim: {}{}\n", kind, what);
-  return code;
-}
-
 }  // namespace mambosim::app
 
 int main(int argc, char** argv) {
@@ -65,18 +48,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? app::kExitOk : app::kExitBadInput;
-  } catch (const ConfigError& e) {
-    return app::Failed("error: ", e.what(), app::kExitBadInput);
-  } catch (const Interrupted& e) {
-    return app::InterruptedExit(e.signal());
-  } catch (const IoError& e) {
-    return app::Failed("I/O error: ", e.what(), app::kExitIoError);
-  } catch (const std::filesystem::filesystem_error& e) {
-    return app::Failed("I/O error: ", e.what(), app::kExitIoError);
-  } catch (const std::logic_error& e) {
-    return app::Failed("internal error: ", e.what(), app::kExitInternal);
-  } catch (const std::exception& e) {
-    return app::Failed("error: ", e.what(), app::kExitBadInput);
+  } catch (...) {
+    return app::ExitForException(std::current_exception());
   }
   return app::ExitCode();
 }

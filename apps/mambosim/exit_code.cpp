@@ -1,0 +1,52 @@
+#include "exit_code.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <new>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "io/config.h"
+#include "io/io_error.h"
+
+namespace mambosim::app {
+
+namespace {
+
+int InterruptedExit(int signal) {
+  fmt::print(stderr, "mambosim: interrupted (signal {}); finished work is kept, nothing half-written\n", signal);
+  return kExitInterruptedBase + signal;
+}
+
+int Failed(const char* kind, const char* what, int code) {
+  if (const int signal = PendingInterrupt(); signal != 0) return InterruptedExit(signal);
+  fmt::print(stderr, "mambosim: {}{}\n", kind, what);
+  return code;
+}
+
+}  // namespace
+
+int ExitForException(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const ConfigError& e) {
+    return Failed("error: ", e.what(), kExitBadInput);
+  } catch (const Interrupted& e) {
+    return InterruptedExit(e.signal());
+  } catch (const IoError& e) {
+    return Failed("I/O error: ", e.what(), kExitIoError);
+  } catch (const std::filesystem::filesystem_error& e) {
+    return Failed("I/O error: ", e.what(), kExitIoError);
+  } catch (const std::logic_error& e) {
+    return Failed("internal error: ", e.what(), kExitInternal);
+  } catch (const std::bad_alloc& e) {
+    return Failed("internal error: out of memory: ", e.what(), kExitInternal);
+  } catch (const std::exception& e) {
+    return Failed("error: ", e.what(), kExitBadInput);
+  } catch (...) {
+    return Failed("internal error: ", "an exception that is not a std::exception", kExitInternal);
+  }
+}
+
+}  // namespace mambosim::app
