@@ -129,14 +129,34 @@ booleantype InvTest(N_Vector x, N_Vector z) {
   }
   return ok;
 }
+// z = Σ_j c_j X_j for a length known at compile time: each element is summed in the same order
+// (0 + c_0 x_0 + c_1 x_1 + ...) as the generic loop below, but vector by vector into a local
+// accumulator, which the compiler vectorises (the element-by-element loop over j it cannot).
+template <int N>
+void LinearCombinationFixed(int nv, const realtype* c, N_Vector* X, double* zd) {
+  double s[N];
+  for (int i = 0; i < N; ++i) s[i] = 0.0;
+  for (int j = 0; j < nv; ++j) {
+    const double cj = c[j];
+    const double* xj = Data(X[j]);
+    for (int i = 0; i < N; ++i) s[i] += cj * xj[i];
+  }
+  for (int i = 0; i < N; ++i) zd[i] = s[i];  // z may alias X[0]: every X[j] was read first
+}
 int LinearCombination(int nv, realtype* c, N_Vector* X, N_Vector z) {
   double* zd = Data(z);
   const sunindextype n = Len(z);
-  ForIndex(n, [&](sunindextype i) {
-    double s = 0.0;
-    for (int j = 0; j < nv; ++j) s += c[j] * Data(X[j])[i];
-    zd[i] = s;  // z may alias X[0]: every X[j][i] was read first
-  });
+  if (n == 17) {
+    LinearCombinationFixed<17>(nv, c, X, zd);
+  } else if (n == 13) {
+    LinearCombinationFixed<13>(nv, c, X, zd);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < nv; ++j) s += c[j] * Data(X[j])[i];
+      zd[i] = s;  // z may alias X[0]: every X[j][i] was read first
+    }
+  }
   return 0;
 }
 int ScaleAddMulti(int nv, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
