@@ -40,6 +40,7 @@ mambosim_add_test(test_hardware_plant SOURCES test_hardware_plant.cpp DEPS mambo
 mambosim_add_test(test_wind SOURCES test_wind.cpp DEPS mambosim::io LABELS physics)
 mambosim_add_test(test_aerodynamics SOURCES test_aerodynamics.cpp DEPS mambosim::io LABELS physics)
 mambosim_add_test(test_ground SOURCES test_ground.cpp DEPS mambosim::io LABELS physics)
+mambosim_add_test(test_reference_samples SOURCES test_reference_samples.cpp DEPS mambosim::io LABELS physics)
 
 # The Python package against the CLI (tests/test_python.py), with Debian's /usr/bin/python3.
 if(MAMBOSIM_BUILD_PYTHON)

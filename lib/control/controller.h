@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "control/flatness.h"
 #include "model/vehicle.h"
 #include "trajectory/reference.h"
 
@@ -23,6 +24,13 @@ class Controller {
   virtual ~Controller() = default;
   /// One control step at time t from the (measured) state and the reference's flat outputs at t.
   virtual ControlOutput Step(double t, const State& x, const FlatOutput& ref) = 0;
+  /// The same step for a caller that holds the reference's unit-mass flat state as well (the
+  /// engine makes it once per control instant): a controller that needs the flat state takes it
+  /// from `ref` when it was made for the controller's own gravity and attitude mode, instead of
+  /// computing it again. Returns what Step(t, x, ref.flat) returns, bit for bit.
+  virtual ControlOutput StepWithFlatState(double t, const State& x, const FlatReference& ref) {
+    return Step(t, x, ref.flat);
+  }
   /// Clear all internal state (integrators, memories) as at construction.
   virtual void Reset() = 0;
   /// "pid", "tgelqr", ...

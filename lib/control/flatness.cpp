@@ -75,6 +75,19 @@ FlatState FlatToState(const FlatOutput& f, double mass, double gravity, Attitude
   return s;
 }
 
+FlatReference EvaluateFlatReference(const Reference& ref, double t, double gravity, AttitudeMode mode) {
+  FlatReference r;
+  r.flat = ref.Evaluate(t);
+  r.gravity = gravity;
+  r.mode = mode;
+  try {
+    r.unit_state = FlatToState(r.flat, 1.0, gravity, mode);
+  } catch (const FlatnessError&) {
+    // No attitude here: unit_state stays empty, and FlatToState says why to whoever needs one.
+  }
+  return r;
+}
+
 Vector3d FlatAngularAcceleration(const Reference& ref, double t, double mass, double gravity,
                                  AttitudeMode mode) {
   constexpr double h = 1e-5;

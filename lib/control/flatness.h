@@ -2,6 +2,7 @@
 /// Differential-flatness map from flat outputs (p, v, a, j, ψ, ψ̇) to the full reference state
 /// (docs/design.md §5.2, the paper's Eqs 1–7 corrected).
 
+#include <optional>
 #include <stdexcept>
 
 #include "math/so3.h"
@@ -38,6 +39,28 @@ FlatState FlatToState(const FlatOutput& f, double mass, double gravity,
 
 /// Below this specific thrust (m/s²) the attitude is undefined.
 inline constexpr double kMinSpecificThrust = 1e-3;
+
+/// The reference at one instant with its flat state for a unit mass, FlatToState(flat, 1 kg,
+/// gravity, mode): that state's `thrust` is the specific thrust ‖g e3 − a‖ (N/kg), and
+/// ForMass(m) gives FlatToState(flat, m, gravity, mode) to the bit (mass enters FlatToState only
+/// as the one product m·‖g e3 − a‖). The engine makes one per control instant, for its logged
+/// q_ref and for a controller that needs the flat state too.
+struct FlatReference {
+  FlatOutput flat;
+  std::optional<FlatState> unit_state;         // empty: no attitude (FlatToState throws FlatnessError)
+  double gravity = 0.0;                        // m/s², of unit_state
+  AttitudeMode mode = AttitudeMode::kHeading;  // of unit_state
+
+  /// The flat state of a vehicle of mass m (kg); needs unit_state.
+  FlatState ForMass(double mass) const {
+    FlatState s = *unit_state;
+    s.thrust = mass * s.thrust;  // the same product as FlatToState's mass · ‖ā‖ (1 · ‖ā‖ is exact)
+    return s;
+  }
+};
+
+/// The flat outputs of `ref` at t and, when they have an attitude, their unit-mass flat state.
+FlatReference EvaluateFlatReference(const Reference& ref, double t, double gravity, AttitudeMode mode);
 
 /// Body angular acceleration of the flat state, by central differences of FlatToState over the
 /// reference (used only to set initial rotor speeds; s ≈ 1e-5 s gives ~1e-9 rad/s² accuracy).

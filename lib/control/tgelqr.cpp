@@ -164,7 +164,16 @@ bool TgElqrController::ResolveGain(const FlatState& ref) {
 
 ControlOutput TgElqrController::Step(double t, const State& x, const FlatOutput& ref) {
   // Trajectory generator (paper Eqs 1–7 corrected). A FlatnessError leaves the state untouched.
-  const FlatState fs = FlatToState(ref, vehicle_.mass, vehicle_.gravity, params_.attitude_mode);
+  return StepFrom(t, x, FlatToState(ref, vehicle_.mass, vehicle_.gravity, params_.attitude_mode));
+}
+
+ControlOutput TgElqrController::StepWithFlatState(double t, const State& x, const FlatReference& ref) {
+  if (ref.unit_state && ref.gravity == vehicle_.gravity && ref.mode == params_.attitude_mode)
+    return StepFrom(t, x, ref.ForMass(vehicle_.mass));
+  return Step(t, x, ref.flat);
+}
+
+ControlOutput TgElqrController::StepFrom(double t, const State& x, const FlatState& fs) {
   const double dt = steps_ == 0 ? 0.0 : t - t_prev_;
   MAMBOSIM_CHECK(std::isfinite(dt) && dt >= 0.0, "tgelqr: control steps must go forward in time");
 
@@ -188,7 +197,7 @@ ControlOutput TgElqrController::Step(double t, const State& x, const FlatOutput&
 
   if (params_.linearisation == Linearisation::kHover) {
     // The rotation depends on the reference heading only: redone when it changes.
-    const double yaw = EulerZyxFromQuaternion(fs.q_IB).z();
+    const double yaw = YawFromQuaternion(fs.q_IB);
     if (yaw != K_yaw_) {
       RotateHoverGain(yaw, &K_);
       K_yaw_ = yaw;

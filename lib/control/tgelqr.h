@@ -129,6 +129,9 @@ class TgElqrController final : public Controller {
 
   /// One control step. Throws FlatnessError when the reference has no thrust direction.
   ControlOutput Step(double t, const State& x, const FlatOutput& ref) override;
+  /// Takes the trajectory generator's output from ref.unit_state (scaled to the model's mass)
+  /// when it was made under the model's gravity and this controller's attitude mode.
+  ControlOutput StepWithFlatState(double t, const State& x, const FlatReference& ref) override;
   void Reset() override;
   std::string Name() const override { return "tgelqr"; }
 
@@ -150,6 +153,8 @@ class TgElqrController final : public Controller {
 
   void RotateHoverGain(double yaw, GainMatrix* K) const;
   bool ResolveGain(const FlatState& ref);
+  // One step towards the trajectory generator's output fs.
+  ControlOutput StepFrom(double t, const State& x, const FlatState& fs);
 
   TgElqrParams params_;
   VehicleParams vehicle_;

@@ -1166,6 +1166,21 @@ std::shared_ptr<const ThrustSamples> SampleNow(const ScenarioConfig& c, const Re
   return std::make_shared<const ThrustSamples>(SampleSpecificThrust(ref, c.sim.duration, plant.gravity, c.sim.ts));
 }
 
+/// What determines the reference flown (BuildScenarioReference) and the grid it is sampled on: the
+/// duration, control period and gravity, the reference section, and with a take-off segment its
+/// duration and the ground start it rises from (which depends on the plant's weight and the ground).
+std::string ReferenceKey(const ScenarioConfig& c, const VehicleParams& plant) {
+  std::string key = fmt::format("{} {} {}\n", c.sim.duration, c.sim.ts, plant.gravity);
+  ReferenceConfig rc = c.reference;
+  Writer w(key);
+  VisitReference(w, rc);
+  if (c.takeoff) {
+    const Vector3d start = GroundStartPosition(c, *BuildReference(c.reference));
+    key += fmt::format("takeoff {} from {} {} {}\n", c.takeoff->duration, start.x(), start.y(), start.z());
+  }
+  return key;
+}
+
 /// Overrides, reading, validation: everything after composition.
 ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provenance prov, const YAML::Node& nominal_vehicle,
                                const LoadOptions& options,
@@ -1313,7 +1328,12 @@ ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options)
 struct ScenarioLoader::Cache {
   std::mutex mutex;
   std::map<std::string, ComposedScenario> composed;                      // by path, --controller, search dirs
-  std::map<std::string, std::shared_ptr<const ThrustSamples>> samples;   // by reference, duration, period, g
+  std::map<std::string, std::shared_ptr<const ThrustSamples>> samples;   // by ReferenceKey
+  // ReferenceSamplesFor: by ReferenceKey and the logged attitude mode; how often each was asked
+  // for, and the bytes held.
+  std::map<std::string, std::shared_ptr<const ReferenceSamples>> flight_samples;
+  std::map<std::string, int> flight_requests;
+  std::size_t flight_bytes = 0;
 };
 
 ScenarioLoader::ScenarioLoader() : cache_(std::make_shared<Cache>()) {}
@@ -1336,10 +1356,7 @@ ScenarioConfig ScenarioLoader::Load(const std::string& path, const LoadOptions& 
     Cache& cache = *cache_;
     return ResolveScenario(path, root, std::move(prov), nominal_vehicle, options,
                            [&cache](const ScenarioConfig& c, const Reference& ref, const VehicleParams& plant) {
-                             ReferenceConfig rc = c.reference;
-                             std::string rkey = fmt::format("{} {} {}\n", c.sim.duration, c.sim.ts, plant.gravity);
-                             Writer w(rkey);
-                             VisitReference(w, rc);
+                             const std::string rkey = ReferenceKey(c, plant);
                              {
                                const std::lock_guard<std::mutex> lock(cache.mutex);
                                if (const auto it = cache.samples.find(rkey); it != cache.samples.end()) return it->second;
@@ -1355,6 +1372,26 @@ ScenarioConfig ScenarioLoader::Load(const std::string& path, const LoadOptions& 
     // is loaded again from its files, so the error is the one LoadScenario reports.
     return LoadScenario(path, options);
   }
+}
+
+std::shared_ptr<const ReferenceSamples> ScenarioLoader::ReferenceSamplesFor(const ScenarioConfig& c) const {
+  const VehicleParams plant = BuildPlant(c);
+  const std::string key = ReferenceKey(c, plant) + (c.sim.reference_attitude == AttitudeMode::kHeading ? "heading" : "minimum_tilt");
+  const long n = std::llround(c.sim.duration / c.sim.ts);
+  const std::size_t bytes = static_cast<std::size_t>(n + 1) * sizeof(FlatReference);
+  {
+    const std::lock_guard<std::mutex> lock(cache_->mutex);
+    if (const auto it = cache_->flight_samples.find(key); it != cache_->flight_samples.end()) return it->second;
+    // The first run of a reference flies without: a reference no other run shares is not worth
+    // sampling ahead (that costs what evaluating it in flight costs, plus the memory).
+    if (++cache_->flight_requests[key] < 2 || cache_->flight_bytes + bytes > kReferenceSamplesBudget) return nullptr;
+  }
+  auto sampled = std::make_shared<const ReferenceSamples>(*BuildScenarioReference(c), c.sim.ts, n, plant.gravity,
+                                                          c.sim.reference_attitude);
+  const std::lock_guard<std::mutex> lock(cache_->mutex);
+  const auto [it, inserted] = cache_->flight_samples.emplace(key, std::move(sampled));
+  if (inserted) cache_->flight_bytes += it->second->bytes();
+  return it->second;
 }
 
 std::string PathNameProblem(const std::string& name) {

@@ -187,6 +187,10 @@ struct LoadOptions {
 /// Load, compose (vehicle/controller files relative to the scenario), override and validate.
 ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options = {});
 
+/// The most memory a ScenarioLoader holds in reference samples: 64 MiB, 43 paper_lemniscate
+/// references (25 s at 200 Hz, 1.5 MB each).
+inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
+
 /// Loads many variants of one scenario, as a sweep does (docs/design.md §7): each distinct
 /// composition (scenario file, --controller, search directories) is read and parsed once and
 /// deep-copied for each load, then overridden, read and validated like LoadScenario; the
@@ -199,6 +203,11 @@ class ScenarioLoader {
  public:
   ScenarioLoader();
   ScenarioConfig Load(const std::string& path, const LoadOptions& options) const;
+  /// The reference of a loaded configuration sampled at its control instants with its flat
+  /// states (ReferenceSamples), for Simulate: built once per distinct reference, when a second
+  /// run asks for it, and shared; null for the first run of a reference and once
+  /// kReferenceSamplesBudget bytes are held (those runs evaluate the reference as they fly).
+  std::shared_ptr<const ReferenceSamples> ReferenceSamplesFor(const ScenarioConfig& config) const;
 
  private:
   struct Cache;

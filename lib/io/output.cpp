@@ -63,7 +63,8 @@ Flight Prepare(const ScenarioConfig& config) {
   return f;
 }
 
-RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& output) {
+RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& output,
+              const ReferenceSamples* samples = nullptr) {
   RunResult r;
   MetricsAccumulator metrics(config.metrics);
   SampleOutput measured;
@@ -75,7 +76,7 @@ RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& outpu
   };
   const auto start = std::chrono::steady_clock::now();
   const State x0 = BuildInitialState(config, f.plant, *f.ref);
-  r.sim = Simulate(f.plant, *f.controller, *f.ref, x0, config.sim, measured);
+  r.sim = Simulate(f.plant, *f.controller, *f.ref, x0, config.sim, measured, samples);
   r.report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.report.scenario = config.name;
   r.report.controller = config.controller.name;
@@ -114,9 +115,9 @@ ColumnGroups OutputColumns(const ScenarioConfig& config) {
   return g;
 }
 
-RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output) {
+RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output, const ReferenceSamples* samples) {
   Flight f = Prepare(config);
-  return Fly(config, f, output);
+  return Fly(config, f, output, samples);
 }
 
 RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries) {

@@ -38,7 +38,9 @@ struct RunResult {
   RunReport report;
   SimResult sim;
 };
-RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {});
+/// `samples`: the reference's samples, shared by a sweep's runs (ScenarioLoader::ReferenceSamplesFor).
+RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {},
+                      const ReferenceSamples* samples = nullptr);
 
 /// What `mambosim run` does: build the scenario (a configuration it rejects writes nothing), fly
 /// it streaming timeseries.csv into `dir` as the samples come (no log is kept), then write

@@ -64,6 +64,12 @@ Vector3d EulerZyxFromQuaternion(const Quaterniond& q_IB) {
   return {roll, pitch, yaw};
 }
 
+double YawFromQuaternion(const Quaterniond& q_IB) {
+  const Quaterniond q = q_IB.normalized();
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
 Quaterniond QuaternionFromEulerZyx(double roll, double pitch, double yaw) {
   return Quaterniond(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) *
                      Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *

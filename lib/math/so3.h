@@ -31,6 +31,9 @@ Vector3d Minus(const Quaterniond& q1, const Quaterniond& q2);
 /// ZYX Euler angles (roll φ, pitch θ, yaw ψ) of q_IB, as Simulink reports them.
 Vector3d EulerZyxFromQuaternion(const Quaterniond& q_IB);
 
+/// The yaw ψ alone of EulerZyxFromQuaternion(q_IB), by the same expression (the same double).
+double YawFromQuaternion(const Quaterniond& q_IB);
+
 /// q_IB from ZYX Euler angles (roll, pitch, yaw): R_IB = Rz(ψ) Ry(θ) Rx(φ).
 Quaterniond QuaternionFromEulerZyx(double roll, double pitch, double yaw);
 

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "math/check.h"
 #include "math/random.h"
 #include "model/mixer.h"
 
@@ -77,12 +78,16 @@ namespace {
 // Sensor model: delay line plus seeded Gaussian noise.
 class Sensor {
  public:
-  explicit Sensor(const SensorOptions& o) : o_(o), noise_(o.seed) {}
+  explicit Sensor(const SensorOptions& o)
+      : o_(o), noise_(o.seed), history_(static_cast<std::size_t>(std::max(o.delay_steps, 0)) + 1) {}
 
   State Measure(const State& truth) {
-    history_.push_back(truth);
-    while (static_cast<int>(history_.size()) > o_.delay_steps + 1) history_.pop_front();
-    State m = history_.front();
+    // The last delay_steps + 1 true states in a ring (no allocation per step): the measurement is
+    // the oldest of them, the first state until the line has filled.
+    const std::size_t n = history_.size();
+    history_[pushed_ % n] = truth;
+    ++pushed_;
+    State m = history_[pushed_ <= n ? 0 : pushed_ % n];
     if (o_.position_noise > 0) m.p_I += o_.position_noise * noise_.Normal3();
     if (o_.velocity_noise > 0) m.v_I += o_.velocity_noise * noise_.Normal3();
     if (o_.attitude_noise > 0) m.q_IB = Plus(m.q_IB, o_.attitude_noise * noise_.Normal3());
@@ -93,7 +98,8 @@ class Sensor {
  private:
   SensorOptions o_;
   NormalRandom noise_;
-  std::deque<State> history_;
+  std::vector<State> history_;
+  std::size_t pushed_ = 0;  // states measured so far
 };
 
 // Maps the pages of a fresh buffer in one call instead of one page fault per 4 KiB on first write
@@ -124,11 +130,38 @@ std::optional<std::pair<RunStatus, std::string>> CheckState(const State& x, cons
 
 }  // namespace
 
+ReferenceSamples::ReferenceSamples(const Reference& ref, double ts, long n, double gravity, AttitudeMode mode)
+    : ts_(ts), gravity_(gravity), last_(n), mode_(mode) {
+  MAMBOSIM_CHECK(n >= 0 && ts > 0.0, "ReferenceSamples: needs n ≥ 0 and ts > 0");
+  samples_.reserve(static_cast<std::size_t>(n) + 1);
+  // The engine's instants, computed as it computes them (k·ts, not a running sum).
+  for (long k = 0; k <= n; ++k) samples_.push_back(EvaluateFlatReference(ref, static_cast<double>(k) * ts, gravity, mode));
+}
+
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
-                   const State& x0, const SimOptions& options, const SampleOutput& output) {
+                   const State& x0, const SimOptions& options, const SampleOutput& output,
+                   const ReferenceSamples* samples) {
   SimResult result;
   const bool with_rotors = plant.motor_time_constant > 0.0;
   const auto n_steps = static_cast<long>(std::llround(options.duration / options.ts));
+  // The reference and its flat state at t_k = k·ts: from the shared samples, or evaluated here.
+  if (samples && !samples->Covers(options.ts, n_steps, plant.gravity, options.reference_attitude)) samples = nullptr;
+  if (samples) {
+    const FlatOutput f0 = ref.Evaluate(0.0);
+    const FlatOutput& s0 = samples->at(0).flat;
+    MAMBOSIM_CHECK(f0.p_I == s0.p_I && f0.v_I == s0.v_I && f0.a_I == s0.a_I && f0.j_I == s0.j_I && f0.yaw == s0.yaw,
+                   "Simulate: the reference samples are not this reference's");
+  }
+  FlatReference evaluated;
+  auto reference_at = [&](long k) -> const FlatReference& {
+    if (samples) return samples->at(k);
+    evaluated = EvaluateFlatReference(ref, static_cast<double>(k) * options.ts, plant.gravity, options.reference_attitude);
+    return evaluated;
+  };
+  // The logged q_ref: a reference without an attitude throws FlatnessError here, saying why.
+  auto q_ref_of = [&](const FlatReference& r) {
+    return r.unit_state ? r.unit_state->q_IB : FlatToState(r.flat, plant.mass, plant.gravity, options.reference_attitude).q_IB;
+  };
   if (output.keep_log) {
     result.log.reserve(static_cast<size_t>(n_steps + 1));
     PrefaultForWriting(result.log.data(), result.log.capacity() * sizeof(Sample));
@@ -267,11 +300,12 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
     Sample s;
     s.t = t;
     s.x = x;
-    s.ref = ref.Evaluate(t);
+    const FlatReference& r = reference_at(k);
+    s.ref = r.flat;
     if (wind) s.wind_I = wind_at(t);
     try {
-      s.q_ref = FlatToState(s.ref, plant.mass, plant.gravity, options.reference_attitude).q_IB;
-      s.u = controller.Step(t, sensor.Measure(x), s.ref);
+      s.q_ref = q_ref_of(r);
+      s.u = controller.StepWithFlatState(t, sensor.Measure(x), r);
     } catch (const std::exception& e) {
       result.status = RunStatus::kControllerFailed;
       result.message = fmt::format("t = {:.4f} s: {}", t, e.what());
@@ -332,10 +366,11 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
       Sample last = s;
       last.t = t_next;
       last.x = x;
-      last.ref = ref.Evaluate(t_next);
+      const FlatReference& r_next = reference_at(k + 1);
+      last.ref = r_next.flat;
       if (wind) last.wind_I = wind_at(t_next);
       try {
-        last.q_ref = FlatToState(last.ref, plant.mass, plant.gravity, options.reference_attitude).q_IB;
+        last.q_ref = q_ref_of(r_next);
       } catch (const std::exception&) {
         // keep the previous q_ref: the reference has no attitude at t_next
       }

@@ -110,8 +110,34 @@ struct SampleOutput {
   std::function<void(const Sample&)> sink;
 };
 
-/// Fly `controller` along `ref` from x0 for options.duration on the plant.
+/// A reference sampled at the control instants t_k = k·ts, k = 0..n, each with its unit-mass
+/// flat state (EvaluateFlatReference under `gravity` in `mode`): what every run of a sweep over
+/// the same reference computes at every step, computed once and shared by the runs (immutable,
+/// so thread-safe). About 300 bytes a sample: 1.5 MB for a 25 s run at 200 Hz.
+class ReferenceSamples {
+ public:
+  ReferenceSamples(const Reference& ref, double ts, long n, double gravity, AttitudeMode mode);
+  /// Whether these are the samples a run with this control period, number of periods, gravity
+  /// and logged attitude mode asks for at every step.
+  bool Covers(double ts, long n, double gravity, AttitudeMode mode) const {
+    return ts == ts_ && n <= last_ && gravity == gravity_ && mode == mode_;
+  }
+  /// The sample at t_k = k·ts, 0 ≤ k ≤ n.
+  const FlatReference& at(long k) const { return samples_[static_cast<std::size_t>(k)]; }
+  std::size_t bytes() const { return samples_.size() * sizeof(FlatReference); }
+
+ private:
+  double ts_, gravity_;
+  long last_;
+  AttitudeMode mode_;
+  std::vector<FlatReference> samples_;
+};
+
+/// Fly `controller` along `ref` from x0 for options.duration on the plant. `samples`, if given,
+/// must be `ref`'s (checked at t = 0); it replaces evaluating the reference and its flatness map
+/// at every step when it covers the run (ReferenceSamples::Covers), and the result is the same.
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
-                   const State& x0, const SimOptions& options, const SampleOutput& output = {});
+                   const State& x0, const SimOptions& options, const SampleOutput& output = {},
+                   const ReferenceSamples* samples = nullptr);
 
 }  // namespace mambosim

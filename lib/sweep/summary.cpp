@@ -59,7 +59,9 @@ RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, c
     // Only metrics are needed unless the run's files are saved: no log is kept then.
     SampleOutput output;
     output.keep_log = !save_dir.empty();
-    const RunResult result = RunScenario(config, output);
+    // A sweep's runs over one reference share its samples (the loader's), as they share its parse.
+    const std::shared_ptr<const ReferenceSamples> samples = loader ? loader->ReferenceSamplesFor(config) : nullptr;
+    const RunResult result = RunScenario(config, output, samples.get());
     o.report = result.report;
     o.has_report = true;
     o.status = ToString(result.report.status);
