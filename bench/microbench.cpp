@@ -184,6 +184,27 @@ void BM_WriteTimeseriesCsv(benchmark::State& st) {
 }
 BENCHMARK(BM_WriteTimeseriesCsv)->Unit(benchmark::kMillisecond);
 
+// The same log as timeseries.npy (output.format: npy): its bytes, and the file written atomically.
+void BM_TimeseriesNpy(benchmark::State& st) {
+  const RunResult r = RunScenario(Load("paper_lemniscate", "tgelqr"));
+  for (auto _ : st) {
+    std::string npy = TimeseriesCsv(r.sim.log, 1, TimeseriesFormat::kNpy);
+    benchmark::DoNotOptimize(npy);
+  }
+  st.counters["rows"] = static_cast<double>(r.sim.log.size());
+}
+BENCHMARK(BM_TimeseriesNpy)->Unit(benchmark::kMillisecond);
+
+void BM_WriteTimeseriesNpy(benchmark::State& st) {
+  const RunResult r = RunScenario(Load("paper_lemniscate", "tgelqr"));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("mambosim_bench_" + std::to_string(::getpid()) + ".npy")).string();
+  for (auto _ : st) WriteTimeseriesCsv(path, r.sim.log, 1, TimeseriesFormat::kNpy);
+  std::filesystem::remove(path);
+  st.counters["rows"] = static_cast<double>(r.sim.log.size());
+}
+BENCHMARK(BM_WriteTimeseriesNpy)->Unit(benchmark::kMillisecond);
+
 // The 210,042 numbers of that log's CSV, parsed back, in file order.
 std::vector<double> LoggedNumbers() {
   const RunResult r = RunScenario(Load("paper_lemniscate", "tgelqr"));
