@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -52,6 +53,12 @@ const VehicleParams& Validated(const TgElqrParams& p, const VehicleParams& v) {
   return v;
 }
 
+// Equal shapes and equal doubles, bit for bit.
+bool SameBits(const MatrixXd& a, const MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
 Matrix3d YawRotation(double yaw) {
   return Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
 }
@@ -91,7 +98,8 @@ DesignModel TgElqrDesignModel(const TgElqrParams& params, const VehicleParams& v
   return m;
 }
 
-TgElqrController::TgElqrController(const TgElqrParams& params, const VehicleParams& vehicle)
+TgElqrController::TgElqrController(const TgElqrParams& params, const VehicleParams& vehicle,
+                                   std::shared_ptr<const TgElqrHoverDesign> design)
     : params_(params),
       vehicle_(Validated(params, vehicle)),
       mixer_(vehicle_),
@@ -102,15 +110,27 @@ TgElqrController::TgElqrController(const TgElqrParams& params, const VehiclePara
   const DesignModel m =
       TgElqrDesignModel(params_, vehicle_, Quaterniond::Identity(), Vector3d::Zero(),
                         Vector3d::Zero());
-  const LqrResult lqr = Lqr(m.A, m.B, weights_.Q, weights_.R);
-  if (!lqr.care.success || !lqr.stable) {
-    throw std::invalid_argument("tgelqr: the hover LQR design failed: " + lqr.care.message);
+  if (design && SameBits(design->A, m.A) && SameBits(design->B, m.B) && SameBits(design->Q, weights_.Q) &&
+      SameBits(design->R, weights_.R)) {
+    design_ = std::move(design);  // what Lqr would return for these inputs (it is deterministic)
+  } else {
+    const LqrResult lqr = Lqr(m.A, m.B, weights_.Q, weights_.R);
+    if (!lqr.care.success || !lqr.stable) {
+      throw std::invalid_argument("tgelqr: the hover LQR design failed: " + lqr.care.message);
+    }
+    auto made = std::make_shared<TgElqrHoverDesign>();
+    made->A = m.A;
+    made->B = m.B;
+    made->Q = weights_.Q;
+    made->R = weights_.R;
+    made->gains.K = lqr.K;
+    made->gains.closed_loop_poles = lqr.closed_loop_poles;
+    made->gains.stable = lqr.stable;
+    made->gains.care_residual = lqr.care.residual;
+    design_ = std::move(made);
   }
-  hover_.K = lqr.K;
-  hover_.closed_loop_poles = lqr.closed_loop_poles;
-  hover_.stable = lqr.stable;
-  hover_.care_residual = lqr.care.residual;
-  K0_.leftCols(n_) = lqr.K;
+  hover_ = design_->gains;
+  K0_.leftCols(n_) = hover_.K;
   Reset();
 }
 

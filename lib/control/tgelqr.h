@@ -7,6 +7,7 @@
 ///   → Mixer::Commands(F, τ_B), saturated to the motor command range.
 
 #include <limits>
+#include <memory>
 
 #include <Eigen/Core>
 
@@ -89,6 +90,15 @@ struct TgElqrGains {
   double care_residual = 0.0;   // CareResult::residual
 };
 
+/// The hover design with what it was computed from: A, B (TgElqrDesignModel at hover) and Q, R
+/// (BrysonWeights). A controller whose own inputs are these, bit for bit, takes its gains from it
+/// instead of solving the CARE again (the configuration's validation designs the controller
+/// once already, and the CARE is most of a TG-ELQR run's set-up).
+struct TgElqrHoverDesign {
+  MatrixXd A, B, Q, R;
+  TgElqrGains gains;
+};
+
 /// What one Step computed (for logging and tests).
 struct TgElqrStepInfo {
   FlatState reference;                     // the trajectory generator's output
@@ -124,8 +134,10 @@ DesignModel TgElqrDesignModel(const TgElqrParams& params, const VehicleParams& v
 /// range); it may differ from the plant's.
 class TgElqrController final : public Controller {
  public:
-  /// Designs the hover LQR; throws std::invalid_argument on invalid params or a failed design.
-  TgElqrController(const TgElqrParams& params, const VehicleParams& vehicle);
+  /// Designs the hover LQR, or takes `design` when it was made from the same A, B, Q, R; throws
+  /// std::invalid_argument on invalid params or a failed design.
+  TgElqrController(const TgElqrParams& params, const VehicleParams& vehicle,
+                   std::shared_ptr<const TgElqrHoverDesign> design = nullptr);
 
   /// One control step. Throws FlatnessError when the reference has no thrust direction.
   ControlOutput Step(double t, const State& x, const FlatOutput& ref) override;
@@ -137,6 +149,8 @@ class TgElqrController final : public Controller {
 
   /// The hover design K_0 (at ψ = 0), its closed-loop poles and stability.
   const TgElqrGains& hover_gains() const { return hover_; }
+  /// The hover design with its inputs, to hand to another controller of the same model.
+  const std::shared_ptr<const TgElqrHoverDesign>& hover_design() const { return design_; }
   /// The kHover gain at heading ψ: K_0 · blockdiag(R_z(ψ)ᵀ, I, I [, R_z(ψ)ᵀ]).
   MatrixXd HoverGainAtYaw(double yaw) const;
   /// The gain used by the last Step (K_ψ or the re-solved K).
@@ -163,6 +177,7 @@ class TgElqrController final : public Controller {
   int n_;  // LQR state dimension: 9, or 12 with integral action
   LqrWeights weights_;
   TgElqrGains hover_;
+  std::shared_ptr<const TgElqrHoverDesign> design_;
   GainMatrix K0_ = GainMatrix::Zero();  // hover gain, integral columns zero when unused
 
   // Controller state, cleared by Reset().

@@ -1292,7 +1292,9 @@ ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provena
   // stabilising solution for these weights and this model) is a configuration error, reported by
   // `validate` and as config_error in sweeps. One hover CARE solve, microseconds.
   try {
-    (void)BuildController(c.controller, model);
+    const std::unique_ptr<Controller> built = BuildController(c.controller, model);
+    if (c.controller.type == ControllerType::kTgElqr)
+      c.controller.tgelqr_design = static_cast<const TgElqrController&>(*built).hover_design();
   } catch (const std::invalid_argument& e) {
     // Blame the one override that can have caused it, if there is one; else the section.
     std::vector<std::string> suspects;
@@ -1509,7 +1511,7 @@ std::unique_ptr<Reference> BuildScenarioReference(const ScenarioConfig& c) {
 std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
   switch (c.type) {
     case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
-    case ControllerType::kTgElqr: return std::make_unique<TgElqrController>(c.tgelqr, model);
+    case ControllerType::kTgElqr: return std::make_unique<TgElqrController>(c.tgelqr, model, c.tgelqr_design);
     case ControllerType::kRegistered: {
       const ControllerFactory* f = FindRegisteredController(c.registered_type);
       if (!f) throw std::invalid_argument("controller type '" + c.registered_type + "' is not registered");

@@ -117,6 +117,9 @@ struct ControllerConfig {
   std::string registered_type;      // kRegistered: the registry's type name
   ControllerParameters params;      // kRegistered: its `params:` (every declared key, defaults filled)
   ModelOverride model;
+  /// Not configuration (resolved.yaml does not hold it): TG-ELQR's hover design as validating the
+  /// configuration computed it, which BuildController reuses while its inputs are unchanged.
+  std::shared_ptr<const TgElqrHoverDesign> tgelqr_design;
 };
 
 /// Dryden turbulence as configured: MIL-F-8785C low-altitude values from W20 and the height, or
