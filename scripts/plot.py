@@ -3,7 +3,7 @@
 
 Usage: scripts/plot.py DIR... --out FIG_DIR [--label TEXT]... [--metric NAME]... [--format png,pdf]
 
-Each DIR is a run directory (timeseries.csv, metrics.json, resolved.yaml, as `mambosim run` writes
+Each DIR is a run directory (timeseries.csv or .npy, metrics.json, resolved.yaml, as `mambosim run` writes
 them), a sweep directory (summary.csv, stats.csv, sweep.json, as `mambosim sweep` writes them) or a
 tune directory (as `mambosim tune` writes it).
 
@@ -79,9 +79,18 @@ class PlotError(Exception):
 
 # ---------------------------------------------------------------- runs
 
+def load_timeseries(d):
+    """timeseries.npy (output.format: npy) if the run wrote one, else timeseries.csv: the same
+    columns and doubles either way."""
+    npy = os.path.join(d, "timeseries.npy")
+    if os.path.isfile(npy):
+        return np.load(npy, allow_pickle=False)
+    return np.genfromtxt(os.path.join(d, "timeseries.csv"), delimiter=",", names=True)
+
+
 def load_run(d):
     try:
-        data = np.genfromtxt(os.path.join(d, "timeseries.csv"), delimiter=",", names=True)
+        data = load_timeseries(d)
         with open(os.path.join(d, "metrics.json")) as f:
             metrics = json.load(f)
         with open(os.path.join(d, "resolved.yaml")) as f:
@@ -467,10 +476,10 @@ def main():
                 tunes.append(d)
             elif os.path.isfile(os.path.join(d, "summary.csv")):
                 sweeps.append(d)
-            elif os.path.isfile(os.path.join(d, "timeseries.csv")):
+            elif os.path.isfile(os.path.join(d, "timeseries.csv")) or os.path.isfile(os.path.join(d, "timeseries.npy")):
                 runs.append(load_run(d))
             else:
-                raise PlotError(f"{d}: neither a run directory (timeseries.csv), a sweep directory (summary.csv) "
+                raise PlotError(f"{d}: neither a run directory (timeseries.csv or .npy), a sweep directory (summary.csv) "
                                 f"nor a tune directory (tune.json)")
         if args.label and len(args.label) != len(runs):
             raise PlotError(f"--label given {len(args.label)} times for {len(runs)} run directories")

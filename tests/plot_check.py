@@ -94,6 +94,22 @@ def main():
     if mod.default_labels([loaded[0], loaded[1]]) != ["pid", "tgelqr"]:
         errors.append(f"default labels of pid/tgelqr {mod.default_labels([loaded[0], loaded[1]])}")
 
+    # A run written as timeseries.npy (output.format: npy) loads the same doubles as its CSV twin
+    # and is drawn like it.
+    npy_run = work / "tgelqr_npy"
+    run(mambosim, "run", scenario, "--set", "duration=6", "--set", "output.decimation=4", "--controller", "tgelqr",
+        "--set", "output.format=npy", "--out", npy_run, "--quiet")
+    a, b = mod.load_run(str(runs[1]))["data"], mod.load_run(str(npy_run))["data"]
+    if a.dtype.names != b.dtype.names or any(a[n].tobytes() != b[n].tobytes() for n in a.dtype.names):
+        errors.append("timeseries.npy loads other doubles than timeseries.csv")
+    npy_figs = work / "npy_figs"
+    out = run("/usr/bin/python3", plot, npy_run, "--out", npy_figs).stdout.split()
+    if sorted(out) != sorted(str(npy_figs / f"{n}.{e}") for n in RUN_FIGURES for e in ("png", "pdf")):
+        errors.append(f"plot.py on an .npy run listed {sorted(out)}")
+    for n in RUN_FIGURES:
+        for e in ("png", "pdf"):
+            check_file(errors, npy_figs / f"{n}.{e}")
+
     # Bad input: exit 2, a message naming the directory, nothing written.
     bad = work / "bad_figs"
     r = run("/usr/bin/python3", plot, work / "nothing_here", "--out", bad, ok=(2,))

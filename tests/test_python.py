@@ -115,6 +115,20 @@ class PythonMatchesCli(unittest.TestCase):
         _, ts = read_csv(os.path.join(py_dir, "timeseries.csv"))
         np.testing.assert_array_equal(bits(r.timeseries["yaw"]), bits(ts["yaw"]))
 
+    def test_read_timeseries_reads_csv_and_npy_with_the_same_doubles(self):
+        csv_dir, npy_dir = os.path.join(self.dir, "csv"), os.path.join(self.dir, "npy")
+        r = mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr", overrides={"output.decimation": 3}, out=csv_dir)
+        mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr",
+                     overrides={"output.decimation": 3, "output.format": "npy"}, out=npy_dir)
+        self.assertTrue(os.path.exists(os.path.join(npy_dir, "timeseries.npy")))
+        self.assertFalse(os.path.exists(os.path.join(npy_dir, "timeseries.csv")))
+        for source in (csv_dir, os.path.join(csv_dir, "timeseries.csv"), npy_dir, os.path.join(npy_dir, "timeseries.npy")):
+            ts = mambosim.read_timeseries(source)
+            self.assertEqual(list(ts), list(r.timeseries), source)
+            for col in ts:
+                self.assertEqual(ts[col].dtype, np.float64)
+                np.testing.assert_array_equal(bits(ts[col]), bits(r.timeseries[col]), err_msg=f"{source} {col}")
+
     def test_sweep_summary_is_the_clis_byte_for_byte(self):
         sweep_file = os.path.join(SRC, "scenarios", "sweeps", "lqr_weights.yaml")
         cli_dir, py_dir = os.path.join(self.dir, "cli-sweep"), os.path.join(self.dir, "py-sweep")

@@ -21,7 +21,7 @@ import os
 from . import _mambosim
 
 __all__ = ["ConfigError", "Scenario", "RunResult", "SweepResult", "load", "validate", "run", "sweep",
-           "TIMESERIES_COLUMNS"]
+           "read_timeseries", "TIMESERIES_COLUMNS"]
 
 
 class ConfigError(ValueError):
@@ -129,6 +129,26 @@ def run(scenario, controller=None, overrides=None, out=None):
         s = load(scenario, controller, overrides)
     raw = _mambosim.run(s._config, os.fspath(out) if out is not None else "")
     return RunResult(raw, os.fspath(out) if out is not None else None)
+
+
+def read_timeseries(path):
+    """A written time series as {column: NumPy float64 array}, like RunResult.timeseries: `path` is
+    a timeseries.csv, a timeseries.npy (output.format: npy) or a run directory holding one of them.
+    Both formats give the same doubles (the CSV's numbers are shortest round-trip text)."""
+    import numpy as np
+    p = os.fspath(path)
+    if os.path.isdir(p):
+        npy = os.path.join(p, "timeseries.npy")
+        p = npy if os.path.exists(npy) else os.path.join(p, "timeseries.csv")
+    if p.endswith(".npy"):
+        data = np.load(p, allow_pickle=False)
+        if data.dtype.names is None:
+            raise ValueError(f"{p}: not a mambosim time series (no named columns)")
+        return {name: np.ascontiguousarray(data[name], dtype=np.float64) for name in data.dtype.names}
+    with open(p, newline="") as f:
+        header = next(csv.reader(f))
+        rows = np.array([[float(v) for v in r] for r in csv.reader(f)], dtype=np.float64).reshape(-1, len(header))
+    return {name: rows[:, i].copy() for i, name in enumerate(header)}
 
 
 def _column(values):
