@@ -118,8 +118,8 @@ class PythonMatchesCli(unittest.TestCase):
     def test_read_timeseries_reads_csv_and_npy_with_the_same_doubles(self):
         csv_dir, npy_dir = os.path.join(self.dir, "csv"), os.path.join(self.dir, "npy")
         r = mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr", overrides={"output.decimation": 3}, out=csv_dir)
-        mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr",
-                     overrides={"output.decimation": 3, "output.format": "npy"}, out=npy_dir)
+        self.assertEqual(cli("run", scenario("waypoints_minsnap"), "--controller", "tgelqr", "--set", "output.decimation=3",
+                             "--set", "output.format=npy", "--out", npy_dir, "--quiet"), 0)
         self.assertTrue(os.path.exists(os.path.join(npy_dir, "timeseries.npy")))
         self.assertFalse(os.path.exists(os.path.join(npy_dir, "timeseries.csv")))
         for source in (csv_dir, os.path.join(csv_dir, "timeseries.csv"), npy_dir, os.path.join(npy_dir, "timeseries.npy")):
