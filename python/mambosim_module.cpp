@@ -72,7 +72,8 @@ py::dict ParseTimeseries(const std::string& csv) {
 }
 
 // Flies `config`. With `out` non-empty, exactly what `mambosim run --out OUT` does (the same
-// files); otherwise the same run, its timeseries.csv formatted in memory.
+// files; with output.format: npy the time series is left for the caller to read from
+// timeseries.npy); otherwise the same run, its timeseries.csv formatted in memory.
 py::dict Run(const ScenarioConfig& config, const std::string& out) {
   std::string csv, metrics_json;
   RunStatus status;
@@ -81,7 +82,8 @@ py::dict Run(const ScenarioConfig& config, const std::string& out) {
     py::gil_scoped_release release;
     if (!out.empty()) {
       const RunResult r = RunToDirectory(out, config);
-      csv = ReadInputFile(out + "/timeseries.csv");
+      // An npy run's doubles are read back from its timeseries.npy by the Python side.
+      if (config.output.format == TimeseriesFormat::kCsv) csv = ReadInputFile(out + "/timeseries.csv");
       metrics_json = MetricsJson(r.report);
       status = r.report.status;
       message = r.report.message;
@@ -104,7 +106,10 @@ py::dict Run(const ScenarioConfig& config, const std::string& out) {
   d["message"] = message;
   d["metrics_json"] = metrics_json;
   d["resolved_yaml"] = ResolvedYaml(config);
-  d["timeseries"] = ParseTimeseries(csv);
+  if (csv.empty())
+    d["timeseries"] = py::none();  // output.format: npy with `out`: timeseries.npy holds them
+  else
+    d["timeseries"] = ParseTimeseries(csv);
   return d;
 }
 

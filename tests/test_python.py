@@ -118,8 +118,17 @@ class PythonMatchesCli(unittest.TestCase):
     def test_read_timeseries_reads_csv_and_npy_with_the_same_doubles(self):
         csv_dir, npy_dir = os.path.join(self.dir, "csv"), os.path.join(self.dir, "npy")
         r = mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr", overrides={"output.decimation": 3}, out=csv_dir)
+        cli_npy_dir = os.path.join(self.dir, "cli-npy")
         self.assertEqual(cli("run", scenario("waypoints_minsnap"), "--controller", "tgelqr", "--set", "output.decimation=3",
-                             "--set", "output.format=npy", "--out", npy_dir, "--quiet"), 0)
+                             "--set", "output.format=npy", "--out", cli_npy_dir, "--quiet"), 0)
+        # The module writes the CLI's timeseries.npy, and its result carries the same doubles.
+        r_npy = mambosim.run(scenario("waypoints_minsnap"), controller="tgelqr",
+                             overrides={"output.decimation": 3, "output.format": "npy"}, out=npy_dir)
+        with open(os.path.join(cli_npy_dir, "timeseries.npy"), "rb") as a, open(os.path.join(npy_dir, "timeseries.npy"), "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        self.assertEqual(list(r_npy.timeseries), list(r.timeseries))
+        for col in r.timeseries:
+            np.testing.assert_array_equal(bits(r_npy.timeseries[col]), bits(r.timeseries[col]), err_msg=col)
         self.assertTrue(os.path.exists(os.path.join(npy_dir, "timeseries.npy")))
         self.assertFalse(os.path.exists(os.path.join(npy_dir, "timeseries.csv")))
         for source in (csv_dir, os.path.join(csv_dir, "timeseries.csv"), npy_dir, os.path.join(npy_dir, "timeseries.npy")):

@@ -105,7 +105,8 @@ class RunResult:
         self.status = raw["status"]
         self.message = raw["message"]
         self.metrics = json.loads(raw["metrics_json"])
-        self.timeseries = dict(raw["timeseries"])
+        # None when the run wrote timeseries.npy (output.format: npy): the same doubles, read back.
+        self.timeseries = dict(raw["timeseries"]) if raw["timeseries"] is not None else read_timeseries(out)
         self.resolved_yaml = raw["resolved_yaml"]
         self.out = out
 
