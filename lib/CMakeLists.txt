@@ -1,8 +1,10 @@
 # One target per module; dependencies point one way (docs/contributing.md, "Module dependencies"):
 # math ← model ← control ← metrics ← sim ← io ← sweep ← tune, with trajectory (math) under control and
 # integrate (math + SUNDIALS, not the model) under sim.
+# sense (sensors and estimators, on model) sits under metrics and sim.
 add_subdirectory(math)
 add_subdirectory(model)
+add_subdirectory(sense)
 add_subdirectory(integrate)
 add_subdirectory(trajectory)
 add_subdirectory(control)

@@ -269,6 +269,11 @@ class Reader {
     visit(sub, value);
     sub.Finish();
   }
+  /// Reject every key but `keep`, saying why they cannot be given.
+  void RejectAllBut(const char* keep, const std::string& why) const {
+    for (const auto& kv : node_)
+      if (kv.first.Scalar() != keep) Fail(Join(path_, kv.first.Scalar()), kv.first, why);
+  }
   /// Reject keys nobody asked for, and keys given twice (yaml-cpp keeps the first silently).
   void Finish() const {
     std::set<std::string> seen;
@@ -738,6 +743,83 @@ void VisitSensor(A& a, SensorOptions& c) {
 }
 
 template <class A>
+void VisitInertialSensor(A& a, InertialSensorParams& c) {
+  a.Num("rate", c.rate, kPositive, false);
+  a.Num("noise_density", c.noise_density, kNonNegative, false);
+  a.Vec3("bias", c.bias, kAny, false);
+  a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false);
+  std::optional<double> range;
+  if (std::isfinite(c.range)) range = c.range;
+  a.OptNum("range", range, kPositive);
+  c.range = range ? *range : kInf;
+  a.Num("resolution", c.resolution, kNonNegative, false);
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false);
+}
+
+template <class A>
+void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
+  a.Enum("type", e.type,
+         std::vector<std::pair<const char*, EstimatorType>>{
+             {"truth", EstimatorType::kTruth}, {"simulink", EstimatorType::kSimulink}, {"mocap", EstimatorType::kMocap}},
+         false);
+  if (e.type == EstimatorType::kTruth) {
+    if constexpr (A::kReading)
+      a.RejectAllBut("type", "has no effect with estimator.type: truth (the controller sees the true state, "
+                             "through the sensor: section)");
+    return;
+  }
+  a.Num("attitude_time_constant", e.attitude_time_constant, kPositive, false);
+  a.Num("accelerometer_gate", e.accelerometer_gate, kPositive, false);
+  a.Num("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false);
+  a.Num("process_noise_density", e.process_noise_density, kNonNegative, false);
+  a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false);
+  a.U64("seed", s.seed, false);
+  a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
+  a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
+  a.Section("sonar", s.sonar, [](auto& g, RangeSensorParams& p) {
+    g.Bool("enabled", p.enabled, false);
+    g.Num("rate", p.rate, kPositive, false);
+    g.Num("noise_density", p.noise_density, kNonNegative, false);
+    g.Num("min_range", p.min_range, kNonNegative, false);
+    std::optional<double> max_range;
+    if (std::isfinite(p.max_range)) max_range = p.max_range;
+    g.OptNum("max_range", max_range, kPositive);
+    p.max_range = max_range ? *max_range : kInf;
+    g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false);
+    g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false);
+    g.Num("resolution", p.resolution, kNonNegative, false);
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
+  }, false);
+  a.Section("optical_flow", s.optical_flow, [](auto& g, FlowSensorParams& p) {
+    g.Bool("enabled", p.enabled, false);
+    g.Num("rate", p.rate, kPositive, false);
+    g.Num("noise_density", p.noise_density, kNonNegative, false);
+    g.Num("min_height", p.min_height, kNonNegative, false);
+    std::optional<double> max_flow;
+    if (std::isfinite(p.max_flow)) max_flow = p.max_flow;
+    g.OptNum("max_flow", max_flow, kPositive);
+    p.max_flow = max_flow ? *max_flow : kInf;
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
+  }, false);
+  a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
+    g.Bool("enabled", p.enabled, false);
+    g.Num("rate", p.rate, kPositive, false);
+    g.Num("noise_density", p.noise_density, kNonNegative, false);
+    g.Num("bias", p.bias, kAny, false);
+    g.Num("bias_random_walk", p.bias_random_walk, kNonNegative, false);
+    g.Num("resolution", p.resolution, kNonNegative, false);
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
+  }, false);
+  a.Section("mocap", s.mocap, [](auto& g, MocapParams& p) {
+    g.Bool("enabled", p.enabled, false);
+    g.Num("rate", p.rate, kPositive, false);
+    g.Num("position_noise_density", p.position_noise_density, kNonNegative, false);
+    g.Num("attitude_noise_density", p.attitude_noise_density, kNonNegative, false);
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
+  }, false);
+}
+
+template <class A>
 void VisitDisturbance(A& a, DisturbanceOptions& c) {
   a.Vec3("force", c.force_I, kAny, false);
   a.Vec3("torque", c.torque_B, kAny, false);
@@ -800,6 +882,9 @@ void VisitScenario(A& a, ScenarioConfig& c) {
   a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false);
   a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false);
   a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false);
+  // Written only when an estimator is on, so that resolved.yaml of a truth run is as before.
+  if (A::kReading || c.sim.estimator.type != EstimatorType::kTruth)
+    a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false);
   a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false);
   // Hardware-like effects (docs/design.md §11): written to resolved.yaml only when switched on, so
   // the resolved configuration of a nominal scenario is what it was before they existed.
@@ -1144,6 +1229,7 @@ ComposedScenario ComposeScenario(const std::string& path, const LoadOptions& opt
   if (!root.IsMap()) throw ConfigError(path, 1, "", "expected a mapping of keys");
   const fs::path base = fs::path(path).parent_path();
   const YAML::Node nominal_vehicle = InlineFile(root, "vehicle", base, path, prov);
+  InlineFile(root, "estimator", base, path, prov);
   if (!options.controller.empty()) {
     if (const std::string why = Utf8Problem(options.controller); !why.empty())
       throw ConfigError("--controller " + Printable(options.controller), 0, "", why);
@@ -1185,7 +1271,10 @@ std::string ReferenceKey(const ScenarioConfig& c, const VehicleParams& plant) {
 ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provenance prov, const YAML::Node& nominal_vehicle,
                                const LoadOptions& options,
                                const ThrustSampler& sampler) {
+  const fs::path base = fs::path(path).parent_path();
   for (const auto& spec : options.overrides) ApplyOverride(root, spec, prov);
+  // `--set estimator=FILE` names an estimator file like the scenario's own key does.
+  InlineFile(root, "estimator", base, path, prov);
 
   ScenarioConfig c;
   c.source_file = path;
@@ -1222,6 +1311,30 @@ ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provena
     reader.Fail("duration", root["duration"],
                 fmt::format("must be a whole number (≥ 1) of control periods ({} s), got {} s = {} periods",
                             c.sim.ts, c.sim.duration, periods));
+  if (c.sim.estimator.type != EstimatorType::kTruth) {
+    const SensorOptions& so = c.sim.sensor;
+    if (so.delay_steps != 0 || so.position_noise > 0 || so.velocity_noise > 0 || so.attitude_noise > 0 ||
+        so.rate_noise > 0)
+      reader.Fail("sensor", root["sensor"], "noise and delay of the sensor: section act on the true state only "
+                                             "(estimator.type: truth); with an estimator, configure its sensors under "
+                                             "estimator:" + prov.OverridesBelow("sensor"));
+    // Sensors are sampled on the control grid: at most one reading per control period.
+    const SensorSuiteParams& s = c.sim.sensors;
+    const std::pair<const char*, double> rates[] = {
+        {"gyro", s.gyro.rate}, {"accelerometer", s.accelerometer.rate}, {"sonar", s.sonar.rate},
+        {"optical_flow", s.optical_flow.rate}, {"barometer", s.barometer.rate}, {"mocap", s.mocap.rate}};
+    for (const auto& [name, rate] : rates) {
+      if (rate * c.sim.ts > 1.0 + 1e-9) {
+        const YAML::Node section = root["estimator"][name];
+        reader.Fail(fmt::format("estimator.{}.rate", name), section.IsDefined() ? section["rate"] : root["estimator"],
+                    fmt::format("{} Hz is above the control rate {} Hz (sensors are read once per control period)",
+                                rate, 1.0 / c.sim.ts));
+      }
+    }
+    if (c.sim.estimator.type == EstimatorType::kMocap && !s.mocap.enabled)
+      reader.Fail("estimator.mocap.enabled", root["estimator"], "estimator.type: mocap needs the motion-capture pose "
+                                                                "(estimator.mocap.enabled: true)");
+  }
   // The PID's forward-Euler integrators run at the control period.
   c.controller.pid.ts = c.sim.ts;
   // Build the reference now so bad waypoint data is reported as a configuration error, and

@@ -39,6 +39,15 @@ std::string MetricsJson(const RunReport& r) {
   j["rms_thrust_n"] = num(m.rms_thrust);
   j["rms_torque_nm"] = num(m.rms_torque);
   j["saturation_fraction"] = num(m.saturation_fraction);
+  if (r.estimation) {
+    // Estimate − truth (the tracking errors above are always against the true state).
+    j["estimation_rmse_position_m"] = {{"x", num(m.estimation_rmse_position.x())},
+                                       {"y", num(m.estimation_rmse_position.y())},
+                                       {"z", num(m.estimation_rmse_position.z())},
+                                       {"3d", num(m.estimation_rmse_position_3d)}};
+    j["estimation_rmse_velocity_mps"] = num(m.estimation_rmse_velocity_3d);
+    j["estimation_rms_attitude_error_deg"] = num(m.estimation_rms_attitude_error_deg);
+  }
   j["cvode"] = {{"steps", r.cvode.steps}, {"rhs_evals", r.cvode.rhs_evals},
                 {"error_test_failures", r.cvode.error_test_failures},
                 {"nonlinear_failures", r.cvode.nonlinear_failures}, {"reinits", r.cvode.reinits}, {"fallback_reinits", r.cvode.fallback_reinits}};
@@ -86,6 +95,7 @@ RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& outpu
   r.report.window = config.metrics;
   r.report.metrics = metrics.Result();
   r.report.cvode = r.sim.cvode;
+  r.report.estimation = config.sim.estimator.type != EstimatorType::kTruth;
   return r;
 }
 
@@ -112,6 +122,7 @@ void FinishOutputs(const std::string& dir, const ScenarioConfig& config, const R
 ColumnGroups OutputColumns(const ScenarioConfig& config) {
   ColumnGroups g;
   g.wind = config.wind.has_value();
+  g.estimation = config.sim.estimator.type != EstimatorType::kTruth;
   return g;
 }
 

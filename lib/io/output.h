@@ -24,6 +24,7 @@ struct RunReport {
   Metrics metrics;
   MetricsWindow window;
   CvodeStats cvode;
+  bool estimation = false;      // an estimator was in the loop: report its error too
 };
 
 /// The optional timeseries.csv columns the scenario's switched-on effects add.

@@ -17,6 +17,11 @@ std::vector<std::string> TimeseriesColumns(const ColumnGroups& groups) {
       "ref_x", "ref_y", "ref_z", "ref_vx", "ref_vy", "ref_vz", "ref_ax", "ref_ay", "ref_az", "ref_yaw",
       "thrust_cmd", "tau_x", "tau_y", "tau_z", "ex", "ey", "ez"};
   if (groups.wind) columns.insert(columns.end(), {"wind_x", "wind_y", "wind_z"});
+  if (groups.estimation)
+    columns.insert(columns.end(),
+                   {"est_x", "est_y", "est_z", "est_vx", "est_vy", "est_vz", "est_roll", "est_pitch", "est_yaw",
+                    "est_p", "est_q", "est_r", "gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z",
+                    "sonar_range", "sonar_valid", "flow_x", "flow_y", "flow_valid", "baro_alt"});
   return columns;
 }
 
@@ -26,7 +31,7 @@ namespace {
 // 3 ms longer with 1 MiB (the buffer's fresh pages), though fewer writes saved ~0.3 ms in `bench`.
 constexpr std::size_t kChunk = 64 * 1024;
 constexpr std::size_t kBaseColumnCount = 42;
-constexpr std::size_t kColumnCount = 64;  // room for the optional groups
+constexpr std::size_t kColumnCount = 72;  // room for the optional groups (42 + 3 + 24)
 constexpr std::size_t kMaxRow = 25 * kColumnCount + kFormatShortestBufferSize;  // FormatShortestList's bound
 
 // A row's numbers in column order, written in one FormatShortestList call (shortest round-trip
@@ -38,6 +43,7 @@ class Row {
     values_[n_++] = v;
     return *this;
   }
+  Row& operator<<(const Vector2d& v) { return *this << v.x() << v.y(); }
   Row& operator<<(const Vector3d& v) { return *this << v.x() << v.y() << v.z(); }
   Row& operator<<(const Vector4d& v) { return *this << v[0] << v[1] << v[2] << v[3]; }
   /// Writes the row and its newline at out (kMaxRow bytes); returns one past the newline.
@@ -129,6 +135,13 @@ void TimeseriesFormatter::WriteRow(const Sample& s) {
       << EulerZyxFromQuaternion(x.q_IB) << x.rotor_speed << s.u.motor_cmd << s.ref.p_I << s.ref.v_I
       << s.ref.a_I << s.ref.yaw << s.u.thrust << s.u.tau_B << Vector3d(x.p_I - s.ref.p_I);
   if (groups_.wind) row << s.wind_I;
+  if (groups_.estimation) {
+    // Invalid readings show their flag 0 (and the value held, 0 before the first).
+    const SensorReadings& r = s.sensors;
+    row << s.x_est.p_I << s.x_est.v_I << EulerZyxFromQuaternion(s.x_est.q_IB) << s.x_est.w_B << r.gyro_B
+        << r.accel_B << r.sonar_range << (r.sonar_valid ? 1.0 : 0.0) << r.flow_B << (r.flow_valid ? 1.0 : 0.0)
+        << r.baro_altitude;
+  }
   char* end = format_ == TimeseriesFormat::kNpy ? row.WriteBinaryTo(buf_.data() + used_) : row.WriteTo(buf_.data() + used_);
   used_ = static_cast<std::size_t>(end - buf_.data());
   ++rows_;

@@ -15,7 +15,8 @@ namespace mambosim {
 /// Optional column groups, each present only when its effect is switched on (nominal runs write
 /// the base columns only).
 struct ColumnGroups {
-  bool wind = false;  // wind_x, wind_y, wind_z: the wind in I (a `wind` section is configured)
+  bool wind = false;        // wind_x, wind_y, wind_z: the wind in I (a `wind` section is configured)
+  bool estimation = false;  // est_* and the sensor readings (an estimator is in the loop)
 };
 
 /// The CSV header, in column order (documented in the README).

@@ -17,6 +17,12 @@ void MetricsAccumulator::Add(const Sample& s) {
   sum_sq_f_ += s.u.thrust * s.u.thrust;
   sum_sq_tau_ += s.u.tau_B.squaredNorm();
   saturated_ += s.saturated ? 1 : 0;
+  if (s.estimated) {
+    ++estimated_;
+    est_sum_sq_p_ += (s.x_est.p_I - s.x.p_I).cwiseAbs2();
+    est_sum_sq_v_ += (s.x_est.v_I - s.x.v_I).squaredNorm();
+    est_sum_sq_att_ += Minus(s.x_est.q_IB, s.x.q_IB).squaredNorm();
+  }
 }
 
 Metrics MetricsAccumulator::Result() const {
@@ -28,6 +34,8 @@ Metrics MetricsAccumulator::Result() const {
     m.rmse_position.setConstant(nan);
     m.rmse_position_3d = m.max_position_error = m.rmse_velocity_3d = m.rms_attitude_error_deg = nan;
     m.rms_thrust = m.rms_torque = m.saturation_fraction = m.final_position_error = nan;
+    m.estimation_rmse_position.setConstant(nan);
+    m.estimation_rmse_position_3d = m.estimation_rmse_velocity_3d = m.estimation_rms_attitude_error_deg = nan;
     return m;
   }
   const double n = samples_;
@@ -40,6 +48,18 @@ Metrics MetricsAccumulator::Result() const {
   m.rms_thrust = std::sqrt(sum_sq_f_ / n);
   m.rms_torque = std::sqrt(sum_sq_tau_ / n);
   m.saturation_fraction = saturated_ / n;
+  m.estimated_samples = estimated_;
+  if (estimated_ > 0) {
+    const double ne = estimated_;
+    m.estimation_rmse_position = (est_sum_sq_p_ / ne).cwiseSqrt();
+    m.estimation_rmse_position_3d = std::sqrt(est_sum_sq_p_.sum() / ne);
+    m.estimation_rmse_velocity_3d = std::sqrt(est_sum_sq_v_ / ne);
+    m.estimation_rms_attitude_error_deg = std::sqrt(est_sum_sq_att_ / ne) * 180.0 / M_PI;
+  } else {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.estimation_rmse_position.setConstant(nan);
+    m.estimation_rmse_position_3d = m.estimation_rmse_velocity_3d = m.estimation_rms_attitude_error_deg = nan;
+  }
   return m;
 }
 

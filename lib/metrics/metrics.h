@@ -7,6 +7,7 @@
 
 #include "control/controller.h"
 #include "math/so3.h"
+#include "sense/sensors.h"
 
 namespace mambosim {
 
@@ -19,6 +20,10 @@ struct Sample {
   ControlOutput u;                      // command computed at t, held over [t, t + Ts)
   bool saturated = false;               // any motor command at its limit
   Vector3d wind_I = Vector3d::Zero();   // m/s, wind at t (set when a wind model is on)
+  // With an estimator in the loop (estimator.type ≠ truth): what it estimated, from what it read.
+  bool estimated = false;
+  State x_est;                          // the state the controller saw
+  SensorReadings sensors;               // the readings held at t
 };
 
 struct MetricsWindow {
@@ -37,6 +42,12 @@ struct Metrics {
   double rms_torque = 0.0;            // N·m, RMS of |τ_cmd|
   double saturation_fraction = 0.0;   // fraction of samples with any motor command saturated
   double final_position_error = 0.0;  // m, at the last sample in the window
+  // Estimation error (estimate − truth), over the samples with an estimator in the loop.
+  int estimated_samples = 0;
+  Vector3d estimation_rmse_position = Vector3d::Zero();  // m, per axis
+  double estimation_rmse_position_3d = 0.0;              // m
+  double estimation_rmse_velocity_3d = 0.0;              // m/s
+  double estimation_rms_attitude_error_deg = 0.0;        // deg, angle of q_true* ⊗ q_est
 };
 
 /// Metrics accumulated sample by sample, so a run can be measured without keeping its log.
@@ -55,6 +66,9 @@ class MetricsAccumulator {
   double sum_sq_v_ = 0.0, sum_sq_att_ = 0.0, sum_sq_f_ = 0.0, sum_sq_tau_ = 0.0;
   double max_p_ = 0.0, final_p_ = 0.0;
   int saturated_ = 0;
+  int estimated_ = 0;
+  Vector3d est_sum_sq_p_ = Vector3d::Zero();
+  double est_sum_sq_v_ = 0.0, est_sum_sq_att_ = 0.0;
 };
 
 /// Metrics over the samples with window.start ≤ t ≤ window.end.

@@ -8,7 +8,6 @@
 #include <array>
 #include <cstdint>
 #include <deque>
-#include <random>
 
 #include <fmt/format.h>
 
@@ -238,6 +237,27 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
   // first one arrives the motors hold the command of the initial rotor speeds (ω² / (ω²/cmd)).
   std::deque<Vector4d> pending_cmds(static_cast<std::size_t>(options.actuator.delay_steps),
                                     SaturateCommands(plant, x0.rotor_speed.cwiseAbs2() / plant.command_to_speed_sq));
+  // Onboard sensing and estimation (docs/design.md §11), when the controller does not see the truth.
+  const bool estimated = options.estimator.type != EstimatorType::kTruth;
+  const double sensed_ground_z = options.bounds.ground_z.value_or(0.0);
+  std::optional<SensorSuite> sensors;
+  std::optional<StateEstimator> estimator;
+  Eigen::VectorXd y_dot(y.size());
+  if (estimated) {
+    sensors.emplace(options.sensors, options.ts, plant.gravity, sensed_ground_z);
+    estimator.emplace(options.estimator, options.sensors, options.ts, plant.gravity, sensed_ground_z);
+    estimator->Reset(x0);
+  }
+  // The plant's acceleration at t_k, from its derivative (not by differencing): what the
+  // accelerometer feels just before the new command, under the command held over the last period.
+  auto acceleration_I = [&](long k) -> Vector3d {
+    const Vector4d held = held_cmd;
+    // Before the first command the static map (τ_m = 0) spins the rotors at the initial speeds.
+    if (k == 0 && !with_rotors) held_cmd = x0.rotor_speed.cwiseAbs2() / plant.command_to_speed_sq;
+    rhs(static_cast<double>(k) * options.ts, y.data(), y_dot.data());
+    held_cmd = held;
+    return y_dot.segment<3>(layout::kV);
+  };
 
   // With ground contact the plane is a surface to stand on: touching it is no longer the end, a
   // hard impact (a foot arriving faster than crash_speed) or the body itself below it is.
@@ -305,7 +325,14 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
     if (wind) s.wind_I = wind_at(t);
     try {
       s.q_ref = q_ref_of(r);
-      s.u = controller.StepWithFlatState(t, sensor.Measure(x), r);
+      if (estimated) {
+        s.sensors = sensors->Sample(k, x, acceleration_I(k));
+        s.x_est = estimator->Update(s.sensors);
+        s.estimated = true;
+        s.u = controller.StepWithFlatState(t, s.x_est, r);
+      } else {
+        s.u = controller.StepWithFlatState(t, sensor.Measure(x), r);
+      }
     } catch (const std::exception& e) {
       result.status = RunStatus::kControllerFailed;
       result.message = fmt::format("t = {:.4f} s: {}", t, e.what());

@@ -16,6 +16,8 @@
 #include "model/ground.h"
 #include "model/vehicle.h"
 #include "model/wind.h"
+#include "sense/estimator.h"
+#include "sense/sensors.h"
 #include "trajectory/reference.h"
 
 namespace mambosim {
@@ -60,7 +62,9 @@ struct SimOptions {
   // renormalised on kReinit). The plant uses q/|q|, so drift below it has no physical effect.
   double quaternion_tolerance = 1e-6;
   TerminationBounds bounds;
-  SensorOptions sensor;
+  SensorOptions sensor;        // with estimator.type truth only
+  EstimatorParams estimator;   // truth: the controller sees the (sensor-option) true state
+  SensorSuiteParams sensors;   // what a non-truth estimator reads
   DisturbanceOptions disturbance;
   ActuatorOptions actuator;
   // Wind field (mean, gust, Dryden turbulence); none = only disturbance.wind. It acts through the
