@@ -436,7 +436,8 @@ TEST(EstimatorInTheLoop, OutputsGainEstimationColumnsAndMetricsOnlyWhenOn) {
 TEST(EstimatorInTheLoop, ResolvedYamlReproducesANoisyRunBitForBit) {
   // GIVEN the Mambo's sensor suite (configs/estimators/simulink.yaml) on a short lemniscate
   const ScenarioConfig c = LoadShipped("paper_lemniscate", "tgelqr",
-                                       {"duration=3", "estimator=../configs/estimators/simulink.yaml", "estimator.seed=4"});
+                                       {"duration=3", "estimator=../configs/estimators/simulink.yaml", "estimator.seed=4",
+                                        "plant_mismatch.mass=1.1", "actuator.delay_steps=1"});
   ScenarioConfig again = c;
   const std::string yaml = ResolvedYaml(c);
   const auto file = std::filesystem::temp_directory_path() / ("mambosim_est_resolved_" + std::to_string(::getpid()) + ".yaml");

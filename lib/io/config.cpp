@@ -1272,9 +1272,12 @@ ScenarioConfig ResolveScenario(const std::string& path, YAML::Node root, Provena
                                const LoadOptions& options,
                                const ThrustSampler& sampler) {
   const fs::path base = fs::path(path).parent_path();
-  for (const auto& spec : options.overrides) ApplyOverride(root, spec, prov);
-  // `--set estimator=FILE` names an estimator file like the scenario's own key does.
-  InlineFile(root, "estimator", base, path, prov);
+  for (const auto& spec : options.overrides) {
+    ApplyOverride(root, spec, prov);
+    // `--set estimator=FILE` names an estimator file like the scenario's own key does (at once,
+    // so that later `--set estimator.KEY=...` change it).
+    InlineFile(root, "estimator", base, path, prov);
+  }
 
   ScenarioConfig c;
   c.source_file = path;
