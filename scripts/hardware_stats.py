@@ -2,7 +2,7 @@
 """Means ± standard deviations of a seed sweep's tracking RMSE, per controller, beside the
 nominal (perfect-world) runs: the README's hardware_like table and figure.
 
-  scripts/hardware_stats.py sweeps/hardware_like_seeds/summary.csv \
+  scripts/hardware_stats.py OUT/summary.csv \
       --nominal pid=runs/paper_lemniscate-pid/metrics.json ... [--figure docs/hardware_like.png]
 
 Reads summary.csv (one row per run, `controller` and `rmse_{x,y,z,3d}_m` columns); runs that did
