@@ -100,7 +100,12 @@ add_test(NAME npy_matches_csv_decimated
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/npy_matches_csv.py $<TARGET_FILE:mambosim>
           ${PROJECT_SOURCE_DIR}/scenarios/waypoints_minsnap.yaml ${CMAKE_CURRENT_BINARY_DIR}/npy_matches_csv_decimated
           --set output.decimation=7)
-set_tests_properties(npy_matches_csv npy_matches_csv_decimated PROPERTIES LABELS io)
+# The estimator's column group (est_*, sensor readings) in both formats.
+add_test(NAME npy_matches_csv_estimation
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/npy_matches_csv.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR}/scenarios/hardware_like.yaml ${CMAKE_CURRENT_BINARY_DIR}/npy_matches_csv_estimation
+          --controller tgelqr --set duration=2)
+set_tests_properties(npy_matches_csv npy_matches_csv_decimated npy_matches_csv_estimation PROPERTIES LABELS io)
 mambosim_add_test(test_stats SOURCES test_stats.cpp DEPS mambosim::sweep LABELS sweep)
 # tune: the known optimum of a small closed-loop problem, resume, tune-file errors (a few seconds).
 mambosim_add_test(test_tune SOURCES test_tune.cpp DEPS mambosim::tune LABELS sweep)
