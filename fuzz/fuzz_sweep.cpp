@@ -9,6 +9,7 @@
 // Input: a sweep file, written as scenarios/sweeps/fuzz.yaml (so `scenario: ../paper_lemniscate.yaml`
 // resolves as in the source tree).
 
+#include <map>
 #include <string>
 
 #include "fuzz_support.h"
@@ -39,8 +40,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   long long expected = 0;
   for (const auto& block : spec.grid) {
+    // One factor per axis: the parameters of a zip share their axis (and their list length).
+    std::map<int, std::size_t> axis_sizes;
+    for (const auto& g : block.parameters) {
+      const auto [it, inserted] = axis_sizes.emplace(g.dimension, g.values.size());
+      if (!inserted && it->second != g.values.size()) fuzz::Finding("a zip's lists differ in length");
+    }
     long long points = 1;
-    for (const auto& g : block.parameters) points *= static_cast<long long>(g.values.size());
+    for (const auto& [axis, n] : axis_sizes) points *= static_cast<long long>(n);
     expected += points;
   }
   if (spec.grid.empty()) expected = 1;
