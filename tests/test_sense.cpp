@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "io/output.h"
+#include "math/random.h"
 #include "math/so3.h"
 #include "sense/estimator.h"
 #include "sense/sensors.h"
@@ -15,6 +16,17 @@
 
 namespace mambosim {
 namespace {
+
+TEST(NormalRandom, Normal3DrawsZThenYThenXWhateverTheCompiler) {
+  // The sensors' noise and the sensor: section's noise draw three at a time; the order is fixed
+  // in code (GCC's former right-to-left argument order), so a seeded run is the same with Clang.
+  NormalRandom a(7), b(7);
+  const Vector3d v = a.Normal3();
+  const double first = b.Normal(), second = b.Normal(), third = b.Normal();
+  EXPECT_EQ(v.z(), first);
+  EXPECT_EQ(v.y(), second);
+  EXPECT_EQ(v.x(), third);
+}
 using testing::LoadShipped;
 using testing::MamboParams;
 
@@ -338,8 +350,8 @@ TEST(SimulinkEstimator, CovarianceIsConsistentWithItsErrorsNees) {
     // The start is known only to the filter's prior: 1 cm, 1 cm/s and baro_bias_sigma, 1σ.
     NormalRandom prior(s.seed);
     State start = DriftingTruth(0.0);
-    start.p_I += 0.01 * Vector3d(prior.Normal(), prior.Normal(), prior.Normal());
-    start.v_I += 0.01 * Vector3d(prior.Normal(), prior.Normal(), prior.Normal());
+    start.p_I += 0.01 * prior.Normal3();
+    start.v_I += 0.01 * prior.Normal3();
     s.barometer.bias = e.baro_bias_sigma * prior.Normal();
     SensorSuite sensors(s, kTs, kG, 0.0);
     StateEstimator est(e, s, kTs, kG, 0.0);

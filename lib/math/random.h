@@ -29,10 +29,16 @@ class NormalRandom {
     return r * std::cos(2.0 * M_PI * u2);
   }
 
-  /// Three standard normals. The order of the three draws is the compiler's (unspecified for
-  /// constructor arguments): this is the expression every seeded output so far was made with, so
-  /// those outputs stay byte-identical.
-  Eigen::Vector3d Normal3() { return Eigen::Vector3d(Normal(), Normal(), Normal()); }
+  /// Three standard normals, drawn z first, then y, then x. The order is explicit (the former
+  /// Vector3d(Normal(), Normal(), Normal()) left it to the compiler: GCC evaluated the arguments
+  /// right to left, Clang left to right); z, y, x is GCC's, which every seeded output so far was
+  /// made with, so those outputs stay byte-identical and now reproduce with every compiler.
+  Eigen::Vector3d Normal3() {
+    const double z = Normal();
+    const double y = Normal();
+    const double x = Normal();
+    return {x, y, z};
+  }
 
   /// A uniform deviate in [0, 1) from 53 raw bits.
   double Uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }

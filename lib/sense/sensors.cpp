@@ -18,14 +18,6 @@ std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t index) {
   return z ^ (z >> 31);
 }
 
-// Three draws in the order x, y, z (NormalRandom::Normal3 leaves the order to the compiler).
-Vector3d Normal3(NormalRandom& rng) {
-  const double x = rng.Normal();
-  const double y = rng.Normal();
-  const double z = rng.Normal();
-  return {x, y, z};
-}
-
 double Quantise(double v, double resolution) {
   return resolution > 0.0 ? resolution * std::round(v / resolution) : v;
 }
@@ -101,8 +93,8 @@ SensorSuite::SensorSuite(const SensorSuiteParams& params, double ts, double grav
 
 Vector3d SensorSuite::MeasureInertial(const InertialSensorParams& p, InertialState& s, const Vector3d& truth) {
   // White noise of density N sampled at f has 1σ = N √f; the bias walks by rw/√f per sample.
-  const Vector3d noise = p.noise_density * std::sqrt(p.rate) * Normal3(s.rng);
-  const Vector3d walk = Normal3(s.rng);
+  const Vector3d noise = p.noise_density * std::sqrt(p.rate) * s.rng.Normal3();
+  const Vector3d walk = s.rng.Normal3();
   Vector3d m = truth + s.bias + noise;
   s.bias += p.bias_random_walk / std::sqrt(p.rate) * walk;
   for (int i = 0; i < 3; ++i) m[i] = Quantise(std::clamp(m[i], -p.range, p.range), p.resolution);
@@ -167,8 +159,8 @@ SensorReadings SensorSuite::Sample(long k, const State& x, const Vector3d& a_I) 
   if (p_.mocap.enabled) {
     if (mocap_ch_.Due(t)) {
       const double sqrt_rate = std::sqrt(p_.mocap.rate);
-      const Vector3d dp = p_.mocap.position_noise_density * sqrt_rate * Normal3(mocap_rng_);
-      const Vector3d dq = p_.mocap.attitude_noise_density * sqrt_rate * Normal3(mocap_rng_);
+      const Vector3d dp = p_.mocap.position_noise_density * sqrt_rate * mocap_rng_.Normal3();
+      const Vector3d dq = p_.mocap.attitude_noise_density * sqrt_rate * mocap_rng_.Normal3();
       mocap_ch_.Push(k, Pose{x.p_I + dp, Plus(x.q_IB, dq)}, true);
     }
     Pose pose{Vector3d::Zero(), Quaterniond::Identity()};
