@@ -183,24 +183,24 @@ TEST_F(ConfigErrors, ReviewFindingsAreConfigErrors) {
 
 TEST_F(ConfigErrors, EstimatorKeysAreCheckedAgainstTheEstimatorType) {
   // Sensor keys with the truth estimator would do nothing: an error naming the key.
-  const ConfigError truth = ErrorOf(Write(std::string(kGood) + "estimator:\n  type: truth\n  gyro: {noise_density: 1.0e-4}\n"));
+  const ConfigError truth = ScenarioLoadError(Write(std::string(kGood) + "estimator:\n  type: truth\n  gyro: {noise_density: 1.0e-4}\n"));
   EXPECT_EQ(truth.key(), "estimator.gyro");
   EXPECT_EQ(truth.line(), 9);
   EXPECT_NE(std::string(truth.what()).find("no effect"), std::string::npos) << truth.what();
   // The truth-only sensor: section's noise with an estimator in the loop.
-  const ConfigError both = ErrorOf(Write(std::string(kGood) + "estimator: {type: simulink}\nsensor: {position_noise: 0.01}\n"));
+  const ConfigError both = ScenarioLoadError(Write(std::string(kGood) + "estimator: {type: simulink}\nsensor: {position_noise: 0.01}\n"));
   EXPECT_EQ(both.key(), "sensor");
   // A sensor faster than the control loop reads.
-  const ConfigError fast = ErrorOf(Write(std::string(kGood) + "estimator:\n  type: simulink\n  optical_flow: {rate: 300}\n"));
+  const ConfigError fast = ScenarioLoadError(Write(std::string(kGood) + "estimator:\n  type: simulink\n  optical_flow: {rate: 300}\n"));
   EXPECT_EQ(fast.key(), "estimator.optical_flow.rate");
   EXPECT_EQ(fast.line(), 9);
   // Motion-capture estimation without the motion capture.
-  const ConfigError mocap = ErrorOf(Write(std::string(kGood) + "estimator: {type: mocap}\n"));
+  const ConfigError mocap = ScenarioLoadError(Write(std::string(kGood) + "estimator: {type: mocap}\n"));
   EXPECT_EQ(mocap.key(), "estimator.mocap.enabled");
   // Through --set, the error names the override.
   LoadOptions o;
   o.overrides = {"estimator.sonar.dropout_probability=1.5"};
-  const ConfigError set = ErrorOf(Write(std::string(kGood) + "estimator: {type: simulink}\n"), o);
+  const ConfigError set = ScenarioLoadError(Write(std::string(kGood) + "estimator: {type: simulink}\n"), o);
   EXPECT_EQ(set.key(), "estimator.sonar.dropout_probability");
   EXPECT_NE(set.file().find("--set"), std::string::npos) << set.file();
 }
