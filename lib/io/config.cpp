@@ -742,16 +742,23 @@ void VisitSensor(A& a, SensorOptions& c) {
   a.U64("seed", c.seed, false);
 }
 
+// A bound that is absent by default: null (or no key) in YAML is +∞ in the model, and +∞ is
+// written back as null, so resolved.yaml round-trips.
+template <class A>
+void NumOrInfinity(A& a, const char* key, double& v, const Bounds& b) {
+  std::optional<double> o;
+  if (std::isfinite(v)) o = v;
+  a.OptNum(key, o, b);
+  v = o ? *o : kInf;
+}
+
 template <class A>
 void VisitInertialSensor(A& a, InertialSensorParams& c) {
   a.Num("rate", c.rate, kPositive, false);
   a.Num("noise_density", c.noise_density, kNonNegative, false);
   a.Vec3("bias", c.bias, kAny, false);
   a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false);
-  std::optional<double> range;
-  if (std::isfinite(c.range)) range = c.range;
-  a.OptNum("range", range, kPositive);
-  c.range = range ? *range : kInf;
+  NumOrInfinity(a, "range", c.range, kPositive);
   a.Num("resolution", c.resolution, kNonNegative, false);
   a.Int("delay_steps", c.delay_steps, 0, 1000, false);
 }
@@ -781,10 +788,7 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
     g.Num("rate", p.rate, kPositive, false);
     g.Num("noise_density", p.noise_density, kNonNegative, false);
     g.Num("min_range", p.min_range, kNonNegative, false);
-    std::optional<double> max_range;
-    if (std::isfinite(p.max_range)) max_range = p.max_range;
-    g.OptNum("max_range", max_range, kPositive);
-    p.max_range = max_range ? *max_range : kInf;
+    NumOrInfinity(g, "max_range", p.max_range, kPositive);
     g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false);
     g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false);
     g.Num("resolution", p.resolution, kNonNegative, false);
@@ -795,10 +799,7 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
     g.Num("rate", p.rate, kPositive, false);
     g.Num("noise_density", p.noise_density, kNonNegative, false);
     g.Num("min_height", p.min_height, kNonNegative, false);
-    std::optional<double> max_flow;
-    if (std::isfinite(p.max_flow)) max_flow = p.max_flow;
-    g.OptNum("max_flow", max_flow, kPositive);
-    p.max_flow = max_flow ? *max_flow : kInf;
+    NumOrInfinity(g, "max_flow", p.max_flow, kPositive);
     g.Int("delay_steps", p.delay_steps, 0, 1000, false);
   }, false);
   a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
@@ -911,10 +912,7 @@ void VisitScenario(A& a, ScenarioConfig& c) {
   });
   a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
     s.Num("start", w.start, kNonNegative, false);
-    std::optional<double> end;
-    if (std::isfinite(w.end)) end = w.end;
-    s.OptNum("end", end, kNonNegative);
-    w.end = end ? *end : kInf;
+    NumOrInfinity(s, "end", w.end, kNonNegative);
   }, false);
   a.Section("output", c.output, [](auto& s, OutputConfig& o) {
     s.Int("decimation", o.decimation, 1, 1000000, false);
