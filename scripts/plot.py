@@ -44,6 +44,10 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 
+class PlotError(Exception):
+    pass
+
+
 # A metric's unit is the suffix of its name (README "Metrics": one vocabulary, each name ending
 # in its unit); counts (samples, cvode_*) have none.
 METRIC_SUFFIX_UNITS = (("_mps", "m/s"), ("_deg", "deg"), ("_nm", "N·m"), ("_n", "N"), ("_m", "m"), ("_s", "s"),
@@ -52,6 +56,45 @@ METRIC_SUFFIX_UNITS = (("_mps", "m/s"), ("_deg", "deg"), ("_nm", "N·m"), ("_n",
 
 def metric_unit(name):
     return next((u for suffix, u in METRIC_SUFFIX_UNITS if name.endswith(suffix)), "count")
+
+
+# Names renamed in this version, old → new (README "Renamed in this version"). Metrics: the table
+# mambosim itself refuses old names with (lib/mambosim/metrics/metric_table.cpp), a key nested in
+# an old metrics.json object written as its dotted path; timeseries columns: README
+# "timeseries.csv". tests/plot_check.py holds both against the binary and scripts/check-identical.
+RENAMED_METRICS = {
+    "rmse_x_m": "rmse_position_x_m", "rmse_y_m": "rmse_position_y_m", "rmse_z_m": "rmse_position_z_m",
+    "rmse_3d_m": "rmse_position_3d_m", "max_error_m": "max_position_error_m",
+    "final_error_m": "final_position_error_m", "rms_attitude_deg": "rms_attitude_error_deg",
+    "rmse_position_m.x": "rmse_position_x_m", "rmse_position_m.y": "rmse_position_y_m",
+    "rmse_position_m.z": "rmse_position_z_m", "rmse_position_m.3d": "rmse_position_3d_m",
+    "estimation_rmse_position_m.x": "estimation_rmse_position_x_m",
+    "estimation_rmse_position_m.y": "estimation_rmse_position_y_m",
+    "estimation_rmse_position_m.z": "estimation_rmse_position_z_m",
+    "estimation_rmse_position_m.3d": "estimation_rmse_position_3d_m",
+    "cvode.steps": "cvode_steps", "cvode.rhs_evals": "cvode_rhs_evals",
+    "cvode.error_test_failures": "cvode_error_test_failures", "cvode.nonlinear_failures": "cvode_nonlinear_failures",
+    "cvode.reinits": "cvode_reinits", "cvode.fallback_reinits": "cvode_fallback_reinits",
+}
+RENAMED_COLUMNS = {
+    "p": "wx_B", "q": "wy_B", "r": "wz_B",
+    "w1": "rotor_speed1", "w2": "rotor_speed2", "w3": "rotor_speed3", "w4": "rotor_speed4",
+    "est_p": "est_wx_B", "est_q": "est_wy_B", "est_r": "est_wz_B",
+}
+
+
+def refuse_old_names(path, names, table, what):
+    """A file written before the renames: say which name is now what, as mambosim does, rather
+    than draw blanks or fail on a missing key."""
+    for n in names:
+        if n in table:
+            raise PlotError(f"{path}: written before this version's renames ({n} is now {table[n]}): fly the {what} again")
+
+
+def metrics_json_names(metrics):
+    """metrics.json's keys, a key inside a nested object as its dotted path (how the old files
+    nested rmse_position_m, estimation_rmse_position_m and cvode)."""
+    return [f"{k}.{sub}" for k, v in metrics.items() if isinstance(v, dict) for sub in v] + list(metrics)
 
 
 # Units of the parameters studies sweep most (README "Configuration"); a key ending in _deg is in
@@ -75,10 +118,6 @@ def param_label(key):
     return f"{key} [{unit}]" if unit else key
 
 
-class PlotError(Exception):
-    pass
-
-
 # ---------------------------------------------------------------- runs
 
 def load_timeseries(d):
@@ -99,6 +138,9 @@ def load_run(d):
             resolved = yaml.safe_load(f)
     except (OSError, ValueError, yaml.YAMLError) as e:
         raise PlotError(f"{d}: not a run directory ({e})")
+    series = "timeseries.npy" if os.path.isfile(os.path.join(d, "timeseries.npy")) else "timeseries.csv"
+    refuse_old_names(os.path.join(d, series), data.dtype.names or (), RENAMED_COLUMNS, "run")
+    refuse_old_names(os.path.join(d, "metrics.json"), metrics_json_names(metrics), RENAMED_METRICS, "run")
     return {"dir": d, "data": np.atleast_1d(data), "metrics": metrics, "resolved": resolved}
 
 
@@ -287,19 +329,36 @@ def safe(name):
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
 
 
-def plot_sweep(d, metrics, out, formats, written):
+def read_summary(path, what):
+    rows = read_csv(path)
+    refuse_old_names(path, rows[0].keys() if rows else (), RENAMED_METRICS, what)
+    return rows
+
+
+def load_sweep(d, metrics):
+    """A sweep directory's stats.csv, summary.csv and name, checked before anything is drawn."""
+    summary = read_summary(os.path.join(d, "summary.csv"), "sweep")
     stats = read_csv(os.path.join(d, "stats.csv"))
-    summary = read_csv(os.path.join(d, "summary.csv"))
-    with open(os.path.join(d, "sweep.json")) as f:
-        meta = json.load(f)
-    name = meta.get("name", os.path.basename(os.path.normpath(d)))
+    refuse_old_names(os.path.join(d, "stats.csv"), {r.get("metric") for r in stats}, RENAMED_METRICS, "sweep")
+    try:
+        with open(os.path.join(d, "sweep.json")) as f:
+            meta = json.load(f)
+    except (OSError, ValueError) as e:
+        raise PlotError(f"{d}: sweep.json: {e}")
     if not stats:
         raise PlotError(f"{d}: stats.csv has no rows")
+    for metric in metrics:
+        if not any(r["metric"] == metric for r in stats):
+            raise PlotError(f"{d}: no metric {metric} in stats.csv")
+    return {"dir": d, "stats": stats, "summary": summary,
+            "name": meta.get("name", os.path.basename(os.path.normpath(d)))}
+
+
+def plot_sweep(sweep, metrics, out, formats, written):
+    stats, summary, name = sweep["stats"], sweep["summary"], sweep["name"]
     by = list(stats[0].keys())[:list(stats[0].keys()).index("runs")]
     for metric in metrics:
         rows = [r for r in stats if r["metric"] == metric]
-        if not rows:
-            raise PlotError(f"{d}: no metric {metric} in stats.csv")
         unit = metric_unit(metric)
         groups = [tuple(r[k] for k in by) for r in rows]
         label_of = lambda g: ", ".join(f"{k}={v}" for k, v in zip(by, g)) if by else "all runs"  # noqa: E731
@@ -395,7 +454,9 @@ def plot_sweep(d, metrics, out, formats, written):
         save(fig, out, f"{safe(name)}_{metric}_box", formats, written)
 
 
-def plot_tune(d, out, formats, written):
+def load_tune(d):
+    """A tune directory's tune.json, history.csv and held-out summaries, checked before anything is
+    drawn."""
     try:
         with open(os.path.join(d, "tune.json")) as f:
             meta = json.load(f)
@@ -403,10 +464,16 @@ def plot_tune(d, out, formats, written):
         raise PlotError(f"{d}: tune.json: {e}")
     if "best" not in meta:
         raise PlotError(f"{d}: the tune has not finished (tune.json has no best; mambosim tune --resume)")
+    refuse_old_names(os.path.join(d, "tune.json"), [meta["objective"]["metric"]], RENAMED_METRICS, "tune")
+    held_out = {w: read_summary(os.path.join(d, f"held_out_{w}", "summary.csv"), "tune") for w in ("initial", "best")}
+    return {"dir": d, "meta": meta, "history": read_csv(os.path.join(d, "history.csv")), "held_out": held_out}
+
+
+def plot_tune(tune, out, formats, written):
+    d, meta, history = tune["dir"], tune["meta"], tune["history"]
     name = meta.get("name", os.path.basename(os.path.normpath(d)))
     metric = meta["objective"]["metric"]
     unit = metric_unit(metric)
-    history = read_csv(os.path.join(d, "history.csv"))
     ev = np.array([int(r["evaluation"]) for r in history])
     obj = np.array([fnum(r["objective"]) for r in history])
     best = np.array([fnum(r["best_objective"]) for r in history])
@@ -430,7 +497,7 @@ def plot_tune(d, out, formats, written):
 
     groups = []
     for which, label in (("initial", "initial"), ("best", f"best (evaluation {b})")):
-        summary = read_csv(os.path.join(d, f"held_out_{which}", "summary.csv"))
+        summary = tune["held_out"][which]
         done = [r for r in summary if r["status"] in ("completed", "landed")]
         groups.append((f"{label}\n{len(done)}/{len(summary)} completed", done))
     fig, ax = plt.subplots(2, 2, figsize=(12, 8))
@@ -461,7 +528,7 @@ def plot_tune(d, out, formats, written):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dirs", nargs="+", help="run or sweep directories")
+    ap.add_argument("dirs", nargs="+", help="run, sweep or tune directories")
     ap.add_argument("--out", required=True, help="directory for the figures (created)")
     ap.add_argument("--label", action="append", default=[], help="label of each run, in order (default: what differs)")
     ap.add_argument("--metric", action="append", default=[], help="sweep metric (repeatable; default rmse_position_3d_m)")
@@ -472,12 +539,16 @@ def main():
         print(f"plot.py: --format: expected png and/or pdf, got '{args.format}'", file=sys.stderr)
         return 2
     runs, sweeps, tunes = [], [], []
+    metrics = args.metric or ["rmse_position_3d_m"]
     try:
+        for m in metrics:
+            if m in RENAMED_METRICS:
+                raise PlotError(f"--metric {m}: renamed {RENAMED_METRICS[m]} in this version")
         for d in args.dirs:
             if os.path.isfile(os.path.join(d, "tune.json")):
-                tunes.append(d)
+                tunes.append(load_tune(d))
             elif os.path.isfile(os.path.join(d, "summary.csv")):
-                sweeps.append(d)
+                sweeps.append(load_sweep(d, metrics))
             elif os.path.isfile(os.path.join(d, "timeseries.csv")) or os.path.isfile(os.path.join(d, "timeseries.npy")):
                 runs.append(load_run(d))
             else:
@@ -489,10 +560,10 @@ def main():
         written = []
         if runs:
             plot_runs(runs, args.label or default_labels(runs), args.out, formats, written)
-        for d in sweeps:
-            plot_sweep(d, args.metric or ["rmse_position_3d_m"], args.out, formats, written)
-        for d in tunes:
-            plot_tune(d, args.out, formats, written)
+        for sweep in sweeps:
+            plot_sweep(sweep, metrics, args.out, formats, written)
+        for tune in tunes:
+            plot_tune(tune, args.out, formats, written)
     except PlotError as e:
         print(f"plot.py: {e}", file=sys.stderr)
         return 2

@@ -16,6 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot import RENAMED_METRICS, PlotError, metrics_json_names, refuse_old_names  # noqa: E402
+
 
 def load_timeseries(run_dir):
     """The run's time series as a structured array with one field per column, from either format."""
@@ -27,8 +30,13 @@ def load_timeseries(run_dir):
 
 def load(run_dir):
     data = load_timeseries(run_dir)
-    with open(os.path.join(run_dir, "metrics.json")) as f:
+    path = os.path.join(run_dir, "metrics.json")
+    with open(path) as f:
         metrics = json.load(f)
+    refuse_old_names(path, metrics_json_names(metrics), RENAMED_METRICS, "run")
+    for key in ("scenario", "controller", "rmse_position_3d_m"):
+        if key not in metrics:
+            raise PlotError(f"{path}: no {key}")
     return data, metrics
 
 
@@ -43,10 +51,11 @@ def main():
     for run in args.runs:
         try:
             d, m = load(run)
-        except (OSError, ValueError) as e:
+        except (OSError, ValueError, PlotError) as e:
             print(f"plot_runs: {run}: {e}", file=sys.stderr)
             return 2
-        label = f"{m['controller']} (RMSE {m['rmse_position_3d_m'] * 100:.2f} cm)"
+        rmse = m["rmse_position_3d_m"]  # null when no sample fell in the metrics window
+        label = f"{m['controller']} (RMSE {'n/a' if rmse is None else f'{rmse * 100:.2f} cm'})"
         if not ref_drawn:
             ax[0].plot(d["ref_y"], d["ref_x"], "k--", lw=1, label="reference")
             ax[1].plot(d["t"], -d["ref_z"], "k--", lw=1, label="reference")

@@ -7,9 +7,14 @@ Flies the paper lemniscate (shortened to 6 s) with both controllers and with a h
 the pid_mass_wind sweep and a small tune (the plant mass under TG-ELQR, 6 evaluations); renders the
 run, sweep and tune figures as PNG and PDF; checks each file
 exists, is not trivially small and has a valid PNG / PDF header; checks the default labels say
-what differs between the runs; and checks bad input exits 2 writing nothing.
+what differs between the runs; and checks bad input exits 2 writing nothing. scripts/plot_runs.py
+draws the runs too. Both scripts refuse a name of before the renames (README "Renamed in this
+version": a --metric option, a run, sweep or tune directory written with the old names) naming
+the new one, and plot.py's rename tables say what mambosim and scripts/check-identical say.
 """
+import importlib.machinery
 import importlib.util
+import json
 import os
 import shutil
 import subprocess
@@ -39,6 +44,73 @@ def check_file(errors, p):
         errors.append(f"{p}: not a {p.suffix} file (header {head!r})")
     if size < MIN_BYTES:
         errors.append(f"{p}: {size} bytes, expected ≥ {MIN_BYTES}")
+
+
+def rewrite(src, dst, edit):
+    """A copy of directory src at dst with edit(dst) applied: an output as an older version wrote it."""
+    shutil.copytree(src, dst)
+    edit(dst)
+    return dst
+
+
+def replace_in(path, old, new):
+    path.write_text(path.read_text().replace(old, new))
+
+
+def check_renames(errors, mambosim, source, mod, work, runs, sweep, tune):
+    # plot.py's tables are the ones mambosim refuses old names with and check-identical maps.
+    loader = importlib.machinery.SourceFileLoader("check_identical", str(source / "scripts/check-identical"))
+    check_identical = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
+    loader.exec_module(check_identical)
+    if mod.RENAMED_METRICS != check_identical.METRIC_RENAMES:
+        errors.append(f"plot.py RENAMED_METRICS {mod.RENAMED_METRICS} != check-identical {check_identical.METRIC_RENAMES}")
+    if mod.RENAMED_COLUMNS != check_identical.TIMESERIES_RENAMES:
+        errors.append(f"plot.py RENAMED_COLUMNS {mod.RENAMED_COLUMNS} != check-identical "
+                      f"{check_identical.TIMESERIES_RENAMES}")
+    for old, new in mod.RENAMED_METRICS.items():
+        if "." in old:  # a key nested in an old metrics.json: mambosim compare refuses the file
+            d = work / f"old_metrics_{old}"
+            d.mkdir()
+            outer, inner = old.split(".")
+            (d / "metrics.json").write_text(json.dumps({"controller": "pid", "status": "completed", outer: {inner: 0.1}}))
+            r = run(mambosim, "compare", d, d, ok=(2,))
+            want = f"({old} is now {new})"
+        else:  # a summary.csv column: mambosim stats refuses the option
+            r = run(mambosim, "stats", sweep, "--metric", old, ok=(2,))
+            want = f"{old} was renamed {new}"
+        if want not in r.stderr:
+            errors.append(f"mambosim says {r.stderr.strip()!r} of {old}; plot.py's table says {new}")
+
+    # Each old name refused with exit 2 naming the new one, before any figure is drawn (the good
+    # directory given first would otherwise have been drawn).
+    old_run = rewrite(runs[0], work / "old_run",
+                      lambda d: replace_in(d / "timeseries.csv", ",wx_B,wy_B,wz_B,", ",p,q,r,"))
+    old_metrics = rewrite(runs[0], work / "old_metrics", lambda d: replace_in(
+        d / "metrics.json", '"rmse_position_3d_m": ', '"rmse_position_m": {"3d": 0}, "unused": '))
+    old_sweep = rewrite(sweep, work / "old_sweep",
+                        lambda d: replace_in(d / "summary.csv", ",rmse_position_3d_m,", ",rmse_3d_m,"))
+    old_tune = rewrite(tune, work / "old_tune", lambda d: replace_in(
+        d / "tune.json", '"metric": "rmse_position_3d_m"', '"metric": "rmse_3d_m"'))
+    old_held_out = rewrite(tune, work / "old_held_out", lambda d: replace_in(
+        d / "held_out_best/summary.csv", ",max_position_error_m,", ",max_error_m,"))
+    plot = source / "scripts/plot.py"
+    cases = [
+        ([runs[1], old_run], old_run / "timeseries.csv", "p is now wx_B"),
+        ([runs[1], old_metrics], old_metrics / "metrics.json", "rmse_position_m.3d is now rmse_position_3d_m"),
+        ([sweep, old_sweep], old_sweep / "summary.csv", "rmse_3d_m is now rmse_position_3d_m"),
+        ([sweep, old_tune], old_tune / "tune.json", "rmse_3d_m is now rmse_position_3d_m"),
+        ([sweep, old_held_out], old_held_out / "held_out_best/summary.csv", "max_error_m is now max_position_error_m"),
+        ([sweep, "--metric", "rmse_z_m"], "--metric rmse_z_m", "renamed rmse_position_z_m"),
+    ]
+    for i, (args, where, want) in enumerate(cases):
+        figs = work / f"old_names_figs{i}"
+        r = run("/usr/bin/python3", plot, *args, "--out", figs, ok=(2,))
+        if f"{where}: " not in r.stderr or want not in r.stderr or figs.exists():
+            errors.append(f"plot.py {args}: {r.stderr.strip()!r}, wrote {figs.exists()}; want {where}: ... {want}")
+    png = work / "old_names_runs.png"
+    r = run("/usr/bin/python3", source / "scripts/plot_runs.py", runs[1], old_metrics, "--out", png, ok=(2,))
+    if "rmse_position_m.3d is now rmse_position_3d_m" not in r.stderr or png.exists():
+        errors.append(f"plot_runs.py on an old metrics.json: {r.stderr.strip()!r}, wrote {png.exists()}")
 
 
 def main():
@@ -118,6 +190,15 @@ def main():
     r = run("/usr/bin/python3", plot, runs[0], "--label", "a", "--label", "b", "--out", bad, ok=(2,))
     if "--label" not in r.stderr:
         errors.append(f"--label count: {r.stderr!r}")
+
+    # plot_runs.py: one figure of the runs.
+    runs_png = work / "runs.png"
+    out = run("/usr/bin/python3", source / "scripts/plot_runs.py", runs[0], runs[1], "--out", runs_png).stdout.split()
+    if out != [str(runs_png)]:
+        errors.append(f"plot_runs.py listed {out}")
+    check_file(errors, runs_png)
+
+    check_renames(errors, mambosim, source, mod, work, runs, sweep, tune)
 
     if errors:
         print("\n".join(errors))
