@@ -28,7 +28,7 @@ ScenarioConfig Load(const std::string& name, const std::string& controller = "")
   LoadOptions o;
   o.controller = controller;
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
-  return LoadScenario(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/" + name + ".yaml", o);
+  return LoadScenarioConfig(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/" + name + ".yaml", o);
 }
 
 void BM_PlantDerivative(benchmark::State& st) {
@@ -50,7 +50,7 @@ void ControllerStep(benchmark::State& st, const std::string& controller,
   o.controller = controller;
   o.overrides = overrides;
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
-  const ScenarioConfig c = LoadScenario(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
+  const ScenarioConfig c = LoadScenarioConfig(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
   const VehicleParams v = BuildVehicle(c.vehicle);
   const auto ref = BuildReference(c.reference);
   auto ctrl = BuildController(c.controller, BuildControllerModel(v, c.controller.model));

@@ -93,7 +93,7 @@ State Rk4Step(const VehicleParams& plant, const State& x, const Vector4d& cmd, d
 }
 
 int Fly(const Args& a) {
-  const ScenarioConfig c = LoadScenario(a.scenario, a.load);
+  const ScenarioConfig c = LoadScenarioConfig(a.scenario, a.load);
   const SimOptions& o = c.sim;
   const SensorOptions quiet;
   const DisturbanceOptions calm;

@@ -20,11 +20,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = box.Write("scenarios/fuzz.yaml", text);
   const auto c = fuzz::Accepted("LoadScenario", [&] { return LoadScenario(path, options); });
   if (!c) return 0;
-  const std::string resolved = ResolvedYaml(*c);
+  const std::string resolved = ResolvedYaml(c->config());
   const std::string again_path = box.Write("scenarios/fuzz_resolved.yaml", resolved);
   ScenarioConfig again;
   try {
-    again = LoadScenario(again_path, {});
+    again = LoadScenarioConfig(again_path, {});
   } catch (const std::exception& e) {
     fuzz::Finding("the resolved.yaml of an accepted scenario is rejected", std::string(e.what()) + "\n" + resolved);
   }

@@ -29,7 +29,7 @@ namespace {
 // as for the CLI (apps/mambosim: MAMBOSIM_DATA_DIR).
 std::vector<std::string> SearchDirs() { return {MAMBOSIM_DATA_DIR}; }
 
-ScenarioConfig Load(const std::string& path, const std::string& controller, const std::vector<std::string>& overrides) {
+Scenario Load(const std::string& path, const std::string& controller, const std::vector<std::string>& overrides) {
   LoadOptions o;
   o.controller = controller;
   o.overrides = overrides;
@@ -74,14 +74,15 @@ py::dict ParseTimeseries(const std::string& csv) {
 // Flies `config`. With `out` non-empty, exactly what `mambosim run --out OUT` does (the same
 // files; with output.format: npy the time series is left for the caller to read from
 // timeseries.npy); otherwise the same run, its timeseries.csv formatted in memory.
-py::dict Run(const ScenarioConfig& config, const std::string& out) {
+py::dict Run(const Scenario& scenario, const std::string& out) {
+  const ScenarioConfig& config = scenario.config();
   std::string csv, metrics_json;
   RunStatus status;
   std::string message;
   {
     py::gil_scoped_release release;
     if (!out.empty()) {
-      const RunResult r = RunToDirectory(out, config);
+      const RunResult r = RunToDirectory(out, scenario);
       // An npy run's doubles are read back from its timeseries.npy by the Python side.
       if (config.output.format == TimeseriesFormat::kCsv) csv = ReadInputFile(out + "/timeseries.csv");
       metrics_json = MetricsJson(r.report);
@@ -94,7 +95,7 @@ py::dict Run(const ScenarioConfig& config, const std::string& out) {
       SampleOutput sample_output;
       sample_output.keep_log = false;
       sample_output.sink = [&csv_formatter](const Sample& s) { csv_formatter.Add(s); };
-      const RunResult r = RunScenario(config, sample_output);
+      const RunResult r = RunScenario(scenario, sample_output);
       csv_formatter.Finish();
       metrics_json = MetricsJson(r.report);
       status = r.report.status;
@@ -166,14 +167,15 @@ PYBIND11_MODULE(_mambosim, m) {
     }
   });
 
-  py::class_<ScenarioConfig>(m, "ScenarioConfig")
-      .def_property_readonly("name", [](const ScenarioConfig& c) { return c.name; })
-      .def_property_readonly("source_file", [](const ScenarioConfig& c) { return c.source_file; })
-      .def_property_readonly("controller", [](const ScenarioConfig& c) { return c.controller.name; })
-      .def_property_readonly("vehicle", [](const ScenarioConfig& c) { return c.vehicle.name; })
-      .def_property_readonly("duration", [](const ScenarioConfig& c) { return c.sim.duration; })
-      .def_property_readonly("control_period", [](const ScenarioConfig& c) { return c.sim.ts; })
-      .def("resolved_yaml", [](const ScenarioConfig& c) { return ResolvedYaml(c); });
+  // A loaded scenario, built once: `run` flies it as often as asked without loading it again.
+  py::class_<Scenario>(m, "Scenario")
+      .def_property_readonly("name", [](const Scenario& s) { return s.config().name; })
+      .def_property_readonly("source_file", [](const Scenario& s) { return s.config().source_file; })
+      .def_property_readonly("controller", [](const Scenario& s) { return s.config().controller.name; })
+      .def_property_readonly("vehicle", [](const Scenario& s) { return s.config().vehicle.name; })
+      .def_property_readonly("duration", [](const Scenario& s) { return s.config().sim.duration; })
+      .def_property_readonly("control_period", [](const Scenario& s) { return s.config().sim.ts; })
+      .def("resolved_yaml", [](const Scenario& s) { return ResolvedYaml(s.config()); });
 
   m.def("load", &Load, py::arg("path"), py::arg("controller"), py::arg("overrides"));
   m.def("run", &Run, py::arg("config"), py::arg("out"));

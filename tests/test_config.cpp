@@ -34,7 +34,7 @@ class ConfigErrors : public testing::TempDirTest {
       "  position: [0, 0, -1]\n";
 };
 
-TEST_F(ConfigErrors, GoodFileLoads) { EXPECT_NO_THROW(LoadScenario(Write(kGood))); }
+TEST_F(ConfigErrors, GoodFileLoads) { EXPECT_NO_THROW(LoadScenarioConfig(Write(kGood))); }
 
 TEST_F(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
   const std::string p = Write(std::string(kGood) + "  amplitud: 3\n");
@@ -121,7 +121,7 @@ TEST_F(ConfigErrors, OverridesAreValidatedAndNamed) {
   o.overrides = {"vehicle.mass=heavy"};
   EXPECT_EQ(ScenarioLoadError(Write(kGood), o).file(), "--set vehicle.mass=heavy");
   o.overrides = {"vehicle.mass=0.07"};
-  EXPECT_DOUBLE_EQ(LoadScenario(Write(kGood), o).vehicle.mass, 0.07);
+  EXPECT_DOUBLE_EQ(LoadScenarioConfig(Write(kGood), o).vehicle.mass, 0.07);
   o.overrides = {"novalue"};
   EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("KEY=VALUE"), std::string::npos);
 }
@@ -131,8 +131,8 @@ TEST_F(ConfigErrors, OutputFormatIsCsvOrNpy) {
   EXPECT_EQ(e.key(), "output.format");
   EXPECT_EQ(e.line(), 8);
   EXPECT_NE(std::string(e.what()).find("expected one of csv, npy"), std::string::npos) << e.what();
-  EXPECT_EQ(LoadScenario(Write(kGood)).output.format, TimeseriesFormat::kCsv);
-  EXPECT_EQ(LoadScenario(Write(std::string(kGood) + "output: {format: npy}\n")).output.format, TimeseriesFormat::kNpy);
+  EXPECT_EQ(LoadScenarioConfig(Write(kGood)).output.format, TimeseriesFormat::kCsv);
+  EXPECT_EQ(LoadScenarioConfig(Write(std::string(kGood) + "output: {format: npy}\n")).output.format, TimeseriesFormat::kNpy);
 }
 
 TEST_F(ConfigErrors, ControllerSelectionByName) {
@@ -141,7 +141,7 @@ TEST_F(ConfigErrors, ControllerSelectionByName) {
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
   EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("no_such_controller"), std::string::npos);
   o.controller = "pid";
-  EXPECT_EQ(LoadScenario(Write(kGood), o).controller.name, "pid");
+  EXPECT_EQ(LoadScenarioConfig(Write(kGood), o).controller.name, "pid");
 }
 
 TEST_F(ConfigErrors, WaypointErrorsAndInfeasibleTrajectoriesAreConfigErrors) {
@@ -262,10 +262,10 @@ TEST(ScenarioLoader, EqualsLoadScenarioOnEveryShippedScenarioAndController) {
         o.overrides = overrides;
         o.search_dirs = {MAMBOSIM_SOURCE_DIR};
         const std::string path = SourcePath(std::string("scenarios/") + name + ".yaml");
-        const std::string want = Fingerprint(LoadScenario(path, o));
+        const std::string want = Fingerprint(LoadScenarioConfig(path, o));
         // Twice: the first fills the cache, the second is served from it.
-        EXPECT_EQ(Fingerprint(loader.Load(path, o)), want) << name << " " << controller;
-        EXPECT_EQ(Fingerprint(loader.Load(path, o)), want) << name << " " << controller;
+        EXPECT_EQ(Fingerprint(loader.Load(path, o).config()), want) << name << " " << controller;
+        EXPECT_EQ(Fingerprint(loader.Load(path, o).config()), want) << name << " " << controller;
       }
     }
   }
@@ -301,7 +301,7 @@ TEST(ScenarioLoader, RejectsWhatLoadScenarioRejectsWithTheSameFileLineAndKey) {
            {"metrics.start=99"},               // a check whose error carries the file's line
            {"duration=0.0071"}}) {
     const LoadOptions o = options(overrides);
-    const std::string want = ErrorText([&] { LoadScenario(path, o); });
+    const std::string want = ErrorText([&] { LoadScenarioConfig(path, o); });
     EXPECT_NE(want, "no ConfigError") << overrides[0];
     EXPECT_EQ(ErrorText([&] { loader.Load(path, o); }), want);
   }
@@ -314,7 +314,7 @@ TEST(ScenarioLoader, RejectsWhatLoadScenarioRejectsWithTheSameFileLineAndKey) {
 TEST_F(ConfigErrors, ScenarioLoaderReportsErrorsInTheFilesWithTheirLines) {
   const std::string path = Write(std::string(kGood) + "metrics:\n  start: 5.0\n");
   const ScenarioLoader loader;
-  const std::string want = ErrorText([&] { LoadScenario(path); });
+  const std::string want = ErrorText([&] { LoadScenarioConfig(path); });
   EXPECT_NE(want.find(":8: metrics.start"), std::string::npos) << want;
   EXPECT_EQ(ErrorText([&] { loader.Load(path, {}); }), want);
   EXPECT_EQ(ErrorText([&] { loader.Load(path, {}); }), want);
@@ -333,7 +333,7 @@ TEST(Resolved, ReproducesEveryShippedScenarioBitForBit) {
     const fs::path file = dir / (std::string(name) + ".yaml");
     WriteFileAtomic(file.string(), ResolvedYaml(c));
     // WHEN the resolved file is run
-    const ScenarioConfig again = LoadScenario(file.string());
+    const ScenarioConfig again = LoadScenarioConfig(file.string());
     const RunResult b = RunScenario(again);
     // THEN the time series are identical to the byte, and so is the resolved file itself.
     EXPECT_EQ(TimeseriesCsv(a.sim.log, 1), TimeseriesCsv(b.sim.log, 1)) << name;
@@ -350,7 +350,7 @@ TEST(Resolved, StringsWithQuotesBackslashesAndLineBreaksRoundTrip) {
   // WHEN resolved.yaml is written and read back
   const fs::path file = fs::temp_directory_path() / ("mambosim_quoted_" + std::to_string(::getpid()) + ".yaml");
   WriteFileAtomic(file.string(), ResolvedYaml(c));
-  const ScenarioConfig again = LoadScenario(file.string());
+  const ScenarioConfig again = LoadScenarioConfig(file.string());
   fs::remove(file);
   // THEN the name comes back byte for byte
   EXPECT_EQ(again.vehicle.name, c.vehicle.name);
@@ -373,14 +373,14 @@ class NominalModel : public testing::TempDirTest {
 
 TEST_F(NominalModel, KeysBesideFileOverrideTheFileAndModelNominalKeepsIt) {
   // GIVEN the shipped Mambo with a heavier mass written in the scenario, and model: nominal.
-  const ScenarioConfig c = LoadScenario(Write(", mass: 0.07245", ", model: nominal"));
+  const ScenarioConfig c = LoadScenarioConfig(Write(", mass: 0.07245", ", model: nominal"));
   // THEN the plant is heavier while the controller believes the file's vehicle.
   EXPECT_EQ(c.vehicle.mass, 0.07245);
   ASSERT_TRUE(c.controller.model.mass.has_value());
   EXPECT_EQ(*c.controller.model.mass, kMambo);
   EXPECT_EQ(*c.controller.model.inertia_diag, LoadShipped("hover").vehicle.inertia_diag);
   // Without it the controller learns the plant (the model section is empty).
-  EXPECT_FALSE(LoadScenario(Write(", mass: 0.07245", "")).controller.model.mass.has_value());
+  EXPECT_FALSE(LoadScenarioConfig(Write(", mass: 0.07245", "")).controller.model.mass.has_value());
 }
 
 TEST_F(NominalModel, OneSetLinePerturbsOnlyThePlant) {
@@ -393,7 +393,7 @@ TEST_F(NominalModel, OneSetLinePerturbsOnlyThePlant) {
   // resolved.yaml holds the model as numbers and reproduces it.
   const fs::path r = dir_ / "resolved.yaml";
   std::ofstream(r) << ResolvedYaml(c);
-  const ScenarioConfig again = LoadScenario(r.string());
+  const ScenarioConfig again = LoadScenarioConfig(r.string());
   EXPECT_EQ(*again.controller.model.mass, kMambo);
   EXPECT_EQ(again.vehicle.mass, 0.07245);
 }
@@ -401,7 +401,7 @@ TEST_F(NominalModel, OneSetLinePerturbsOnlyThePlant) {
 TEST_F(NominalModel, ErrorsNameTheScenarioLineAndKey) {
   const std::string p = Write(", mas: 0.07", "");
   try {
-    LoadScenario(p);
+    LoadScenarioConfig(p);
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.file(), p);
@@ -409,7 +409,7 @@ TEST_F(NominalModel, ErrorsNameTheScenarioLineAndKey) {
     EXPECT_EQ(e.key(), "vehicle.mas");
   }
   try {
-    LoadScenario(Write(", mass: -1", ""));
+    LoadScenarioConfig(Write(", mass: -1", ""));
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.file(), p);
@@ -435,8 +435,8 @@ TEST_F(NominalModel, HoverSagsByTheWeightTheControllerDoesNotKnow) {
   // GIVEN the Simulink PID hovering a plant 15 % heavier than its model. Its altitude loop
   // F = 0.8 (z_ref − z) − 0.3 v_z − m_model g (docs/design.md §5.1) balances the weight m g at
   // z − z_ref = (m − m_model) g / 0.8: 0.1159 m lower (NED: +z).
-  const ScenarioConfig nominal = LoadScenario(Write(", mass: 0.07245", ", model: nominal"));
-  const ScenarioConfig learned = LoadScenario(Write(", mass: 0.07245", ""));
+  const ScenarioConfig nominal = LoadScenarioConfig(Write(", mass: 0.07245", ", model: nominal"));
+  const ScenarioConfig learned = LoadScenarioConfig(Write(", mass: 0.07245", ""));
   const double sag = (0.07245 - kMambo) * nominal.vehicle.gravity / nominal.controller.pid.z_p;
   // The mixer's 1530.7268 = 1/(b · 13840.8) has 8 digits (thrust off by ~1e-8 relative) and the
   // altitude loop (ω_n ≈ 3.3 rad/s, ζ ≈ 0.6) has settled to e^(−20) after 10 s: 1e-6 m is ample.

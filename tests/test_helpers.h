@@ -24,7 +24,7 @@ inline ScenarioConfig LoadShipped(const std::string& scenario, const std::string
   o.controller = controller;
   o.overrides = overrides;
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
-  return LoadScenario(SourcePath("scenarios/" + scenario + ".yaml"), o);
+  return LoadScenarioConfig(SourcePath("scenarios/" + scenario + ".yaml"), o);
 }
 
 /// Holds one set of motor commands forever: the plant's open-loop response. It commands the
@@ -50,7 +50,7 @@ inline VehicleParams MamboParams() { return BuildVehicle(LoadShipped("hover").ve
 /// The ConfigError that loading the scenario file `path` throws (fails the test if none).
 inline ConfigError ScenarioLoadError(const std::string& path, const LoadOptions& o = {}) {
   try {
-    LoadScenario(path, o);
+    LoadScenarioConfig(path, o);
   } catch (const ConfigError& e) {
     return e;
   }

@@ -185,8 +185,8 @@ TEST_F(InputFileTest, ACommaWhereAValueShouldBeginIsRefusedAtItsLine) {
   EXPECT_EQ(in_map.line(), 5) << in_map.what();
   EXPECT_NE(std::string(in_map.what()).find("YAML syntax error"), std::string::npos) << in_map.what();
   // A ',' inside a value, or where a flow collection expects one, is YAML as before.
-  EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", Scenario() + "name: \"a, b\"\n")));
-  EXPECT_EQ(LoadScenario(Write("ok2.yaml", Scenario() + "name: a, b\n")).name, "a, b");
+  EXPECT_NO_THROW(LoadScenarioConfig(Write("ok.yaml", Scenario() + "name: \"a, b\"\n")));
+  EXPECT_EQ(LoadScenarioConfig(Write("ok2.yaml", Scenario() + "name: a, b\n")).name, "a, b");
 }
 
 TEST(FuzzFinding, TheScenarioOnWhichYamlCppNeverReturnedIsAConfigErrorAtItsLine) {

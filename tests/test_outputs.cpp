@@ -135,7 +135,7 @@ TEST_F(Outputs, NpyIsANumpyStructuredArrayOfTheCsvColumnsAndValues) {
     // resolved.yaml names the format and reproduces it; a CSV run's resolved.yaml has no such key.
     const std::string resolved = ReadFile(streamed / "resolved.yaml");
     EXPECT_NE(resolved.find("  format: npy\n"), std::string::npos) << resolved;
-    EXPECT_EQ(LoadScenario((streamed / "resolved.yaml").string()).output.format, TimeseriesFormat::kNpy);
+    EXPECT_EQ(LoadScenarioConfig((streamed / "resolved.yaml").string()).output.format, TimeseriesFormat::kNpy);
     c.output.format = TimeseriesFormat::kCsv;
     EXPECT_EQ(ResolvedYaml(c).find("format:"), std::string::npos);
   }

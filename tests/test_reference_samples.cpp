@@ -189,17 +189,73 @@ LoadOptions Options(std::vector<std::string> overrides, std::string controller =
 TEST(ScenarioLoader, SharesReferenceSamplesFromTheSecondRunOfAReference) {
   const ScenarioLoader loader;
   const std::string path = SourcePath("scenarios/paper_lemniscate.yaml");
-  const ScenarioConfig a = loader.Load(path, Options({"vehicle.mass=0.06"}, "tgelqr"));
-  const ScenarioConfig b = loader.Load(path, Options({"vehicle.mass=0.07"}, "pid"));
-  const ScenarioConfig other = loader.Load(path, Options({"reference.frequency=0.4"}));
+  const Scenario a = loader.Load(path, Options({"vehicle.mass=0.06"}, "tgelqr"));
+  const Scenario b = loader.Load(path, Options({"vehicle.mass=0.07"}, "pid"));
+  const Scenario other = loader.Load(path, Options({"reference.frequency=0.4"}));
   EXPECT_EQ(loader.ReferenceSamplesFor(a), nullptr);  // the first asks: it flies without
   const auto shared = loader.ReferenceSamplesFor(b);
   ASSERT_NE(shared, nullptr);
   EXPECT_EQ(loader.ReferenceSamplesFor(a), shared);   // one reference, one set, whatever the mass
   EXPECT_EQ(loader.ReferenceSamplesFor(other), nullptr);
   EXPECT_NE(loader.ReferenceSamplesFor(other), shared);
-  EXPECT_TRUE(shared->Covers(a.sim.ts, 5000, 9.81, AttitudeMode::kHeading));
+  EXPECT_TRUE(shared->Covers(a.config().sim.ts, 5000, 9.81, AttitudeMode::kHeading));
   EXPECT_EQ(shared->bytes(), 5001 * sizeof(FlatReference));
+}
+
+// GIVEN one loader and loads that fly the same reference (the configured one, or a take-off
+// rising to it from the same ground start)
+// THEN they fly one Reference object, built once; a different reference, or a take-off starting
+// elsewhere, is another object; and the flown reference evaluates bit for bit as a freshly built
+// one (BuildScenarioReference) at every control instant.
+TEST(ScenarioLoader, BuildsEachReferenceOnceAndSharesIt) {
+  const ScenarioLoader loader;
+  const std::string lemniscate = SourcePath("scenarios/paper_lemniscate.yaml");
+  const Scenario a = loader.Load(lemniscate, Options({"vehicle.mass=0.06"}, "tgelqr"));
+  const Scenario b = loader.Load(lemniscate, Options({"vehicle.mass=0.07"}, "pid"));
+  const Scenario other = loader.Load(lemniscate, Options({"reference.frequency=0.4"}));
+  EXPECT_EQ(&a.reference(), &b.reference());
+  EXPECT_EQ(a.reference_key(), b.reference_key());
+  EXPECT_NE(&a.reference(), &other.reference());
+  EXPECT_NE(a.reference_key(), other.reference_key());
+
+  const std::string takeoff = SourcePath("scenarios/takeoff_lemniscate.yaml");
+  const Scenario t1 = loader.Load(takeoff, Options({}, "tgelqr"));
+  const Scenario t2 = loader.Load(takeoff, Options({}, "pid"));
+  const Scenario heavier = loader.Load(takeoff, Options({"vehicle.mass=0.07"}));  // rests deeper
+  EXPECT_EQ(&t1.reference(), &t2.reference());
+  EXPECT_NE(&t1.reference(), &heavier.reference());
+  EXPECT_NE(t1.reference_key(), heavier.reference_key());
+
+  for (const Scenario* s : {&a, &other, &t1, &heavier}) {
+    const auto fresh = BuildScenarioReference(s->config());
+    EXPECT_EQ(s->reference().Name(), fresh->Name());
+    const long n = std::llround(s->config().sim.duration / s->config().sim.ts);
+    for (long k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) * s->config().sim.ts;
+      const FlatOutput x = s->reference().Evaluate(t), y = fresh->Evaluate(t);
+      ASSERT_TRUE(SameBits(x.p_I, y.p_I) && SameBits(x.v_I, y.v_I) && SameBits(x.a_I, y.a_I) &&
+                  SameBits(x.j_I, y.j_I) && SameBits(x.s_I, y.s_I) && x.yaw == y.yaw)
+          << s->config().name << " at t = " << t;
+    }
+  }
+}
+
+// GIVEN a scenario loaded once (LoadScenario: configuration, plant, model and reference built)
+// WHEN it is flown twice, and once more from its configuration alone (built anew)
+// THEN the three runs are the same to the bit: a run reads the Scenario and changes nothing in it.
+TEST(Scenario, FliesTheSameEveryTimeAndAsItsConfigurationBuiltAnew) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/waypoints_minsnap.yaml"), Options({}, "tgelqr"));
+  SampleOutput keep;
+  keep.keep_log = true;
+  const RunResult first = RunScenario(s, keep), second = RunScenario(s, keep);
+  const RunResult rebuilt = RunScenario(s.config(), keep);
+  ASSERT_EQ(first.sim.log.size(), second.sim.log.size());
+  ASSERT_EQ(first.sim.log.size(), rebuilt.sim.log.size());
+  for (std::size_t i = 0; i < first.sim.log.size(); ++i) {
+    ASSERT_TRUE(SameBits(first.sim.log[i].x.p_I, second.sim.log[i].x.p_I)) << i;
+    ASSERT_TRUE(SameBits(first.sim.log[i].x.p_I, rebuilt.sim.log[i].x.p_I)) << i;
+  }
+  EXPECT_EQ(first.report.metrics.rmse_position_3d, rebuilt.report.metrics.rmse_position_3d);
 }
 
 // A take-off segment is part of the flown reference: its duration and the ground start it rises
@@ -210,15 +266,15 @@ TEST(ScenarioLoader, TakeoffDurationIsPartOfTheReference) {
   const std::string path = SourcePath("scenarios/takeoff_lemniscate.yaml");
   const LoadOptions slow = Options({});
   const LoadOptions fast = Options({"takeoff.duration=0.25"});
-  ASSERT_NO_THROW(LoadScenario(path, slow));
-  ASSERT_THROW(LoadScenario(path, fast), ConfigError);  // too steep a climb for the rotors
+  ASSERT_NO_THROW(LoadScenarioConfig(path, slow));
+  ASSERT_THROW(LoadScenarioConfig(path, fast), ConfigError);  // too steep a climb for the rotors
   const ScenarioLoader loader;
   ASSERT_NO_THROW(loader.Load(path, slow));
   EXPECT_THROW(loader.Load(path, fast), ConfigError);
   // And the samples of two take-offs are two.
-  const ScenarioConfig a = loader.Load(path, Options({}));
-  const ScenarioConfig b = loader.Load(path, Options({"takeoff.duration=2.5"}));
-  const ScenarioConfig heavier = loader.Load(path, Options({"vehicle.mass=0.07"}));
+  const Scenario a = loader.Load(path, Options({}));
+  const Scenario b = loader.Load(path, Options({"takeoff.duration=2.5"}));
+  const Scenario heavier = loader.Load(path, Options({"vehicle.mass=0.07"}));
   EXPECT_EQ(loader.ReferenceSamplesFor(a), nullptr);  // the first ask for the shipped take-off
   ASSERT_NE(loader.ReferenceSamplesFor(a), nullptr);  // the second
   EXPECT_EQ(loader.ReferenceSamplesFor(b), nullptr);

@@ -67,7 +67,7 @@ TEST_F(RegistryTest, RegisteredTypeLoadsWithDefaultsAndRoundTripsThroughResolved
   EXPECT_NE(resolved.find("position_omega: 2"), std::string::npos) << resolved;
   const fs::path again = dir_ / "resolved.yaml";
   std::ofstream(again) << resolved;
-  EXPECT_EQ(ResolvedYaml(LoadScenario(again.string())), resolved);
+  EXPECT_EQ(ResolvedYaml(LoadScenarioConfig(again.string())), resolved);
 }
 
 TEST_F(RegistryTest, ParametersAreStrictKeysWithRangesAndOverrides) {

@@ -584,7 +584,7 @@ TEST(EstimatorInTheLoop, ResolvedYamlReproducesANoisyRunBitForBit) {
   const std::string yaml = ResolvedYaml(c);
   const auto file = std::filesystem::temp_directory_path() / ("mambosim_est_resolved_" + std::to_string(::getpid()) + ".yaml");
   WriteFileAtomic(file.string(), yaml);
-  again = LoadScenario(file.string());
+  again = LoadScenarioConfig(file.string());
   std::filesystem::remove(file);
   // THEN the re-run from resolved.yaml is the same to the byte
   EXPECT_EQ(TimeseriesCsv(RunScenario(c).sim.log, 1, TimeseriesFormat::kCsv, OutputColumns(c)),

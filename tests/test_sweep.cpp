@@ -452,7 +452,7 @@ TEST_F(SweepTest, MappingValuesSetTheKeysBelow) {
   EXPECT_EQ(*runs[0].values[0], "{p: 0.2, d: 0.05}");
   const LoadOptions lo = RunLoadOptions(spec, cols, runs[0], {});
   EXPECT_EQ(lo.overrides, (std::vector<std::string>{"controller.gains.xy.p=0.2", "controller.gains.xy.d=0.05"}));
-  const ScenarioConfig c = LoadScenario(spec.scenario, RunLoadOptions(spec, cols, runs[1], {}));
+  const ScenarioConfig c = LoadScenarioConfig(spec.scenario, RunLoadOptions(spec, cols, runs[1], {}));
   EXPECT_EQ(c.controller.pid.xy_p, 0.3);
   EXPECT_EQ(c.controller.pid.xy_d, 0.1);  // the file's value, untouched
 }
@@ -467,7 +467,7 @@ TEST_F(SweepTest, ScaleDrawsEachComponentAroundTheBaseValue) {
   std::vector<Vector3d> factors;
   std::vector<double> mass;
   for (const auto& run : ExpandSweep(spec)) {
-    const ScenarioConfig c = LoadScenario(spec.scenario, RunLoadOptions(spec, ParameterColumns(spec), run, {}));
+    const ScenarioConfig c = LoadScenarioConfig(spec.scenario, RunLoadOptions(spec, ParameterColumns(spec), run, {}));
     factors.push_back(c.vehicle.inertia_diag.cwiseQuotient(base));
     mass.push_back(c.vehicle.mass / 0.063);
   }

@@ -144,7 +144,7 @@ TEST_F(ArchiveFileTest, AKeyGivenTwiceIsRefusedInScenarioSweepAndBaselineFiles) 
       Write("s.yaml", "duration: 1.0\nvehicle: " + SourcePath("configs/vehicles/mambo.yaml") + "\ncontroller: " +
                           SourcePath("configs/controllers/pid.yaml") +
                           "\nreference: {type: hover, position: [0, 0, -1]}\nduration: 2.0\n");
-  const ConfigError s = ErrorOf([&] { LoadScenario(scenario); });
+  const ConfigError s = ErrorOf([&] { LoadScenarioConfig(scenario); });
   EXPECT_EQ(s.line(), 5);
   EXPECT_EQ(s.key(), "duration");
   const std::string sweep = Write("w.yaml", "scenario: " + hover + "\ngrid:\n  duration: [1, 2]\n  duration: [3]\n");

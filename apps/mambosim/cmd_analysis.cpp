@@ -18,13 +18,13 @@ namespace mambosim::app {
 namespace {
 namespace fs = std::filesystem;
 
-void PrintGains(const ScenarioConfig& c, bool json) {
+void PrintGains(const Scenario& scenario, bool json) {
+  const ScenarioConfig& c = scenario.config();
   if (c.controller.type != ControllerType::kTgElqr) {
     throw std::runtime_error(fmt::format("gains: controller '{}' has no LQR gains (try --controller tgelqr)",
                                          c.controller.name));
   }
-  const VehicleParams plant = BuildVehicle(c.vehicle);
-  const TgElqrController ctrl(c.controller.tgelqr, BuildControllerModel(plant, c.controller.model));
+  const TgElqrController ctrl(c.controller.tgelqr, scenario.model(), c.controller.tgelqr_design);
   const TgElqrGains& g = ctrl.hover_gains();
   const bool integral = g.K.cols() > 9;
   if (json) {
@@ -70,8 +70,9 @@ void PrintGains(const ScenarioConfig& c, bool json) {
   fmt::print("stable: {}   (CARE residual {:.2e})\n", g.stable ? "yes" : "NO", g.care_residual);
 }
 
-void WriteReference(const ScenarioConfig& c, const std::string& out_dir) {
-  const std::unique_ptr<Reference> ref = BuildScenarioReference(c);
+void WriteReference(const Scenario& scenario, const std::string& out_dir) {
+  const ScenarioConfig& c = scenario.config();
+  const Reference& ref = scenario.reference();
   const DirectoryLock lock(out_dir);  // creates it; one writer at a time
   // Streamed in 64 KiB chunks: a run of 10⁷ control periods (the most there can be) is ~3 GB of CSV.
   AtomicFile file((fs::path(out_dir) / "reference.csv").string());
@@ -84,7 +85,7 @@ void WriteReference(const ScenarioConfig& c, const std::string& out_dir) {
   const auto n = static_cast<long>(std::llround(c.sim.duration / c.sim.ts));
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * c.sim.ts;
-    const FlatOutput f = ref->Evaluate(t);
+    const FlatOutput f = ref.Evaluate(t);
     put(t, ',');
     for (const Vector3d* v : {&f.p_I, &f.v_I, &f.a_I, &f.j_I, &f.s_I})
       for (int i = 0; i < 3; ++i) put((*v)[i], ',');
@@ -98,7 +99,7 @@ void WriteReference(const ScenarioConfig& c, const std::string& out_dir) {
   }
   file.Write(csv);
   file.Commit();
-  if (const auto* w = dynamic_cast<const WaypointReference*>(ref.get())) {
+  if (const auto* w = dynamic_cast<const WaypointReference*>(&ref)) {
     nlohmann::ordered_json j;
     j["waypoints"] = nlohmann::json::array();
     for (const Vector3d& p : w->Waypoints()) j["waypoints"].push_back({p.x(), p.y(), p.z()});
@@ -106,8 +107,8 @@ void WriteReference(const ScenarioConfig& c, const std::string& out_dir) {
     j["yaw"] = w->UnwrappedYaws();
     WriteFileAtomic((fs::path(out_dir) / "reference.json").string(), j.dump(2) + "\n");
   }
-  fmt::print("{}: {} samples of the {} reference over {} s → {}/reference.csv{}\n", c.name, n + 1, ref->Name(),
-             c.sim.duration, out_dir, dynamic_cast<const WaypointReference*>(ref.get()) ? " (+ reference.json)" : "");
+  fmt::print("{}: {} samples of the {} reference over {} s → {}/reference.csv{}\n", c.name, n + 1, ref.Name(),
+             c.sim.duration, out_dir, dynamic_cast<const WaypointReference*>(&ref) ? " (+ reference.json)" : "");
 }
 
 }  // namespace

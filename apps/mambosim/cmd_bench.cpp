@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <unistd.h>
@@ -44,19 +45,20 @@ BenchResult BenchOne(const std::string& scenario, const LoadOptions& lo, int rep
                      const fs::path& tmp) {
   BenchResult b;
   std::vector<double> load, sim, write;
-  ScenarioConfig config;
+  std::optional<Scenario> loaded;
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = Clock::now();
-    config = LoadScenario(scenario, lo);
+    loaded.emplace(LoadScenario(scenario, lo));
     load.push_back(Seconds(t0, Clock::now()));
   }
+  const ScenarioConfig& config = loaded->config();
   b.scenario = config.name;
   b.controller = config.controller.name;
   b.repeats = repeats;
-  for (int i = 0; i < warmup; ++i) RunScenario(config);
+  for (int i = 0; i < warmup; ++i) RunScenario(*loaded);
   const fs::path out = tmp / fmt::format("{}-{}", config.name, config.controller.name);
   for (int i = 0; i < repeats; ++i) {
-    const RunResult r = RunScenario(config);
+    const RunResult r = RunScenario(*loaded);
     sim.push_back(r.report.wall_time);
     const auto t0 = Clock::now();
     WriteRunOutputs(out.string(), config, r);
@@ -73,7 +75,7 @@ BenchResult BenchOne(const std::string& scenario, const LoadOptions& lo, int rep
   std::vector<double> streamed;
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = Clock::now();
-    RunToDirectory(out.string(), config);
+    RunToDirectory(out.string(), *loaded);
     streamed.push_back(Seconds(t0, Clock::now()));
   }
   b.streamed = Summarize(streamed);

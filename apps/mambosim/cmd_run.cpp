@@ -15,6 +15,7 @@
 #include "commands.h"
 #include <mambosim/scenario/output.h>
 #include <mambosim/io/text_file.h>
+#include <mambosim/io/yaml.h>
 
 namespace mambosim::app {
 namespace {
@@ -119,7 +120,7 @@ std::vector<std::string> DefaultLabels(const std::vector<std::string>& dirs, con
     std::map<std::string, std::string> f;
     const fs::path resolved = fs::path(d) / "resolved.yaml";
     if (fs::exists(resolved))
-      for (auto& [k, v] : FlattenYamlFile(resolved.string())) {
+      for (auto& [k, v] : yaml::FlattenFile(resolved.string())) {
         if (!f.count(k) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
         f[k] = v;
       }
@@ -189,11 +190,12 @@ void AddRunCommands(CLI::App& app) {
   run->add_option("--out", run_args->out, "Output directory (default runs/<scenario>-<controller>/)")->check(kNonEmpty);
   run->add_flag("--quiet", run_args->quiet, "No summary on stdout");
   run->callback([run_args] {
-    const ScenarioConfig config = LoadScenario(run_args->scenario, MakeLoadOptions(run_args->common));
+    const Scenario scenario = LoadScenario(run_args->scenario, MakeLoadOptions(run_args->common));
+    const ScenarioConfig& config = scenario.config();
     const std::string out = run_args->out.empty()
                                 ? (fs::path("runs") / fmt::format("{}-{}", config.name, config.controller.name)).string()
                                 : run_args->out;
-    const RunResult result = RunToDirectory(out, config);
+    const RunResult result = RunToDirectory(out, scenario);
     if (!run_args->quiet) PrintSummary(result.report, out);
     ExitCode() = RanToEnd(result.report.status) ? kExitOk : kExitRunFailed;
   });
@@ -208,7 +210,8 @@ void AddRunCommands(CLI::App& app) {
   AddCommonOptions(validate, val_args->common);
   validate->callback([val_args] {
     for (const auto& s : val_args->scenarios) {
-      const ScenarioConfig c = LoadScenario(s, MakeLoadOptions(val_args->common));
+      const Scenario scenario = LoadScenario(s, MakeLoadOptions(val_args->common));
+      const ScenarioConfig& c = scenario.config();
       fmt::print("{}: ok ({} / {}, {} s)\n", s, c.name, c.controller.name, c.sim.duration);
     }
   });

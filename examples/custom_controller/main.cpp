@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   try {
     mambosim::LoadOptions options;
     options.controller = argv[2];
-    const mambosim::ScenarioConfig config = mambosim::LoadScenario(argv[1], options);
+    const mambosim::Scenario scenario = mambosim::LoadScenario(argv[1], options);  // loaded, checked, built
     const mambosim::RunResult r =
-        argc > 3 ? mambosim::RunToDirectory(argv[3], config) : mambosim::RunScenario(config);
+        argc > 3 ? mambosim::RunToDirectory(argv[3], scenario) : mambosim::RunScenario(scenario);
     std::printf("%s with %s: %s, position RMSE %.4g m (x %.4g, y %.4g, z %.4g), %d samples\n",
                 r.report.scenario.c_str(), r.report.controller.c_str(), mambosim::ToString(r.report.status).c_str(),
                 r.report.metrics.rmse_position_3d, r.report.metrics.rmse_position.x(),

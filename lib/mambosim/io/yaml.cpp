@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -378,6 +379,19 @@ Node ParseDocument(const std::string& text, const std::string& origin, const std
 
 Node LoadFile(const std::string& path, const std::string& referenced_from, const std::string& key) {
   return ParseDocument(ReadYamlText(path, referenced_from, key), Printable(path));
+}
+
+std::vector<std::pair<std::string, std::string>> FlattenFile(const std::string& path) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::function<void(const std::string&, const Node&)> walk = [&](const std::string& key, const Node& n) {
+    if (n.IsMap()) {
+      for (const auto& kv : n.entries()) walk(JoinKey(key, kv.key.Scalar()), kv.value);
+      return;
+    }
+    out.emplace_back(key, FlowText(n));
+  };
+  walk("", LoadFile(path));
+  return out;
 }
 
 std::string FlowText(const Node& n) {

@@ -117,6 +117,10 @@ std::string FlowText(const Node& n);
 /// How a node is named in errors: 'text', a list, a mapping, nothing.
 std::string Show(const Node& n);
 
+/// Every leaf of a YAML file as (dotted key path, value as FlowText), in document order; for
+/// comparing resolved.yaml files (the labels of `compare`). ConfigError if unreadable.
+std::vector<std::pair<std::string, std::string>> FlattenFile(const std::string& path);
+
 /// `s`, a mapping's or a sweep's key path, with `key` appended ("a" + "b" → "a.b").
 std::string JoinKey(const std::string& path, const std::string& key);
 

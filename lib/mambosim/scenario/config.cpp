@@ -1094,33 +1094,60 @@ ComposedScenario ComposeScenario(const std::string& path, const LoadOptions& opt
   return {std::move(root), std::move(prov), std::move(nominal_vehicle)};
 }
 
-/// Where the reference's thrust samples come from: sampled now, or from a sweep's cache.
-using ThrustSampler = std::function<std::shared_ptr<const ThrustSamples>(const ScenarioConfig&, const Reference&,
-                                                                         const VehicleParams& plant)>;
+/// What identifies the configured reference (without a take-off segment) and the grid it is
+/// checked and sampled on: the duration, control period and gravity, and the reference section.
+std::string FlightKey(const ScenarioConfig& c) {
+  std::string key = fmt::format("{} {} {}\n", c.sim.duration, c.sim.ts, BuildPlant(c).gravity);
+  ReferenceConfig rc = c.reference;
+  Writer w(key);
+  VisitReference(w, rc);
+  return key;
+}
+
+/// What a take-off segment adds to FlightKey: its duration and the ground start it rises from
+/// (which depends on the plant's weight and the ground).
+std::string TakeoffKey(const ScenarioConfig& c, const Vector3d& start_I) {
+  return fmt::format("takeoff {} from {} {} {}\n", c.takeoff->duration, start_I.x(), start_I.y(), start_I.z());
+}
+
+/// BuildFlownReference with each part (the configured reference under its FlightKey, then the
+/// take-off rising to it under the flown key) obtained through share(key, make): make() builds it,
+/// and a cache may return what it built before under the same key.
+template <typename Share>
+FlownReference AssembleFlownReference(const ScenarioConfig& c, const Share& share) {
+  std::string key = FlightKey(c);
+  std::shared_ptr<const Reference> flight =
+      share(key, [&c] { return std::shared_ptr<const Reference>(BuildReference(c.reference)); });
+  if (!c.takeoff) return {std::move(flight), std::move(key)};
+  const Vector3d start = GroundStartPosition(c, *flight);
+  key += TakeoffKey(c, start);
+  std::shared_ptr<const Reference> takeoff = share(key, [&] {
+    return std::shared_ptr<const Reference>(std::make_shared<const TakeoffReference>(flight, start, c.takeoff->duration));
+  });
+  return {std::move(takeoff), std::move(key)};
+}
 
 std::shared_ptr<const ThrustSamples> SampleNow(const ScenarioConfig& c, const Reference& ref, const VehicleParams& plant) {
   return std::make_shared<const ThrustSamples>(SampleSpecificThrust(ref, c.sim.duration, plant.gravity, c.sim.ts));
 }
 
-/// What determines the reference flown (BuildScenarioReference) and the grid it is sampled on: the
-/// duration, control period and gravity, the reference section, and with a take-off segment its
-/// duration and the ground start it rises from (which depends on the plant's weight and the ground).
-std::string ReferenceKey(const ScenarioConfig& c, const VehicleParams& plant) {
-  std::string key = fmt::format("{} {} {}\n", c.sim.duration, c.sim.ts, plant.gravity);
-  ReferenceConfig rc = c.reference;
-  Writer w(key);
-  VisitReference(w, rc);
-  if (c.takeoff) {
-    const Vector3d start = GroundStartPosition(c, *BuildReference(c.reference));
-    key += fmt::format("takeoff {} from {} {} {}\n", c.takeoff->duration, start.x(), start.y(), start.z());
-  }
-  return key;
+/// Where a load's reference and its thrust-feasibility samples come from: built now
+/// (LoadScenario), or shared through a sweep's cache (ScenarioLoader).
+struct ReferenceSource {
+  std::function<FlownReference(const ScenarioConfig&)> build;
+  std::function<std::shared_ptr<const ThrustSamples>(const ScenarioConfig&, const FlownReference&, const VehicleParams& plant)>
+      thrust;
+};
+
+ReferenceSource BuildAfresh() {
+  return {BuildFlownReference, [](const ScenarioConfig& c, const FlownReference& f, const VehicleParams& plant) {
+            return SampleNow(c, *f.reference, plant);
+          }};
 }
 
 /// Overrides, reading, validation: everything after composition.
-ScenarioConfig ResolveScenario(const std::string& path, yaml::Node tree, Provenance prov, const yaml::Node& nominal_vehicle,
-                               const LoadOptions& options,
-                               const ThrustSampler& sampler) {
+Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance prov, const yaml::Node& nominal_vehicle,
+                               const LoadOptions& options, const ReferenceSource& source) {
   const fs::path base = fs::path(path).parent_path();
   for (const auto& spec : options.overrides) {
     ApplyOverride(tree, spec, prov);
@@ -1215,9 +1242,9 @@ ScenarioConfig ResolveScenario(const std::string& path, yaml::Node tree, Provena
     reader.Fail("initial_state.mode", root["initial_state"]["mode"], "on_ground needs the `ground` section (contact)");
   if (c.takeoff && c.initial_state.mode != InitialMode::kOnGround)
     reader.Fail("takeoff", root["takeoff"], "a take-off starts on the ground: set initial_state.mode: on_ground");
-  std::unique_ptr<Reference> ref;
+  FlownReference flown;
   try {
-    ref = BuildScenarioReference(c);
+    flown = source.build(c);
   } catch (const std::invalid_argument& e) {
     reader.Fail("reference", root["reference"], e.what() + prov.OverridesBelow("reference"));
   }
@@ -1279,35 +1306,55 @@ ScenarioConfig ResolveScenario(const std::string& path, yaml::Node tree, Provena
                             "and gravity){}", what, prov.OverridesBelow("controller") + prov.OverridesBelow("vehicle")));
   }
   const double thrust_per_cmd = 4.0 * plant.thrust_coefficient * plant.command_to_speed_sq;
-  const ThrustCheck check = CheckThrustLimits(*sampler(c, *ref, plant), *ref, plant.mass,
+  const ThrustCheck check = CheckThrustLimits(*source.thrust(c, flown, plant), *flown.reference, plant.mass,
                                               thrust_per_cmd * plant.command_min, thrust_per_cmd * plant.command_max);
   if (!check.ok)
     reader.Fail("reference", root["reference"],
                 "the vehicle cannot fly this reference: " + check.message + prov.OverridesBelow("reference"));
-  return c;
+  return Scenario(std::move(c), std::move(flown));
 }
 
 }  // namespace
 
-ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options) {
+Scenario LoadScenario(const std::string& path, const LoadOptions& options) {
   ComposedScenario composed = ComposeScenario(path, options);
-  return ResolveScenario(path, composed.root, std::move(composed.prov), composed.nominal_vehicle, options, SampleNow);
+  return ResolveScenario(path, composed.root, std::move(composed.prov), composed.nominal_vehicle, options, BuildAfresh());
+}
+
+ScenarioConfig LoadScenarioConfig(const std::string& path, const LoadOptions& options) {
+  return LoadScenario(path, options).config();
 }
 
 struct ScenarioLoader::Cache {
   std::mutex mutex;
-  std::map<std::string, ComposedScenario> composed;                      // by path, --controller, search dirs
-  std::map<std::string, std::shared_ptr<const ThrustSamples>> samples;   // by ReferenceKey
-  // ReferenceSamplesFor: by ReferenceKey and the logged attitude mode; how often each was asked
-  // for, and the bytes held.
+  std::map<std::string, ComposedScenario> composed;  // by path, --controller, search dirs
+  // By FlightKey (the configured references) and FlownReference::key (the take-offs rising to
+  // them, which share the flight): each built once, while `bytes` is within the budget.
+  std::map<std::string, std::shared_ptr<const Reference>> references;
+  std::map<std::string, std::shared_ptr<const ThrustSamples>> thrust;  // by FlownReference::key
+  // ReferenceSamplesFor: by FlownReference::key and the logged attitude mode, and how often each
+  // was asked for.
   std::map<std::string, std::shared_ptr<const ReferenceSamples>> flight_samples;
   std::map<std::string, int> flight_requests;
-  std::size_t flight_bytes = 0;
+  std::size_t bytes = 0;  // thrust and flight samples held
+
+  // The cached reference under `key`, or make() built and (within the budget) cached.
+  template <typename Make>
+  std::shared_ptr<const Reference> SharedReference(const std::string& key, const Make& make) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (const auto it = references.find(key); it != references.end()) return it->second;
+    }
+    std::shared_ptr<const Reference> built = make();  // outside the lock: a waypoint plan is a QP
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (bytes >= kReferenceSamplesBudget) return built;
+    return references.emplace(key, std::move(built)).first->second;
+  }
 };
 
 ScenarioLoader::ScenarioLoader() : cache_(std::make_shared<Cache>()) {}
 
-ScenarioConfig ScenarioLoader::Load(const std::string& path, const LoadOptions& options) const {
+Scenario ScenarioLoader::Load(const std::string& path, const LoadOptions& options) const {
   std::string key = path + '\n' + options.controller;
   for (const auto& d : options.search_dirs) key += '\n' + d;
   yaml::Node root, nominal_vehicle;
@@ -1323,22 +1370,32 @@ ScenarioConfig ScenarioLoader::Load(const std::string& path, const LoadOptions& 
     nominal_vehicle = it->second.nominal_vehicle;
   }
   Cache& cache = *cache_;
-  return ResolveScenario(path, std::move(root), std::move(prov), nominal_vehicle, options,
-                         [&cache](const ScenarioConfig& c, const Reference& ref, const VehicleParams& plant) {
-                           const std::string rkey = ReferenceKey(c, plant);
-                           {
-                             const std::lock_guard<std::mutex> lock(cache.mutex);
-                             if (const auto it = cache.samples.find(rkey); it != cache.samples.end()) return it->second;
-                           }
-                           auto sampled = SampleNow(c, ref, plant);
-                           const std::lock_guard<std::mutex> lock(cache.mutex);
-                           return cache.samples.emplace(rkey, std::move(sampled)).first->second;
-                         });
+  ReferenceSource shared;
+  shared.build = [&cache](const ScenarioConfig& c) {
+    return AssembleFlownReference(c, [&cache](const std::string& reference_key, const auto& make) {
+      return cache.SharedReference(reference_key, make);
+    });
+  };
+  shared.thrust = [&cache](const ScenarioConfig& c, const FlownReference& flown, const VehicleParams& plant) {
+    {
+      const std::lock_guard<std::mutex> lock(cache.mutex);
+      if (const auto it = cache.thrust.find(flown.key); it != cache.thrust.end()) return it->second;
+    }
+    std::shared_ptr<const ThrustSamples> sampled = SampleNow(c, *flown.reference, plant);
+    const std::size_t size = (sampled->t.size() + sampled->specific_thrust.size()) * sizeof(double);
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    if (cache.bytes + size > kReferenceSamplesBudget) return sampled;
+    const auto [it, inserted] = cache.thrust.emplace(flown.key, std::move(sampled));
+    if (inserted) cache.bytes += size;
+    return it->second;
+  };
+  return ResolveScenario(path, std::move(root), std::move(prov), nominal_vehicle, options, shared);
 }
 
-std::shared_ptr<const ReferenceSamples> ScenarioLoader::ReferenceSamplesFor(const ScenarioConfig& c) const {
-  const VehicleParams plant = BuildPlant(c);
-  const std::string key = ReferenceKey(c, plant) + (c.sim.reference_attitude == AttitudeMode::kHeading ? "heading" : "minimum_tilt");
+std::shared_ptr<const ReferenceSamples> ScenarioLoader::ReferenceSamplesFor(const Scenario& scenario) const {
+  const ScenarioConfig& c = scenario.config();
+  const std::string key =
+      scenario.reference_key() + (c.sim.reference_attitude == AttitudeMode::kHeading ? "heading" : "minimum_tilt");
   const long n = std::llround(c.sim.duration / c.sim.ts);
   const std::size_t bytes = static_cast<std::size_t>(n + 1) * sizeof(FlatReference);
   {
@@ -1346,13 +1403,13 @@ std::shared_ptr<const ReferenceSamples> ScenarioLoader::ReferenceSamplesFor(cons
     if (const auto it = cache_->flight_samples.find(key); it != cache_->flight_samples.end()) return it->second;
     // The first run of a reference flies without: a reference no other run shares is not worth
     // sampling ahead (that costs what evaluating it in flight costs, plus the memory).
-    if (++cache_->flight_requests[key] < 2 || cache_->flight_bytes + bytes > kReferenceSamplesBudget) return nullptr;
+    if (++cache_->flight_requests[key] < 2 || cache_->bytes + bytes > kReferenceSamplesBudget) return nullptr;
   }
-  auto sampled = std::make_shared<const ReferenceSamples>(*BuildScenarioReference(c), c.sim.ts, n, plant.gravity,
+  auto sampled = std::make_shared<const ReferenceSamples>(scenario.reference(), c.sim.ts, n, scenario.plant().gravity,
                                                           c.sim.reference_attitude);
   const std::lock_guard<std::mutex> lock(cache_->mutex);
   const auto [it, inserted] = cache_->flight_samples.emplace(key, std::move(sampled));
-  if (inserted) cache_->flight_bytes += it->second->bytes();
+  if (inserted) cache_->bytes += it->second->bytes();
   return it->second;
 }
 
@@ -1373,19 +1430,6 @@ std::string ResolvedYaml(const ScenarioConfig& config) {
   std::string out = "# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n";
   Writer w(out);
   VisitScenario(w, c);
-  return out;
-}
-
-std::vector<std::pair<std::string, std::string>> FlattenYamlFile(const std::string& path) {
-  std::vector<std::pair<std::string, std::string>> out;
-  std::function<void(const std::string&, const yaml::Node&)> walk = [&](const std::string& key, const yaml::Node& n) {
-    if (n.IsMap()) {
-      for (const auto& kv : n.entries()) walk(Join(key, kv.key.Scalar()), kv.value);
-      return;
-    }
-    out.emplace_back(key, yaml::FlowText(n));
-  };
-  walk("", yaml::LoadFile(path));
   return out;
 }
 
@@ -1466,6 +1510,10 @@ std::unique_ptr<Reference> BuildScenarioReference(const ScenarioConfig& c) {
   return std::make_unique<TakeoffReference>(std::move(flight), start, c.takeoff->duration);
 }
 
+FlownReference BuildFlownReference(const ScenarioConfig& c) {
+  return AssembleFlownReference(c, [](const std::string&, const auto& make) { return make(); });
+}
+
 std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
   switch (c.type) {
     case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
@@ -1503,5 +1551,17 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
   x.w_B += ic.rate_offset;
   return x;
 }
+
+Scenario::Scenario(ScenarioConfig config) : Scenario(config, BuildFlownReference(config)) {}
+
+Scenario::Scenario(ScenarioConfig config, FlownReference reference)
+    : config_(std::move(config)),
+      plant_(BuildPlant(config_)),
+      model_(BuildControllerModel(BuildVehicle(config_.vehicle), config_.controller.model)),
+      reference_(std::move(reference)) {
+  if (!reference_.reference) throw std::invalid_argument("Scenario: no reference");
+}
+
+std::unique_ptr<Controller> Scenario::MakeController() const { return BuildController(config_.controller, model_); }
 
 }  // namespace mambosim

@@ -174,42 +174,8 @@ struct LoadOptions {
   std::vector<std::string> search_dirs;       // where configs/controllers/NAME.yaml is looked for
 };
 
-/// Load, compose (vehicle/controller files relative to the scenario), override and validate.
-ScenarioConfig LoadScenario(const std::string& path, const LoadOptions& options = {});
-
-/// The most memory a ScenarioLoader holds in reference samples: 64 MiB, 43 paper_lemniscate
-/// references (25 s at 200 Hz, 1.5 MB each).
-inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
-
-/// Loads many variants of one scenario, as a sweep does (docs/design.md §7): each distinct
-/// composition (scenario file, --controller, search directories) is read and parsed once and
-/// deep-copied for each load, then overridden, read and validated like LoadScenario; the
-/// reference's thrust-feasibility samples are taken once per distinct reference (its resolved
-/// section, the duration, the control period, gravity), and only the per-mass comparison is
-/// redone. The result is LoadScenario's, bit for bit; a load that fails is repeated through
-/// LoadScenario, so errors name the same file, key and line. Copies share one cache; thread-safe.
-/// Files are read once: a loader is for one sweep, not for files that change meanwhile.
-class ScenarioLoader {
- public:
-  ScenarioLoader();
-  ScenarioConfig Load(const std::string& path, const LoadOptions& options) const;
-  /// The reference of a loaded configuration sampled at its control instants with its flat
-  /// states (ReferenceSamples), for Simulate: built once per distinct reference, when a second
-  /// run asks for it, and shared; null for the first run of a reference and once
-  /// kReferenceSamplesBudget bytes are held (those runs evaluate the reference as they fly).
-  std::shared_ptr<const ReferenceSamples> ReferenceSamplesFor(const ScenarioConfig& config) const;
-
- private:
-  struct Cache;
-  std::shared_ptr<Cache> cache_;
-};
-
 /// The fully resolved configuration as YAML; loading it reproduces the run bit for bit.
 std::string ResolvedYaml(const ScenarioConfig& config);
-
-/// Every leaf of a YAML file as (dotted key path, value as flow YAML text), in document order;
-/// for comparing resolved.yaml files (the labels of `compare`). ConfigError if unreadable.
-std::vector<std::pair<std::string, std::string>> FlattenYamlFile(const std::string& path);
 
 /// Derived plant parameters from the vehicle config.
 VehicleParams BuildVehicle(const VehicleConfig& c);
@@ -227,6 +193,17 @@ std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c);
 /// The reference flown: the configured one, after the take-off segment if there is one.
 std::unique_ptr<Reference> BuildScenarioReference(const ScenarioConfig& c);
 
+/// The reference a scenario flies, with what identifies it: the duration, control period and
+/// gravity (the grid it is checked and sampled on), the reference section, and with a take-off
+/// segment its duration and the ground start it rises from. Equal keys, equal references.
+struct FlownReference {
+  std::shared_ptr<const Reference> reference;
+  std::string key;
+};
+
+/// BuildScenarioReference's reference with its key. std::invalid_argument on bad reference data.
+FlownReference BuildFlownReference(const ScenarioConfig& c);
+
 /// Where a scenario starting on the ground rests: below the reference's start, feet on the ground
 /// holding the plant's weight.
 Vector3d GroundStartPosition(const ScenarioConfig& c, const Reference& flight);
@@ -236,5 +213,74 @@ std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const Veh
 
 /// The initial state for the scenario.
 State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref);
+
+/// A scenario ready to fly: its configuration and the objects built from it, each built once
+/// (docs/design.md §7: file → configuration → built objects → engine → outputs). Nothing in it
+/// changes after construction, so one Scenario may be flown by many runs at once (a sweep's
+/// threads); the one stateful object, the controller with its integrators and filters, is made
+/// fresh for each run (MakeController). Copies share the reference.
+class Scenario {
+ public:
+  /// Builds the objects of `config`. std::invalid_argument if a builder rejects its data:
+  /// LoadScenario reports such data as a ConfigError naming file, key and line, so build from a
+  /// configuration edited in code only.
+  explicit Scenario(ScenarioConfig config);
+  /// With the reference built already (BuildFlownReference(config)'s, e.g. a ScenarioLoader's
+  /// shared one).
+  Scenario(ScenarioConfig config, FlownReference reference);
+
+  const ScenarioConfig& config() const { return config_; }
+  /// The vehicle flown: `vehicle` with plant_mismatch applied (BuildPlant).
+  const VehicleParams& plant() const { return plant_; }
+  /// The controller's model of the vehicle (BuildControllerModel).
+  const VehicleParams& model() const { return model_; }
+  /// The reference flown, the take-off segment included, and its key.
+  const Reference& reference() const { return *reference_.reference; }
+  const std::string& reference_key() const { return reference_.key; }
+  /// A new controller for one run: BuildController with model() (TG-ELQR reuses the hover design
+  /// the load computed, config().controller.tgelqr_design).
+  std::unique_ptr<Controller> MakeController() const;
+
+ private:
+  ScenarioConfig config_;
+  VehicleParams plant_, model_;
+  FlownReference reference_;
+};
+
+/// Load, compose (vehicle/controller files relative to the scenario), override, validate and
+/// build: the built objects are the ones validation built (a waypoint plan is solved once).
+Scenario LoadScenario(const std::string& path, const LoadOptions& options = {});
+
+/// LoadScenario's configuration alone, for code that edits it before building or only reads it.
+ScenarioConfig LoadScenarioConfig(const std::string& path, const LoadOptions& options = {});
+
+/// The most memory a ScenarioLoader holds in reference samples, its thrust-feasibility samples and
+/// ReferenceSamples together: 64 MiB, e.g. 43 paper_lemniscate ReferenceSamples (25 s at 200 Hz,
+/// 1.5 MB each) or 800 distinct references' feasibility samples (80 kB each).
+inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
+
+/// Loads many variants of one scenario, as a sweep does (docs/design.md §7): each distinct
+/// composition (scenario file, --controller, search directories) is read and parsed once and
+/// deep-copied for each load, then overridden, read and validated like LoadScenario. Each
+/// distinct reference (FlownReference::key) is built once, with its thrust-feasibility samples,
+/// and shared by every load that flies it: only the per-mass comparison is redone. The result is
+/// LoadScenario's, bit for bit; a load that fails is repeated through LoadScenario, so errors name
+/// the same file, key and line. Copies share one cache; thread-safe. Files are read once: a
+/// loader is for one sweep, not for files that change meanwhile. Once kReferenceSamplesBudget
+/// bytes are held, further references are built and sampled per load, as LoadScenario does.
+class ScenarioLoader {
+ public:
+  ScenarioLoader();
+  Scenario Load(const std::string& path, const LoadOptions& options) const;
+  /// The scenario's reference sampled at its control instants with its flat states
+  /// (ReferenceSamples), for Simulate: built once per distinct reference and logged attitude mode,
+  /// when a second run asks for it, and shared; null for the first run of a reference and once
+  /// kReferenceSamplesBudget bytes are held (those runs evaluate the reference as they fly).
+  std::shared_ptr<const ReferenceSamples> ReferenceSamplesFor(const Scenario& scenario) const;
+
+ private:
+  struct Cache;
+  std::shared_ptr<Cache> cache_;
+};
 
 }  // namespace mambosim

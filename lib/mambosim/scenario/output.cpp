@@ -44,24 +44,10 @@ std::string MetricsJson(const RunReport& r) {
 
 namespace {
 
-// A scenario built and ready to fly: everything that can reject the configuration is done.
-struct Flight {
-  VehicleParams plant;
-  std::unique_ptr<Reference> ref;
-  std::unique_ptr<Controller> controller;
-};
-
-Flight Prepare(const ScenarioConfig& config) {
-  Flight f;
-  f.plant = BuildPlant(config);
-  const VehicleParams model = BuildControllerModel(BuildVehicle(config.vehicle), config.controller.model);
-  f.ref = BuildScenarioReference(config);
-  f.controller = BuildController(config.controller, model);
-  return f;
-}
-
-RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& output,
+// Flies `s` with `controller`, made for this run (Scenario::MakeController).
+RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutput& output,
               const ReferenceSamples* samples = nullptr) {
+  const ScenarioConfig& config = scenario.config();
   RunResult r;
   MetricsAccumulator metrics(config.metrics);
   SampleOutput measured;
@@ -72,8 +58,8 @@ RunResult Fly(const ScenarioConfig& config, Flight& f, const SampleOutput& outpu
     if (output.sink) output.sink(s);
   };
   const auto start = std::chrono::steady_clock::now();
-  const State x0 = BuildInitialState(config, f.plant, *f.ref);
-  r.sim = Simulate(f.plant, *f.controller, *f.ref, x0, config.sim, measured, samples);
+  const State x0 = BuildInitialState(config, scenario.plant(), scenario.reference());
+  r.sim = Simulate(scenario.plant(), controller, scenario.reference(), x0, config.sim, measured, samples);
   r.report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.report.scenario = config.name;
   r.report.controller = config.controller.name;
@@ -114,13 +100,18 @@ ColumnGroups OutputColumns(const ScenarioConfig& config) {
   return g;
 }
 
-RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output, const ReferenceSamples* samples) {
-  Flight f = Prepare(config);
-  return Fly(config, f, output, samples);
+RunResult RunScenario(const Scenario& scenario, const SampleOutput& output, const ReferenceSamples* samples) {
+  const std::unique_ptr<Controller> controller = scenario.MakeController();
+  return Fly(scenario, *controller, output, samples);
 }
 
-RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries) {
-  Flight f = Prepare(config);
+RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output, const ReferenceSamples* samples) {
+  return RunScenario(Scenario(config), output, samples);
+}
+
+RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries) {
+  const ScenarioConfig& config = scenario.config();
+  const std::unique_ptr<Controller> controller = scenario.MakeController();
   const DirectoryLock lock(dir);
   StartOutputs(dir);
   SampleOutput output;
@@ -131,10 +122,14 @@ RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, b
                 config.output.format, OutputColumns(config));
     output.sink = [&csv](const Sample& s) { csv->Add(s); };
   }
-  RunResult r = Fly(config, f, output);
+  RunResult r = Fly(scenario, *controller, output);
   if (csv) csv->Commit();
   FinishOutputs(dir, config, r.report);
   return r;
+}
+
+RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries) {
+  return RunToDirectory(dir, Scenario(config), write_timeseries);
 }
 
 void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,

@@ -37,22 +37,29 @@ inline RunNumbers Numbers(const RunReport& r) { return {r.metrics, r.cvode, r.si
 /// metrics.json text: the run's identity and every metric of MetricTable() under its name.
 std::string MetricsJson(const RunReport& r);
 
-/// Build and fly a loaded scenario. Returns the report and, if output.keep_log, the log; the
-/// metrics are accumulated as the samples come, and every sample also goes to output.sink.
+/// Fly a loaded scenario. Returns the report and, if output.keep_log, the log; the metrics are
+/// accumulated as the samples come, and every sample also goes to output.sink. Only the
+/// controller is made for the run (Scenario::MakeController); the scenario is read, not changed,
+/// so runs of one Scenario may fly on several threads at once.
 struct RunResult {
   RunReport report;
   SimResult sim;
 };
 /// `samples`: the reference's samples, shared by a sweep's runs (ScenarioLoader::ReferenceSamplesFor).
+RunResult RunScenario(const Scenario& scenario, const SampleOutput& output = {},
+                      const ReferenceSamples* samples = nullptr);
+/// Builds the configuration (Scenario), then flies it: for a configuration edited in code.
 RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {},
                       const ReferenceSamples* samples = nullptr);
 
-/// What `mambosim run` does: build the scenario (a configuration it rejects writes nothing), fly
-/// it streaming timeseries.csv into `dir` as the samples come (no log is kept), then write
+/// What `mambosim run` does: make the controller (a configuration it rejects writes nothing), fly
+/// streaming timeseries.csv into `dir` as the samples come (no log is kept), then write
 /// resolved.yaml and metrics.json. The files are the same, byte for byte, as RunScenario followed
 /// by WriteRunOutputs, without holding the 2 MB log of a 25 s run in memory. The directory is
 /// locked meanwhile (DirectoryLock: a second writer is refused with an IoError), and a pending
 /// SIGINT/SIGTERM stops the flight at the next sample with Interrupted, leaving no temporary.
+RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries = true);
+/// Builds the configuration (Scenario), then RunToDirectory.
 RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries = true);
 
 /// Write timeseries.csv, metrics.json and resolved.yaml into `dir` (created if needed), each

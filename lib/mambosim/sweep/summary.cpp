@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -14,9 +15,9 @@ namespace mambosim {
 RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, const std::string& save_dir,
                       const ScenarioLoader* loader) {
   RunOutcome o;
-  ScenarioConfig config;
+  std::optional<Scenario> loaded;
   try {
-    config = loader ? loader->Load(scenario, options) : LoadScenario(scenario, options);
+    loaded.emplace(loader ? loader->Load(scenario, options) : LoadScenario(scenario, options));
   } catch (const Interrupted&) {
     throw;
   } catch (const ConfigError& e) {
@@ -33,13 +34,13 @@ RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, c
     SampleOutput output;
     output.keep_log = !save_dir.empty();
     // A sweep's runs over one reference share its samples (the loader's), as they share its parse.
-    const std::shared_ptr<const ReferenceSamples> samples = loader ? loader->ReferenceSamplesFor(config) : nullptr;
-    const RunResult result = RunScenario(config, output, samples.get());
+    const std::shared_ptr<const ReferenceSamples> samples = loader ? loader->ReferenceSamplesFor(*loaded) : nullptr;
+    const RunResult result = RunScenario(*loaded, output, samples.get());
     o.report = result.report;
     o.has_report = true;
     o.status = ToString(result.report.status);
     o.message = result.report.message;
-    if (!save_dir.empty()) WriteRunOutputs(save_dir, config, result);
+    if (!save_dir.empty()) WriteRunOutputs(save_dir, loaded->config(), result);
   } catch (const Interrupted&) {
     throw;  // not a result: the run is flown again by --resume
   } catch (const IoError& e) {

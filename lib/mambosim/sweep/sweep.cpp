@@ -223,7 +223,7 @@ void ResolveScaleBases(SweepSpec& spec, const std::vector<std::string>& search_d
   for (const auto& [k, v] : spec.overrides) lo.overrides.push_back(k + "=" + v);
   std::string resolved;
   try {
-    resolved = ResolvedYaml(LoadScenario(spec.scenario, lo));
+    resolved = ResolvedYaml(LoadScenario(spec.scenario, lo).config());
   } catch (const ConfigError& e) {
     throw ConfigError(spec.file, spec.scenario_line, "scenario",
                       fmt::format("loading the base values of the scaled parameters: {}", e.what()));
@@ -486,7 +486,7 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
     for (std::size_t i = 0; i < spec.overrides.size(); ++i)
       lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
     try {
-      resolved += ResolvedYaml(LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs)));
+      resolved += ResolvedYaml(LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs)).config());
     } catch (const ConfigError& e) {
       // Which sweep entry caused it: overrides name themselves ("--set key=value").
       std::string key;

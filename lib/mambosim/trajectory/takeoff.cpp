@@ -34,8 +34,9 @@ Eigen::Matrix<double, 1, 8> Hermite7(const Eigen::Vector4d& d0, const Eigen::Vec
 
 }  // namespace
 
-TakeoffReference::TakeoffReference(std::unique_ptr<Reference> flight, const Vector3d& start_I, double duration)
+TakeoffReference::TakeoffReference(std::shared_ptr<const Reference> flight, const Vector3d& start_I, double duration)
     : flight_(std::move(flight)), duration_(duration) {
+  if (!flight_) throw std::invalid_argument("take-off needs the flight reference it rises to");
   if (!(duration > 0.0)) throw std::invalid_argument("take-off duration must be > 0");
   const FlatOutput end = flight_->Evaluate(0.0);
   for (int axis = 0; axis < 3; ++axis) {

@@ -328,7 +328,7 @@ TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& searc
 
   std::string base_resolved;
   try {
-    base_resolved = ResolvedYaml(LoadScenario(spec.sweep.scenario, BaseLoadOptions(spec.sweep, search_dirs)));
+    base_resolved = ResolvedYaml(LoadScenario(spec.sweep.scenario, BaseLoadOptions(spec.sweep, search_dirs)).config());
   } catch (const ConfigError& e) {
     r.Fail(sweep_node, "sweep", fmt::format("loading the base scenario of {}: {}", sweep_path, e.what()));
   }
