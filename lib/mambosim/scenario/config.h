@@ -264,8 +264,8 @@ inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
 /// deep-copied for each load, then overridden, read and validated like LoadScenario. Each
 /// distinct reference (FlownReference::key) is built once, with its thrust-feasibility samples,
 /// and shared by every load that flies it: only the per-mass comparison is redone. The result is
-/// LoadScenario's, bit for bit; a load that fails is repeated through LoadScenario, so errors name
-/// the same file, key and line. Copies share one cache; thread-safe. Files are read once: a
+/// LoadScenario's, bit for bit, and so is an error (the copied tree keeps every value's file and
+/// line). Copies share one cache; thread-safe. Files are read once: a
 /// loader is for one sweep, not for files that change meanwhile. Once kReferenceSamplesBudget
 /// bytes are held, further references are built and sampled per load, as LoadScenario does.
 class ScenarioLoader {
