@@ -12,8 +12,10 @@ draws the runs too. Both scripts refuse a name of before the renames (README "Re
 version": a --metric option, a run, sweep or tune directory written with the old names) naming
 the new one, and plot.py's rename tables say what mambosim and scripts/check-identical say.
 """
+import contextlib
 import importlib.machinery
 import importlib.util
+import io
 import json
 import os
 import shutil
@@ -102,11 +104,15 @@ def check_renames(errors, mambosim, source, mod, work, runs, sweep, tune):
         ([sweep, old_held_out], old_held_out / "held_out_best/summary.csv", "max_error_m is now max_position_error_m"),
         ([sweep, "--metric", "rmse_z_m"], "--metric rmse_z_m", "renamed rmse_position_z_m"),
     ]
-    for i, (args, where, want) in enumerate(cases):
+    for i, (args, where, want) in enumerate(cases):  # plot.py's main in this process: no start-up each
         figs = work / f"old_names_figs{i}"
-        r = run("/usr/bin/python3", plot, *args, "--out", figs, ok=(2,))
-        if f"{where}: " not in r.stderr or want not in r.stderr or figs.exists():
-            errors.append(f"plot.py {args}: {r.stderr.strip()!r}, wrote {figs.exists()}; want {where}: ... {want}")
+        stderr = io.StringIO()
+        sys.argv = [str(plot), *map(str, args), "--out", str(figs)]
+        with contextlib.redirect_stderr(stderr):
+            code = mod.main()
+        if code != 2 or f"{where}: " not in stderr.getvalue() or want not in stderr.getvalue() or figs.exists():
+            errors.append(f"plot.py {args}: exit {code}, {stderr.getvalue().strip()!r}, wrote {figs.exists()}; "
+                          f"want exit 2, {where}: ... {want}")
     png = work / "old_names_runs.png"
     r = run("/usr/bin/python3", source / "scripts/plot_runs.py", runs[1], old_metrics, "--out", png, ok=(2,))
     if "rmse_position_m.3d is now rmse_position_3d_m" not in r.stderr or png.exists():
