@@ -194,6 +194,39 @@ TEST(TgElqrHoverGain, HeadingRotationEqualsTheResolvedGainAtYaw) {
   }
 }
 
+TEST(TgElqrHoverGain, HeadingRotationHasTheBitsOfTheEigenProduct) {
+  // The heading rotation is written out entry by entry (it runs at every control step whose
+  // heading differs from the last); it must give the bits of the Eigen expression it replaced,
+  // K_0 · AngleAxisd(ψ, e_z).toRotationMatrix()ᵀ on the fixed-size 4×12 gain, or every TG-ELQR
+  // run would change. Headings: exact zero, ±tiny (the ZYX yaw of a zero-yaw flatness attitude
+  // is round-off of either sign), ordinary angles, ±π and beyond.
+  for (const bool integral : {false, true}) {
+    TgElqrParams params;
+    params.integral_action = integral;
+    const TgElqrController c(params, MamboParams());
+    const int n = integral ? 12 : 9;
+    Eigen::Matrix<double, 4, 12> K0 = Eigen::Matrix<double, 4, 12>::Zero();
+    K0.leftCols(n) = c.hover_gains().K;
+    std::vector<double> yaws{0.0, -0.0, 1e-300, -1e-300, 3e-17, -3e-17, 1e-9, -1e-9, 0.4, 1.3, -2.0,
+                             M_PI, -M_PI, 7.5, 1e3};
+    for (int k = 0; k < 200; ++k) yaws.push_back(-4.0 + 8.0 * k / 199.0 + 1e-7 * k);
+    for (const double yaw : yaws) {
+      const Matrix3d Rz_T = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix().transpose();
+      Eigen::Matrix<double, 4, 12> expected = K0;
+      expected.block<4, 3>(0, 0) = K0.block<4, 3>(0, 0) * Rz_T;
+      if (integral) expected.block<4, 3>(0, 9) = K0.block<4, 3>(0, 9) * Rz_T;
+      const Eigen::MatrixXd got = c.HoverGainAtYaw(yaw);
+      ASSERT_EQ(got.cols(), n);
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < 4; ++i) {
+          // Bitwise: EXPECT_EQ on doubles would take −0 for +0.
+          EXPECT_EQ(std::signbit(got(i, j)), std::signbit(expected(i, j))) << "yaw " << yaw << " (" << i << ", " << j << ")";
+          EXPECT_EQ(got(i, j), expected(i, j)) << "yaw " << yaw << " (" << i << ", " << j << ")";
+        }
+    }
+  }
+}
+
 TEST(TgElqrHoverGain, HeadingRotationNeedsEqualXyWeights) {
   // The rotation is exact only because Q is invariant under R_z (max x = max y). With unequal
   // x/y maxima the rotated K is no longer the optimal gain at ψ (it is the optimum for weights

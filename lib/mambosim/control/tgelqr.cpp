@@ -59,8 +59,26 @@ bool SameBits(const MatrixXd& a, const MatrixXd& b) {
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-Matrix3d YawRotation(double yaw) {
-  return Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
+/// R_z(ψ)ᵀ, entry by entry as Eigen's AngleAxisd(ψ, e_z).toRotationMatrix() computes R_z(ψ) for
+/// the axis (0, 0, 1) (Eigen/src/Geometry/AngleAxis.h), so the bits are the same: the off-axis
+/// terms are (1 − c)·0·0 = +0 plus or minus sin ψ·0, and R_zz = (1 − c) + c, which need not be 1.
+Matrix3d YawRotationTransposed(double yaw) {
+  const double s = std::sin(yaw), c = std::cos(yaw);
+  const double cos1 = 1.0 - c;
+  const double s0 = s * 0.0;           // sin_axis.x(), .y(): ±0 with the sign of s
+  const double t = (cos1 * 0.0) * 0.0; // the cross terms (1 − c) a_i a_j, +0
+  const double t_z = (cos1 * 0.0) * 1.0;
+  Matrix3d R;                          // R = R_z(ψ), then transposed below
+  R(0, 1) = t - s;
+  R(1, 0) = t + s;
+  R(0, 2) = t_z + s0;
+  R(2, 0) = t_z - s0;
+  R(1, 2) = t_z - s0;
+  R(2, 1) = t_z + s0;
+  R(0, 0) = (cos1 * 0.0) * 0.0 + c;
+  R(1, 1) = (cos1 * 0.0) * 0.0 + c;
+  R(2, 2) = (cos1 * 1.0) * 1.0 + c;
+  return R.transpose();
 }
 
 }  // namespace
@@ -149,16 +167,21 @@ void TgElqrController::RotateHoverGain(double yaw, GainMatrix* K) const {
   // At a hover with heading ψ, δp' = R_z(ψ)ᵀ δp obeys the ψ = 0 error dynamics (δṗ = R_z(ψ) δv,
   // R_z(ψ)ᵀ e3 = e3), and Q is invariant under it when max_x = max_y; so K_ψ = K_0 T(ψ),
   // T = blockdiag(R_z(ψ)ᵀ, I, I [, R_z(ψ)ᵀ]) (docs/design.md §5.2).
-  const Matrix3d Rz_T = YawRotation(yaw).transpose();
-  *K = K0_;
-  K->block<kErrorInputDim, 3>(0, kErrorPosition) = K0_.block<kErrorInputDim, 3>(0, kErrorPosition) * Rz_T;
-  if (params_.integral_action) {
-    K->block<kErrorInputDim, 3>(0, kIntegral) = K0_.block<kErrorInputDim, 3>(0, kIntegral) * Rz_T;
-  }
+  // Only the δp_I (and ξ) columns change: the others of *K are K0's already (Reset, HoverGainAtYaw).
+  // Each product column is summed k = 0, 1, 2 in turn, as Eigen's lazy 4×3·3×3 product does
+  // (test_tgelqr compares the bits with the Eigen expression K0 · R_z(ψ)ᵀ).
+  const Matrix3d Rz_T = YawRotationTransposed(yaw);
+  const auto rotate = [&](int col) {
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < kErrorInputDim; ++i)
+        (*K)(i, col + j) = (K0_(i, col) * Rz_T(0, j) + K0_(i, col + 1) * Rz_T(1, j)) + K0_(i, col + 2) * Rz_T(2, j);
+  };
+  rotate(kErrorPosition);
+  if (params_.integral_action) rotate(kIntegral);
 }
 
 MatrixXd TgElqrController::HoverGainAtYaw(double yaw) const {
-  GainMatrix K;
+  GainMatrix K = K0_;
   RotateHoverGain(yaw, &K);
   return K.leftCols(n_);
 }
@@ -196,8 +219,11 @@ Wrench TgElqrController::StepFrom(double t, const State& x, const FlatState& fs)
   const double dt = steps_ == 0 ? 0.0 : t - t_prev_;
   MAMBOSIM_CHECK(std::isfinite(dt) && dt >= 0.0, "tgelqr: control steps must go forward in time");
 
-  TgElqrStepInfo info;
+  // The diagnostics are written in place, every field each step (no copy of the whole record).
+  TgElqrStepInfo& info = info_;
   info.reference = fs;
+  info.gain_updated = false;
+  info.gain_update_failed = false;
 
   // x̃ = x ⊖ x_ref (docs/design.md §5.2).
   const ReducedState x_r = ReducedFromState(x);
@@ -259,7 +285,6 @@ Wrench TgElqrController::StepFrom(double t, const State& x, const FlatState& fs)
   w_B_cmd_prev_ = w_B_cmd;
   t_prev_ = t;
   ++steps_;
-  info_ = std::move(info);
   return out;
 }
 
