@@ -3,11 +3,14 @@
 
 #include <mambosim/trajectory/min_snap.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -738,6 +741,48 @@ TEST(MinSnap, ThrustSamplesTakenOnceGiveTheDirectCheckForEveryMassAndLimit) {
       EXPECT_EQ(cached.message, direct.message);
     }
   }
+  // The check within the limits takes the extremes as m times the sampled extremes: against
+  // every product m·s_k formed here, the verdict and the extremes are the same bits, at masses
+  // one ulp either side of where the largest (least) product meets a limit, where a rounding
+  // that is not monotonic would show.
+  const auto [s_lo, s_hi] = std::minmax_element(samples.specific_thrust.begin(), samples.specific_thrust.end());
+  EXPECT_EQ(samples.min_specific_thrust, *s_lo);
+  EXPECT_EQ(samples.max_specific_thrust, *s_hi);
+  // Each limit on its own: the upper one with no lower limit, the lower one under a far upper.
+  for (const auto& [min_limit, max_limit, edge] : {std::tuple{0.0, kMaxThrust, kMaxThrust / *s_hi},
+                                                   std::tuple{0.55, 1e3, 0.55 / *s_lo}}) {
+    int n_within = 0, n_masses = 0;
+    double mass = edge;
+    for (int k = 0; k < 3; ++k) mass = std::nextafter(mass, 0.0);
+    for (; n_masses < 7; ++n_masses, mass = std::nextafter(mass, 1.0)) {
+      double hi = -1.0, lo = std::numeric_limits<double>::infinity();
+      bool within = true;
+      for (const double s_k : samples.specific_thrust) {
+        const double thrust = mass * s_k;
+        hi = std::max(hi, thrust);
+        lo = std::min(lo, thrust);
+        within = within && thrust <= max_limit && thrust >= min_limit;
+      }
+      const ThrustCheck c = CheckThrustLimits(samples, ref, mass, min_limit, max_limit);
+      EXPECT_EQ(c.ok, within) << mass;
+      EXPECT_EQ(c.max_required_thrust, hi) << mass;
+      EXPECT_EQ(c.min_required_thrust, lo) << mass;
+      n_within += within ? 1 : 0;
+    }
+    EXPECT_GT(n_within, 0) << edge;  // both sides of the edge were checked
+    EXPECT_LT(n_within, n_masses) << edge;
+  }
+  // A NaN sample (none occurs from a valid reference) leaves the extremes unset: every sample
+  // is gone through, which skips the NaN as the check always did.
+  ThrustSamples with_nan = samples;
+  with_nan.specific_thrust[3] = std::nan("");
+  with_nan.min_specific_thrust = with_nan.max_specific_thrust = std::nan("");
+  double hi_without = -1.0;
+  for (std::size_t k = 0; k < samples.specific_thrust.size(); ++k)
+    if (k != 3) hi_without = std::max(hi_without, kMass * samples.specific_thrust[k]);
+  const ThrustCheck nan_check = CheckThrustLimits(with_nan, ref, kMass, 0.0, kMaxThrust);
+  EXPECT_TRUE(nan_check.ok);
+  EXPECT_EQ(nan_check.max_required_thrust, hi_without);
   // And the direct check agrees with F = m ‖g e3 − a‖ computed here at its worst sample.
   const ThrustCheck heavy = CheckThrustLimits(samples, ref, 0.2, 0.0, kMaxThrust);
   ASSERT_FALSE(heavy.ok);

@@ -512,6 +512,13 @@ ThrustSamples SampleSpecificThrust(const Reference& ref, double duration, double
     s.t.push_back(t);
     s.specific_thrust.push_back((g_I - ref.Evaluate(t).a_I).norm());
   }
+  const auto [lo, hi] = std::minmax_element(s.specific_thrust.begin(), s.specific_thrust.end());
+  const bool has_nan = std::any_of(s.specific_thrust.begin(), s.specific_thrust.end(),
+                                   [](double v) { return std::isnan(v); });
+  if (!has_nan) {  // (there is always a sample: t = 0 and t = duration)
+    s.min_specific_thrust = *lo;
+    s.max_specific_thrust = *hi;
+  }
   return s;
 }
 
@@ -528,19 +535,29 @@ ThrustCheck CheckThrustLimits(const ThrustSamples& samples, const Reference& ref
   ThrustCheck out;
   out.max_required_thrust = -1.0;
   out.min_required_thrust = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < samples.t.size(); ++k) {
-    const double thrust = mass * samples.specific_thrust[k];
-    out.max_required_thrust = std::max(out.max_required_thrust, thrust);
-    out.min_required_thrust = std::min(out.min_required_thrust, thrust);
-    const double over = thrust - max_total_thrust, under = min_total_thrust - thrust;
-    const double excess = std::max(over, under);
-    if (excess > 0.0 && excess > out.excess) {
-      out.ok = false;
-      out.t = samples.t[k];
-      out.required_thrust = thrust;
-      out.limit = over > 0.0 ? max_total_thrust : min_total_thrust;
-      out.excess = excess;
-      out.excess_percent = 100.0 * excess / out.limit;
+  // The extremes of m·s_k are m·(extremes of s_k) to the bit (see the header); a sample is over
+  // (under) a limit exactly when the largest (least) is, since fl(a − b) > 0 ⇔ a > b.
+  const bool extremes = !samples.t.empty() && !std::isnan(samples.min_specific_thrust) &&
+                        !std::isnan(samples.max_specific_thrust);
+  const double max_thrust = mass * samples.max_specific_thrust, min_thrust = mass * samples.min_specific_thrust;
+  if (extremes && max_thrust <= max_total_thrust && min_thrust >= min_total_thrust) {
+    out.max_required_thrust = std::max(out.max_required_thrust, max_thrust);
+    out.min_required_thrust = std::min(out.min_required_thrust, min_thrust);
+  } else {
+    for (std::size_t k = 0; k < samples.t.size(); ++k) {
+      const double thrust = mass * samples.specific_thrust[k];
+      out.max_required_thrust = std::max(out.max_required_thrust, thrust);
+      out.min_required_thrust = std::min(out.min_required_thrust, thrust);
+      const double over = thrust - max_total_thrust, under = min_total_thrust - thrust;
+      const double excess = std::max(over, under);
+      if (excess > 0.0 && excess > out.excess) {
+        out.ok = false;
+        out.t = samples.t[k];
+        out.required_thrust = thrust;
+        out.limit = over > 0.0 ? max_total_thrust : min_total_thrust;
+        out.excess = excess;
+        out.excess_percent = 100.0 * excess / out.limit;
+      }
     }
   }
   if (!out.ok) out.p_I = ref.Evaluate(out.t).p_I;

@@ -60,6 +60,7 @@
 /// 1.03 rad/s; the flown altitude stays within 0.66–1.52 m. Pinned by the test
 /// ExampleIndoorMissionIsFeasible.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -204,6 +205,10 @@ struct ThrustCheck {
 struct ThrustSamples {
   std::vector<double> t;                 // s
   std::vector<double> specific_thrust;   // m/s², ‖g e3 − a_I(t)‖
+  // m/s², the least and the largest specific_thrust; NaN when a sample is NaN (then the check
+  // goes through every sample, as it must to skip the NaN ones as it always did).
+  double min_specific_thrust = std::numeric_limits<double>::quiet_NaN();
+  double max_specific_thrust = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Samples the reference as described above. Throws std::invalid_argument on bad arguments.
@@ -217,6 +222,9 @@ ThrustCheck CheckThrustLimits(const Reference& ref, double duration, double mass
 
 /// The same check from samples of `ref` taken by SampleSpecificThrust (identical result: F is
 /// computed as m times the same ‖g e3 − a_I‖). `ref` is evaluated again only at a violation.
+/// Within the limits it costs O(1): m > 0 and rounding is monotonic, so the largest (least) of
+/// the products m·s_k is m times the largest (least) s_k, bit for bit; the samples are gone
+/// through only to find a violation.
 ThrustCheck CheckThrustLimits(const ThrustSamples& samples, const Reference& ref, double mass,
                               double min_total_thrust, double max_total_thrust);
 
