@@ -95,6 +95,40 @@ TEST(YamlArchive, FlowTextIsYamlCppsFlowEmitter) {
   }
 }
 
+TEST(YamlArchive, ADecimalNumberIsTheParsersScalar) {
+  // A document that is one decimal number (what a sweep value or --set vehicle.mass=0.06 is) is
+  // made without yaml-cpp; it must be the node the parser makes. The same number followed by a
+  // line break is the same document to YAML and goes through the parser (IsPlainDecimal refuses
+  // any blank), so every field is compared with that.
+  const auto same = [](const yaml::Node& a, const yaml::Node& b) {
+    return a.type() == b.type() && a.Scalar() == b.Scalar() && a.Tag() == b.Tag() && a.style() == b.style() &&
+           a.mark().pos == b.mark().pos && a.mark().line == b.mark().line && a.mark().column == b.mark().column &&
+           a.size() == b.size();
+  };
+  for (const std::string text : {"0", "7", "-3", "+4", "010", "0.0612", "-0.5", "+2.25", "1e5", "6.5e-05", "1E+300",
+                                 "1e5000", "123456789012345678901234567890", "3.", "0.000000000000000000001"}) {
+    const yaml::Node fast = yaml::ParseDocument(text, "--set k=" + text, "k");
+    const yaml::Node parsed = yaml::ParseDocument(text + "\n", "--set k=" + text, "k");
+    EXPECT_TRUE(fast.IsScalar()) << text;
+    EXPECT_TRUE(same(fast, parsed)) << text << ": '" << fast.Scalar() << "' tag " << fast.Tag() << " at "
+                                    << fast.mark().pos << " vs '" << parsed.Scalar() << "' tag " << parsed.Tag()
+                                    << " at " << parsed.mark().pos;
+    // and the number rules read it as they read the parsed one
+    double a = 0.0, b = 0.0;
+    EXPECT_EQ(yaml::ParseNumberText(fast, a), yaml::ParseNumberText(parsed, b)) << text;
+    EXPECT_EQ(a, b) << text;
+  }
+  // Texts that are not a bare decimal keep the parser's reading (a list, null, a mapping, a
+  // quoted string, a second document, an error).
+  EXPECT_TRUE(yaml::ParseDocument("-", "--set k=-", "k").IsSequence());
+  EXPECT_TRUE(yaml::ParseDocument("- 1", "--set k=- 1", "k").IsSequence());
+  EXPECT_TRUE(yaml::ParseDocument("~", "--set k=~", "k").IsNull());
+  EXPECT_TRUE(yaml::ParseDocument("1: 2", "--set k=1: 2", "k").IsMap());
+  EXPECT_TRUE(yaml::ParseDocument("'1'", "--set k='1'", "k").IsQuoted());
+  EXPECT_EQ(yaml::ParseDocument(" 1", "--set k= 1", "k").mark().column, 1);
+  EXPECT_EQ(ErrorOf([] { yaml::ParseDocument("1\n---\n2", "--set k=1", "k"); }).key(), "k");
+}
+
 TEST(YamlArchive, CopiesAndAliasesKeepValuesAndLines) {
   const yaml::Node root = yaml::ParseDocument("a: &x\n  b: 1\nc: *x\n", "f.yaml");
   EXPECT_EQ(root["c"]["b"].Scalar(), "1");

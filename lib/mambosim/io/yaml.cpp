@@ -373,7 +373,39 @@ YAML::Node ToYamlCpp(const Node& n) {
 
 }  // namespace
 
+namespace {
+/// Whether `text` is a decimal number and nothing else: [+-]digits[.digits][(e|E)[+-]digits], no
+/// blank. Such a text is one plain scalar to YAML (none of its characters can begin an indicator,
+/// a '-' needs a blank after it to start a list item), so the parser's whole document is that
+/// scalar at the first position: what a sweep's or a --set number parses to, 1 % of a sweep
+/// run's set-up through yaml-cpp's scanner (two passes, see ParseOneDocument).
+bool IsPlainDecimal(const std::string& text) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < n && text[i] >= '0' && text[i] <= '9') ++i;
+    return i > from;
+  };
+  if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+  if (!digits()) return false;
+  if (i < n && text[i] == '.') {
+    ++i;
+    if (!digits()) return false;
+  }
+  if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+    if (!digits()) return false;
+  }
+  return i == n;
+}
+}  // namespace
+
 Node ParseDocument(const std::string& text, const std::string& origin, const std::string& key) {
+  // The node yaml-cpp makes of it: a plain scalar ("?"), at position 0 of line 0 (test_yaml
+  // compares every field with the parser's for the same number followed by a line break).
+  if (IsPlainDecimal(text)) return Node::MakeScalar(text, "?", Mark{0, 0, 0});
   return ParseOneDocument(text, origin, key, [&] { return BuildTree(text, origin, key); });
 }
 
