@@ -197,7 +197,7 @@ const Node& Node::Item(std::size_t i) const {
   return IsSequence() && i < items_.size() ? items_[i] : Undefined();
 }
 
-const Node& Node::operator[](const std::string& key) const {
+const Node& Node::operator[](std::string_view key) const {
   if (IsMap())
     for (const Entry& e : entries_)
       if (e.key.IsScalar() && e.key.Scalar() == key) return e.value;

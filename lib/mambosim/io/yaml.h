@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -71,8 +72,9 @@ class Node {
     return Item(static_cast<std::size_t>(i));  // a negative i is past the end: undefined
   }
   /// The value of a mapping's key `key`, else an undefined node.
-  const Node& operator[](const std::string& key) const;
-  const Node& operator[](const char* key) const { return (*this)[std::string(key)]; }
+  const Node& operator[](const std::string& key) const { return (*this)[std::string_view(key)]; }
+  const Node& operator[](const char* key) const { return (*this)[std::string_view(key)]; }
+  const Node& operator[](std::string_view key) const;
 
   // ---- Building and composing (the reader is the one user) ----
   Node* Find(const std::string& key);

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
@@ -131,20 +132,20 @@ class Reader {
   }
 
   bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
-  void MarkKnown(const char* key) { known_.insert(key); }
+  void MarkKnown(const char* key) { known_.emplace_back(key); }
   const yaml::Node& Node(const char* key) const { return node_[key]; }
 
   void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    v = ParseNumber(n, Join(path_, key), b);
+    v = ParseNumber(n, At(key), b);
   }
   void Int(const char* key, int& v, int lo, int hi, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    const double d = ParseNumber(n, Join(path_, key), Range(lo, hi));
+    const double d = ParseNumber(n, At(key), Range(lo, hi));
     if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
     v = static_cast<int>(d);
   }
@@ -152,7 +153,7 @@ class Reader {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    const double d = ParseNumber(n, Join(path_, key), Range(static_cast<double>(lo), static_cast<double>(hi)));
+    const double d = ParseNumber(n, At(key), Range(static_cast<double>(lo), static_cast<double>(hi)));
     if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
     v = static_cast<long>(d);
   }
@@ -168,7 +169,7 @@ class Reader {
   void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
-    v_rad = ParseNumber(*found, Join(path_, key), b_deg) * kDeg;
+    v_rad = ParseNumber(*found, At(key), b_deg) * kDeg;
   }
   void Bool(const char* key, bool& v, bool required = true) {
     const yaml::Node* found = Take(key, required);
@@ -203,19 +204,19 @@ class Reader {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    v = ParseVec3(n, Join(path_, key), b, 1.0);
+    v = ParseVec3(n, At(key), b, 1.0);
   }
   void Vec3Deg(const char* key, Vector3d& v_rad, const Bounds& b = kAny, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    v_rad = ParseVec3(n, Join(path_, key), b, kDeg);
+    v_rad = ParseVec3(n, At(key), b, kDeg);
   }
   void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    const auto list = ParseList(n, Join(path_, key), b, 1.0);
+    const auto list = ParseList(n, At(key), b, 1.0);
     if (list.size() != 4) Fail(Join(path_, key), n, fmt::format("expected a list of 4 numbers, got {}", list.size()));
     std::copy(list.begin(), list.end(), v.begin());
   }
@@ -223,37 +224,37 @@ class Reader {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    v = ParseList(n, Join(path_, key), b, scale);
+    v = ParseList(n, At(key), b, scale);
   }
   void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
-    const std::string p = Join(path_, key);
-    if (!n.IsSequence()) Fail(p, n, fmt::format("expected a list of [x, y, z] points, got {}", yaml::Show(n)));
+    const auto p = At(key);
+    if (!n.IsSequence()) Fail(p(), n, fmt::format("expected a list of [x, y, z] points, got {}", yaml::Show(n)));
     v.clear();
-    for (std::size_t i = 0; i < n.size(); ++i) v.push_back(ParseVec3(n[i], fmt::format("{}[{}]", p, i), kAny, 1.0));
+    for (std::size_t i = 0; i < n.size(); ++i) v.push_back(ParseVec3(n[i], Item(p, i), kAny, 1.0));
   }
   /// A number or null (absent = keep the default).
   void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny) {
-    known_.insert(key);
+    known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined()) return;
     if (n.IsNull()) {
       v.reset();
       return;
     }
-    v = ParseNumber(n, Join(path_, key), b);
+    v = ParseNumber(n, At(key), b);
   }
   void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny) {
-    known_.insert(key);
+    known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined()) return;
     if (n.IsNull()) {
       v.reset();
       return;
     }
-    v = ParseVec3(n, Join(path_, key), b, 1.0);
+    v = ParseVec3(n, At(key), b, 1.0);
   }
   template <class T, class F>
   void Section(const char* key, T& value, F&& visit, bool required = true) {
@@ -275,9 +276,10 @@ class Reader {
       const std::string& k = kv.key.Scalar();
       // A key merged in from beside `file:` is a new node without a position: its value has one.
       const yaml::Node& at = kv.key.mark().is_null() ? kv.value : kv.key;
-      if (!known_.count(k)) {
+      if (std::find(known_.begin(), known_.end(), std::string_view(k)) == known_.end()) {
         std::string all;
-        for (const auto& s : known_) all += (all.empty() ? "" : ", ") + s;
+        for (const auto& s : std::set<std::string_view>(known_.begin(), known_.end()))
+          all += (all.empty() ? "" : ", ") + std::string(s);
         Fail(Join(path_, k), at, fmt::format("unknown key (known here: {})", all));
       }
     }
@@ -286,7 +288,7 @@ class Reader {
  private:
   /// The value of `key`, or nullptr when it is absent or null.
   const yaml::Node* Take(const char* key, bool required) {
-    known_.insert(key);
+    known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined() || n.IsNull()) {
       if (required) Fail(Join(path_, key), node_, "missing required key");
@@ -294,29 +296,51 @@ class Reader {
     }
     return &n;
   }
+  // Key paths for errors are written only when there is an error: `p` below is a callable that
+  // returns the path (At: this mapping's key; Item: an item of a list at path p).
+  struct KeyAt {
+    const std::string& path;
+    const char* key;
+    std::string operator()() const { return Join(path, key); }
+  };
+  template <class P>
+  struct ItemAt {
+    const P& list;
+    std::size_t i;
+    std::string operator()() const { return fmt::format("{}[{}]", list(), i); }
+  };
+  KeyAt At(const char* key) const { return KeyAt{path_, key}; }
+  template <class P>
+  static ItemAt<P> Item(const P& p, std::size_t i) {
+    return ItemAt<P>{p, i};
+  }
   /// A number (yaml::ParseNumberText: unquoted, the whole text) within `b`.
-  double ParseNumber(const yaml::Node& n, const std::string& p, const Bounds& b) const {
+  template <class P>
+  double ParseNumber(const yaml::Node& n, const P& p, const Bounds& b) const {
     double v = 0.0;
-    if (!yaml::ParseNumberText(n, v)) Fail(p, n, fmt::format("expected {}, got {}", b.Describe(), yaml::Show(n)));
-    if (!b.Contains(v)) Fail(p, n, fmt::format("expected {}, got {}", b.Describe(), n.Scalar()));
+    if (!yaml::ParseNumberText(n, v)) Fail(p(), n, fmt::format("expected {}, got {}", b.Describe(), yaml::Show(n)));
+    if (!b.Contains(v)) Fail(p(), n, fmt::format("expected {}, got {}", b.Describe(), n.Scalar()));
     return v;
   }
-  std::vector<double> ParseList(const yaml::Node& n, const std::string& p, const Bounds& b, double scale) const {
-    if (!n.IsSequence()) Fail(p, n, fmt::format("expected a list of numbers, got {}", yaml::Show(n)));
+  template <class P>
+  std::vector<double> ParseList(const yaml::Node& n, const P& p, const Bounds& b, double scale) const {
+    if (!n.IsSequence()) Fail(p(), n, fmt::format("expected a list of numbers, got {}", yaml::Show(n)));
     std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(scale * ParseNumber(n[i], fmt::format("{}[{}]", p, i), b));
+    out.reserve(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(scale * ParseNumber(n[i], Item(p, i), b));
     return out;
   }
-  Vector3d ParseVec3(const yaml::Node& n, const std::string& p, const Bounds& b, double scale) const {
+  template <class P>
+  Vector3d ParseVec3(const yaml::Node& n, const P& p, const Bounds& b, double scale) const {
     const auto list = ParseList(n, p, b, scale);
-    if (list.size() != 3) Fail(p, n, fmt::format("expected a list of 3 numbers, got {}", list.size()));
+    if (list.size() != 3) Fail(p(), n, fmt::format("expected a list of 3 numbers, got {}", list.size()));
     return Vector3d(list[0], list[1], list[2]);
   }
 
   const yaml::Node& node_;
   std::string path_;
   const Provenance& prov_;
-  std::set<std::string> known_;
+  std::vector<std::string_view> known_;  // keys asked for (string literals, registry names)
 };
 
 /// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form. Block
