@@ -95,6 +95,40 @@ TEST(YamlArchive, FlowTextIsYamlCppsFlowEmitter) {
   }
 }
 
+TEST(YamlArchive, ACopyIsIndependentAndSharesWhatNeitherChanges) {
+  // A sweep copies the parsed scenario for each run and overrides a few keys in the copy: the
+  // copy must be a value of its own (the original and every other copy unchanged), and the
+  // subtrees neither changes are shared, not copied (the copy's cost is the path it changes).
+  const yaml::Node original =
+      yaml::ParseDocument("vehicle:\n  mass: 0.063\n  inertia: [1, 2, 3]\ncontroller:\n  lqr: {a: 1}\nalias: &x [4, 5]\nagain: *x\n",
+                          "f.yaml");
+  yaml::Node run = original;
+  yaml::Node other = original;
+  EXPECT_EQ(&run["controller"].entries(), &original["controller"].entries());  // shared until changed
+  run.Find("vehicle")->Set("mass", yaml::ParseDocument("0.07", "--set vehicle.mass=0.07", "vehicle.mass"));
+  run.Find("alias")->Append(yaml::Node::MakeScalar("6", "?"));
+  other.Set("duration", yaml::Node::MakeScalar("2", "?"));
+  // The copy changed, with its new value's position (none: a --set value) ...
+  EXPECT_EQ(run["vehicle"]["mass"].Scalar(), "0.07");
+  EXPECT_EQ(run["alias"].size(), 3u);
+  // ... and nothing else did: the original, the other copy, and the alias of the changed list.
+  EXPECT_EQ(original["vehicle"]["mass"].Scalar(), "0.063");
+  EXPECT_EQ(original["vehicle"]["mass"].Line(), 2);
+  EXPECT_EQ(original["alias"].size(), 2u);
+  EXPECT_EQ(run["again"].size(), 2u);
+  EXPECT_EQ(other["vehicle"]["mass"].Scalar(), "0.063");
+  EXPECT_FALSE(original["duration"].IsDefined());
+  EXPECT_FALSE(run["duration"].IsDefined());
+  EXPECT_EQ(other["duration"].Scalar(), "2");
+  // What the change did not touch is still shared; what it touched is the copy's own.
+  EXPECT_EQ(&run["controller"].entries(), &original["controller"].entries());
+  EXPECT_EQ(&run["vehicle"]["inertia"].items(), &original["vehicle"]["inertia"].items());
+  EXPECT_NE(&run["vehicle"].entries(), &original["vehicle"].entries());
+  EXPECT_NE(&run.entries(), &original.entries());
+  EXPECT_EQ(yaml::FlowText(original),  // (block mappings keep their style)
+            "vehicle:\n  mass: 0.063\n  inertia: [1, 2, 3]\ncontroller:\n  lqr: {a: 1}\nalias: [4, 5]\nagain: [4, 5]");
+}
+
 TEST(YamlArchive, ADecimalNumberIsTheParsersScalar) {
   // A document that is one decimal number (what a sweep value or --set vehicle.mass=0.06 is) is
   // made without yaml-cpp; it must be the node the parser makes. The same number followed by a

@@ -187,40 +187,58 @@ const Node& Undefined() {
 }
 }  // namespace
 
+const std::vector<Node>& Node::items() const {
+  static const std::vector<Node> none;
+  return children_ ? children_->items : none;
+}
+
+const std::vector<Node::Entry>& Node::entries() const {
+  static const std::vector<Entry> none;
+  return children_ ? children_->entries : none;
+}
+
+Node::Children& Node::OwnChildren() {
+  if (!children_) children_ = std::make_shared<Children>();
+  else if (children_.use_count() > 1) children_ = std::make_shared<Children>(*children_);  // one level
+  return *children_;
+}
+
 std::size_t Node::size() const {
-  if (IsSequence()) return items_.size();
-  if (IsMap()) return entries_.size();
+  if (IsSequence()) return items().size();
+  if (IsMap()) return entries().size();
   return 0;
 }
 
 const Node& Node::Item(std::size_t i) const {
-  return IsSequence() && i < items_.size() ? items_[i] : Undefined();
+  return IsSequence() && i < items().size() ? items()[i] : Undefined();
 }
 
 const Node& Node::operator[](std::string_view key) const {
   if (IsMap())
-    for (const Entry& e : entries_)
+    for (const Entry& e : entries())
       if (e.key.IsScalar() && e.key.Scalar() == key) return e.value;
   return Undefined();
 }
 
 Node* Node::Find(const std::string& key) {
-  if (IsMap())
-    for (Entry& e : entries_)
-      if (e.key.IsScalar() && e.key.Scalar() == key) return &e.value;
+  if (!IsMap()) return nullptr;
+  const std::vector<Entry>& shared = entries();
+  for (std::size_t i = 0; i < shared.size(); ++i)
+    if (shared[i].key.IsScalar() && shared[i].key.Scalar() == key) return &OwnChildren().entries[i].value;
   return nullptr;
 }
 
 Node& Node::Set(const std::string& key, Node value) {
   if (!IsMap()) *this = MakeMap();
   if (Node* existing = Find(key)) return *existing = std::move(value);
-  entries_.push_back(Entry{MakeScalar(key, "?"), std::move(value)});
-  return entries_.back().value;
+  std::vector<Entry>& entries = OwnChildren().entries;
+  entries.push_back(Entry{MakeScalar(key, "?"), std::move(value)});
+  return entries.back().value;
 }
 
-void Node::Append(Node item) { items_.push_back(std::move(item)); }
+void Node::Append(Node item) { OwnChildren().items.push_back(std::move(item)); }
 
-void Node::Append(Node key, Node value) { entries_.push_back(Entry{std::move(key), std::move(value)}); }
+void Node::Append(Node key, Node value) { OwnChildren().entries.push_back(Entry{std::move(key), std::move(value)}); }
 
 std::string JoinKey(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -32,7 +33,11 @@ struct Mark {
 enum class Style { kDefault, kBlock, kFlow };
 
 /// One YAML value: undefined (what a missing key reads as), null, a scalar, a sequence or a
-/// mapping (its entries in document order). A plain value type: copies are deep and keep marks.
+/// mapping (its entries in document order). A plain value type: a copy is an independent value
+/// with the same marks. The items and entries of a copy are shared with the original until
+/// either is changed (Find, Set, Append copy the one level they change first), so copying a
+/// parsed tree to override a few keys, as a sweep does for each run, copies only the path to
+/// those keys. Copies may be changed on different threads; one node is not for two threads.
 class Node {
  public:
   enum class Type { kUndefined, kNull, kScalar, kSequence, kMap };
@@ -63,8 +68,8 @@ class Node {
 
   /// Items of a sequence or entries of a mapping; 0 for other nodes.
   std::size_t size() const;
-  const std::vector<Node>& items() const { return items_; }
-  const std::vector<Entry>& entries() const { return entries_; }
+  const std::vector<Node>& items() const;
+  const std::vector<Entry>& entries() const;
   /// A sequence's item `i`, else an undefined node.
   const Node& Item(std::size_t i) const;
   template <class I, std::enable_if_t<std::is_integral_v<I>, int> = 0>
@@ -77,6 +82,7 @@ class Node {
   const Node& operator[](std::string_view key) const;
 
   // ---- Building and composing (the reader is the one user) ----
+  /// The value of `key` to change in place, else nullptr.
   Node* Find(const std::string& key);
   /// Replace the value of `key`, or append the key (made here, so without a position).
   Node& Set(const std::string& key, Node value);
@@ -89,13 +95,20 @@ class Node {
   std::string tag_;
   Style style_ = Style::kDefault;
   Mark mark_;
-  std::vector<Node> items_;
-  std::vector<Entry> entries_;
+  struct Children;
+  /// This level's items and entries (null: none yet), before a change made this node's own.
+  Children& OwnChildren();
+  std::shared_ptr<Children> children_;
 };
 
 struct Node::Entry {
   Node key;
   Node value;
+};
+
+struct Node::Children {
+  std::vector<Node> items;
+  std::vector<Entry> entries;
 };
 
 /// The most values that aliases (*name) may add to one document: a few aliased lists cannot make
