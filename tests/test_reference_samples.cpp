@@ -3,8 +3,13 @@
 // ReferenceSamples) is FlatToState's to the bit, the heading alone is EulerZyxFromQuaternion's yaw,
 // a run flown with shared samples logs the same doubles as one without, and the sensor's delay line
 // delivers exactly the true state of n periods before (docs/design.md §3, §5.2).
+#include <atomic>
+#include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -279,6 +284,80 @@ TEST(ScenarioLoader, TakeoffDurationIsPartOfTheReference) {
   ASSERT_NE(loader.ReferenceSamplesFor(a), nullptr);  // the second
   EXPECT_EQ(loader.ReferenceSamplesFor(b), nullptr);
   EXPECT_EQ(loader.ReferenceSamplesFor(heavier), nullptr);  // rests deeper: starts elsewhere
+}
+
+// GIVEN a loader whose budget takes one reference's thrust-feasibility samples but not two
+// WHEN a second reference (and a second take-off, rising from a heavier vehicle's start) is loaded
+// twice
+// THEN each of those loads builds its own, as LoadScenario does, with the same result: a reference
+// whose samples the budget cannot take is not kept. Before, the reference was kept while only its
+// samples were refused, so a sweep over many distinct references (a take-off's start moves with
+// every mass of a Monte Carlo) kept one per run, however full the budget.
+TEST(ScenarioLoader, KeepsNoReferenceWhoseSamplesTheBudgetCannotTake) {
+  for (const char* name : {"paper_lemniscate", "takeoff_lemniscate"}) {
+    const std::string path = SourcePath(std::string("scenarios/") + name + ".yaml");
+    const ScenarioConfig c = LoadScenarioConfig(path, Options({}));
+    // SampleSpecificThrust's t and ‖g e3 − a‖ at floor(duration / ts) + 2 instants.
+    const std::size_t thrust_bytes = 2 * (static_cast<std::size_t>(std::floor(c.sim.duration / c.sim.ts)) + 2) * sizeof(double);
+    const ScenarioLoader loader(thrust_bytes + thrust_bytes / 2);
+    const std::vector<std::string> second = {c.takeoff ? "vehicle.mass=0.07" : "reference.frequency=0.4"};
+    const Scenario a1 = loader.Load(path, Options({}));
+    const Scenario a2 = loader.Load(path, Options({}, "tgelqr"));
+    EXPECT_EQ(&a1.reference(), &a2.reference()) << name;  // within the budget: built once
+    const Scenario b1 = loader.Load(path, Options(second));
+    const Scenario b2 = loader.Load(path, Options(second, "tgelqr"));
+    EXPECT_EQ(b1.reference_key(), b2.reference_key()) << name;
+    EXPECT_NE(&b1.reference(), &b2.reference()) << name;  // beyond it: built per load
+    EXPECT_EQ(loader.ReferenceSamplesFor(b1), nullptr) << name;
+    EXPECT_EQ(loader.ReferenceSamplesFor(b2), nullptr) << name;
+    const RunResult alone = RunScenario(LoadScenario(path, Options(second)));
+    const RunResult loaded = RunScenario(b1);
+    EXPECT_EQ(alone.report.metrics.rmse_position_3d, loaded.report.metrics.rmse_position_3d) << name;
+  }
+}
+
+// GIVEN one loader shared by four threads, as a sweep's workers share it, each loading and flying
+// a take-off or waypoint scenario (two controllers × two masses, so threads share one flight or
+// waypoint plan, one take-off per mass, thrust samples and, from the second run, ReferenceSamples)
+// THEN every run is the run LoadScenario and RunScenario fly alone, to the bit: nothing that runs
+// share is changed by flying. (scripts/test-tsan runs this under ThreadSanitizer, which reports
+// any unsynchronised access among the threads.)
+TEST(ScenarioLoader, RunsOnSeveralThreadsAreTheRunsFlownAlone) {
+  struct Job {
+    std::string path;
+    LoadOptions options;
+    RunResult result;
+  };
+  std::vector<Job> jobs;
+  for (const char* name : {"takeoff_lemniscate", "waypoints_minsnap"})
+    for (const char* controller : {"pid", "tgelqr"})
+      for (const char* mass : {"vehicle.mass=0.063", "vehicle.mass=0.07"})
+        jobs.push_back({SourcePath(std::string("scenarios/") + name + ".yaml"), Options({"duration=4", mass}, controller), {}});
+  const ScenarioLoader loader;
+  std::atomic<std::size_t> next{0};
+  SampleOutput keep;
+  keep.keep_log = true;
+  std::vector<std::thread> threads;
+  for (int w = 0; w < 4; ++w) {
+    threads.emplace_back([&] {
+      for (std::size_t i = next++; i < jobs.size(); i = next++) {
+        const Scenario s = loader.Load(jobs[i].path, jobs[i].options);
+        const auto samples = loader.ReferenceSamplesFor(s);
+        jobs[i].result = RunScenario(s, keep, samples.get());
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const Job& j : jobs) {
+    const RunResult alone = RunScenario(LoadScenario(j.path, j.options), keep);
+    const std::string what = j.path + " " + j.options.controller + " " + j.options.overrides.back();
+    ASSERT_EQ(j.result.sim.log.size(), alone.sim.log.size()) << what;
+    for (std::size_t k = 0; k < alone.sim.log.size(); ++k)
+      ASSERT_TRUE(SameBits(j.result.sim.log[k].x.p_I, alone.sim.log[k].x.p_I) &&
+                  SameBits(j.result.sim.log[k].x.q_IB.coeffs(), alone.sim.log[k].x.q_IB.coeffs()))
+          << what << " sample " << k;
+    EXPECT_EQ(j.result.report.metrics.rmse_position_3d, alone.report.metrics.rmse_position_3d) << what;
+  }
 }
 
 // ---- The TG-ELQR hover design, computed once per run. ----

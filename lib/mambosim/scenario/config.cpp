@@ -1155,6 +1155,13 @@ std::shared_ptr<const ThrustSamples> SampleNow(const ScenarioConfig& c, const Re
   return std::make_shared<const ThrustSamples>(SampleSpecificThrust(ref, c.sim.duration, plant.gravity, c.sim.ts));
 }
 
+/// The bytes of a reference's thrust-feasibility samples: SampleNow's, t and ‖g e3 − a‖ at
+/// floor(duration / ts) + 2 instants (SampleSpecificThrust), known before sampling.
+std::size_t ThrustSampleBytes(const ScenarioConfig& c) {
+  const auto instants = static_cast<std::size_t>(std::floor(c.sim.duration / c.sim.ts)) + 2;
+  return 2 * instants * sizeof(double);
+}
+
 /// Where a load's reference and its thrust-feasibility samples come from: built now
 /// (LoadScenario), or shared through a sweep's cache (ScenarioLoader).
 struct ReferenceSource {
@@ -1350,10 +1357,14 @@ ScenarioConfig LoadScenarioConfig(const std::string& path, const LoadOptions& op
 }
 
 struct ScenarioLoader::Cache {
+  explicit Cache(std::size_t budget_bytes) : budget(budget_bytes) {}
+  const std::size_t budget;  // the most `bytes` may reach
   std::mutex mutex;
   std::map<std::string, ComposedScenario> composed;  // by path, --controller, search dirs
   // By FlightKey (the configured references) and FlownReference::key (the take-offs rising to
-  // them, which share the flight): each built once, while `bytes` is within the budget.
+  // them, which share the flight): each built once, and kept only while the budget can take its
+  // thrust samples too. The references are not counted in `bytes` (a few hundred bytes each; a
+  // waypoint plan ~400 a segment), so tying them to their samples is what bounds their number.
   std::map<std::string, std::shared_ptr<const Reference>> references;
   std::map<std::string, std::shared_ptr<const ThrustSamples>> thrust;  // by FlownReference::key
   // ReferenceSamplesFor: by FlownReference::key and the logged attitude mode, and how often each
@@ -1362,21 +1373,22 @@ struct ScenarioLoader::Cache {
   std::map<std::string, int> flight_requests;
   std::size_t bytes = 0;  // thrust and flight samples held
 
-  // The cached reference under `key`, or make() built and (within the budget) cached.
+  // The cached reference under `key`, or make() built, and cached if the budget can still take
+  // `sample_bytes`, the thrust samples of the load that asks for it.
   template <typename Make>
-  std::shared_ptr<const Reference> SharedReference(const std::string& key, const Make& make) {
+  std::shared_ptr<const Reference> SharedReference(const std::string& key, std::size_t sample_bytes, const Make& make) {
     {
       const std::lock_guard<std::mutex> lock(mutex);
       if (const auto it = references.find(key); it != references.end()) return it->second;
     }
     std::shared_ptr<const Reference> built = make();  // outside the lock: a waypoint plan is a QP
     const std::lock_guard<std::mutex> lock(mutex);
-    if (bytes >= kReferenceSamplesBudget) return built;
+    if (bytes + sample_bytes > budget) return built;
     return references.emplace(key, std::move(built)).first->second;
   }
 };
 
-ScenarioLoader::ScenarioLoader() : cache_(std::make_shared<Cache>()) {}
+ScenarioLoader::ScenarioLoader(std::size_t budget_bytes) : cache_(std::make_shared<Cache>(budget_bytes)) {}
 
 Scenario ScenarioLoader::Load(const std::string& path, const LoadOptions& options) const {
   std::string key = path + '\n' + options.controller;
@@ -1396,8 +1408,9 @@ Scenario ScenarioLoader::Load(const std::string& path, const LoadOptions& option
   Cache& cache = *cache_;
   ReferenceSource shared;
   shared.build = [&cache](const ScenarioConfig& c) {
-    return AssembleFlownReference(c, [&cache](const std::string& reference_key, const auto& make) {
-      return cache.SharedReference(reference_key, make);
+    const std::size_t sample_bytes = ThrustSampleBytes(c);
+    return AssembleFlownReference(c, [&cache, sample_bytes](const std::string& reference_key, const auto& make) {
+      return cache.SharedReference(reference_key, sample_bytes, make);
     });
   };
   shared.thrust = [&cache](const ScenarioConfig& c, const FlownReference& flown, const VehicleParams& plant) {
@@ -1406,9 +1419,9 @@ Scenario ScenarioLoader::Load(const std::string& path, const LoadOptions& option
       if (const auto it = cache.thrust.find(flown.key); it != cache.thrust.end()) return it->second;
     }
     std::shared_ptr<const ThrustSamples> sampled = SampleNow(c, *flown.reference, plant);
-    const std::size_t size = (sampled->t.size() + sampled->specific_thrust.size()) * sizeof(double);
+    const std::size_t size = ThrustSampleBytes(c);
     const std::lock_guard<std::mutex> lock(cache.mutex);
-    if (cache.bytes + size > kReferenceSamplesBudget) return sampled;
+    if (cache.bytes + size > cache.budget) return sampled;
     const auto [it, inserted] = cache.thrust.emplace(flown.key, std::move(sampled));
     if (inserted) cache.bytes += size;
     return it->second;
@@ -1425,13 +1438,17 @@ std::shared_ptr<const ReferenceSamples> ScenarioLoader::ReferenceSamplesFor(cons
   {
     const std::lock_guard<std::mutex> lock(cache_->mutex);
     if (const auto it = cache_->flight_samples.find(key); it != cache_->flight_samples.end()) return it->second;
+    // Once the budget cannot take them, nothing more is counted either (the counts are keys too).
+    if (cache_->bytes + bytes > cache_->budget) return nullptr;
     // The first run of a reference flies without: a reference no other run shares is not worth
     // sampling ahead (that costs what evaluating it in flight costs, plus the memory).
-    if (++cache_->flight_requests[key] < 2 || cache_->bytes + bytes > kReferenceSamplesBudget) return nullptr;
+    if (++cache_->flight_requests[key] < 2) return nullptr;
   }
   auto sampled = std::make_shared<const ReferenceSamples>(scenario.reference(), c.sim.ts, n, scenario.plant().gravity,
                                                           c.sim.reference_attitude);
   const std::lock_guard<std::mutex> lock(cache_->mutex);
+  // Checked again: other threads may have filled the budget meanwhile. This run flies with its samples.
+  if (cache_->bytes + sampled->bytes() > cache_->budget) return sampled;
   const auto [it, inserted] = cache_->flight_samples.emplace(key, std::move(sampled));
   if (inserted) cache_->bytes += it->second->bytes();
   return it->second;

@@ -254,9 +254,9 @@ Scenario LoadScenario(const std::string& path, const LoadOptions& options = {});
 /// LoadScenario's configuration alone, for code that edits it before building or only reads it.
 ScenarioConfig LoadScenarioConfig(const std::string& path, const LoadOptions& options = {});
 
-/// The most memory a ScenarioLoader holds in reference samples, its thrust-feasibility samples and
-/// ReferenceSamples together: 64 MiB, e.g. 43 paper_lemniscate ReferenceSamples (25 s at 200 Hz,
-/// 1.5 MB each) or 800 distinct references' feasibility samples (80 kB each).
+/// The most memory a ScenarioLoader holds in reference samples by default, its thrust-feasibility
+/// samples and ReferenceSamples together: 64 MiB, e.g. 43 paper_lemniscate ReferenceSamples (25 s
+/// at 200 Hz, 1.5 MB each) or 800 distinct references' feasibility samples (80 kB each).
 inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
 
 /// Loads many variants of one scenario, as a sweep does (docs/design.md §7): each distinct
@@ -265,17 +265,21 @@ inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
 /// distinct reference (FlownReference::key) is built once, with its thrust-feasibility samples,
 /// and shared by every load that flies it: only the per-mass comparison is redone. The result is
 /// LoadScenario's, bit for bit, and so is an error (the copied tree keeps every value's file and
-/// line). Copies share one cache; thread-safe. Files are read once: a
-/// loader is for one sweep, not for files that change meanwhile. Once kReferenceSamplesBudget
-/// bytes are held, further references are built and sampled per load, as LoadScenario does.
+/// line). Copies share one cache; thread-safe. Files are read once: a loader is for one sweep, not
+/// for files that change meanwhile. A reference whose samples the budget cannot take any more is
+/// built and sampled per load, as LoadScenario does, and not kept: a reference (and its request
+/// count) is kept only with its thrust-feasibility samples, so beyond the budget a loader holds a
+/// few hundred bytes for each set of samples it holds (the reference object and its keys; a
+/// waypoint plan ~400 a segment).
 class ScenarioLoader {
  public:
-  ScenarioLoader();
+  /// `budget_bytes`: the most reference samples (thrust-feasibility and ReferenceSamples) held.
+  explicit ScenarioLoader(std::size_t budget_bytes = kReferenceSamplesBudget);
   Scenario Load(const std::string& path, const LoadOptions& options) const;
   /// The scenario's reference sampled at its control instants with its flat states
   /// (ReferenceSamples), for Simulate: built once per distinct reference and logged attitude mode,
   /// when a second run asks for it, and shared; null for the first run of a reference and once
-  /// kReferenceSamplesBudget bytes are held (those runs evaluate the reference as they fly).
+  /// the budget cannot take them (those runs evaluate the reference as they fly).
   std::shared_ptr<const ReferenceSamples> ReferenceSamplesFor(const Scenario& scenario) const;
 
  private:
