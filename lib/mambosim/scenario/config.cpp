@@ -1399,8 +1399,8 @@ Scenario ScenarioLoader::Load(const std::string& path, const LoadOptions& option
     const std::lock_guard<std::mutex> lock(cache_->mutex);
     auto it = cache_->composed.find(key);
     if (it == cache_->composed.end()) it = cache_->composed.emplace(key, ComposeScenario(path, options)).first;
-    // A deep copy, marks included (so a rejected configuration is reported as LoadScenario
-    // reports it): the overrides change it.
+    // A copy, marks included (so a rejected configuration is reported as LoadScenario
+    // reports it): the overrides change it (and copy only the path to what they change).
     root = it->second.root;
     prov = it->second.prov;
     nominal_vehicle = it->second.nominal_vehicle;

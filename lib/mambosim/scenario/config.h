@@ -261,9 +261,10 @@ inline constexpr std::size_t kReferenceSamplesBudget = std::size_t{64} << 20;
 
 /// Loads many variants of one scenario, as a sweep does (docs/design.md §7): each distinct
 /// composition (scenario file, --controller, search directories) is read and parsed once and
-/// deep-copied for each load, then overridden, read and validated like LoadScenario. Each
-/// distinct reference (FlownReference::key) is built once, with its thrust-feasibility samples,
-/// and shared by every load that flies it: only the per-mass comparison is redone. The result is
+/// copied for each load (a yaml::Node copy: what the overrides leave is shared), then
+/// overridden, read and validated like LoadScenario. Each distinct reference
+/// (FlownReference::key) is built once, with its thrust-feasibility samples, and shared by every
+/// load that flies it: only the per-mass comparison is redone. The result is
 /// LoadScenario's, bit for bit, and so is an error (the copied tree keeps every value's file and
 /// line). Copies share one cache; thread-safe. Files are read once: a loader is for one sweep, not
 /// for files that change meanwhile. A reference whose samples the budget cannot take any more is
