@@ -5,11 +5,13 @@
 // baseline and tune files.
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -127,6 +129,37 @@ TEST(YamlArchive, ACopyIsIndependentAndSharesWhatNeitherChanges) {
   EXPECT_NE(&run.entries(), &original.entries());
   EXPECT_EQ(yaml::FlowText(original),  // (block mappings keep their style)
             "vehicle:\n  mass: 0.063\n  inertia: [1, 2, 3]\ncontroller:\n  lqr: {a: 1}\nalias: [4, 5]\nagain: [4, 5]");
+}
+
+// GIVEN a parsed mapping whose level a copy shared, the copy read and dropped on another thread
+// (as a sweep run's copy is when its load ends)
+// WHEN the original is changed afterwards
+// THEN it changes a copy of its own of that level, never the entries the other thread read: with
+// nothing but use_count() == 1 (a relaxed load) between that thread's last reads and the change,
+// changing them in place was a data race (ThreadSanitizer reported it; scripts/test-tsan runs this
+// test under it). The single-threaded half proves the same without the sanitizer: a level shared
+// once is not changed in place, even when its sharer is gone.
+TEST(YamlArchive, ALevelOnceSharedIsNeverChangedInPlace) {
+  yaml::Node original = yaml::ParseDocument("a: 1\nb: [1, 2]\n", "f.yaml");
+  { const yaml::Node dropped = original; }
+  const std::vector<yaml::Node::Entry>* read_by_the_copy = &original.entries();
+  original.Set("c", yaml::Node::MakeScalar("3", "?"));
+  EXPECT_NE(&original.entries(), read_by_the_copy);
+  EXPECT_EQ(original["c"].Scalar(), "3");
+  EXPECT_EQ(original["a"].Line(), 1);
+
+  yaml::Node mine = yaml::ParseDocument("a: 1\nb: [1, 2]\n", "f.yaml");
+  std::size_t read = 0;
+  std::thread reader([&read, theirs = mine]() mutable {
+    for (const auto& e : theirs.entries()) read += e.key.Scalar().size();
+    theirs = yaml::Node();  // dropped before the change below, with no synchronisation between
+  });
+  // A sleep orders nothing (ThreadSanitizer knows): it only makes the reader likely to be done.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  mine.Set("c", yaml::Node::MakeScalar("3", "?"));
+  reader.join();
+  EXPECT_EQ(read, 2u);
+  EXPECT_EQ(mine.size(), 3u);
 }
 
 TEST(YamlArchive, ADecimalNumberIsTheParsersScalar) {

@@ -197,9 +197,27 @@ const std::vector<Node::Entry>& Node::entries() const {
   return children_ ? children_->entries : none;
 }
 
+Node::Node(const Node& other)
+    : type_(other.type_), text_(other.text_), tag_(other.tag_), style_(other.style_), mark_(other.mark_),
+      children_(other.children_) {
+  if (children_) children_->shared.store(true, std::memory_order_relaxed);
+}
+
+Node& Node::operator=(const Node& other) {
+  if (this != &other) *this = Node(other);
+  return *this;
+}
+
 Node::Children& Node::OwnChildren() {
-  if (!children_) children_ = std::make_shared<Children>();
-  else if (children_.use_count() > 1) children_ = std::make_shared<Children>(*children_);  // one level
+  if (!children_) {
+    children_ = std::make_shared<Children>();
+  } else if (children_->shared.load(std::memory_order_relaxed)) {
+    // Copied, one level: the copy's items and entries share what is below them.
+    auto own = std::make_shared<Children>();
+    own->items = children_->items;
+    own->entries = children_->entries;
+    children_ = std::move(own);
+  }
   return *children_;
 }
 

@@ -9,6 +9,7 @@
 /// a second document, a key given twice, a key that is not a scalar (a list, a mapping, null), an
 /// alias inside the node it names, and aliases that expand to more than kMaxAliasExpansion values.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -38,12 +39,21 @@ enum class Style { kDefault, kBlock, kFlow };
 /// either is changed (Find, Set, Append copy the one level they change first), so copying a
 /// parsed tree to override a few keys, as a sweep does for each run, copies only the path to
 /// those keys. Copies may be changed on different threads; one node is not for two threads.
+/// A level once shared is never changed in place, even after its other sharers are gone: nothing
+/// orders another thread's last reads of it before such a change (shared_ptr::use_count is a
+/// relaxed load; ThreadSanitizer reports the in-place change as a data race).
 class Node {
  public:
   enum class Type { kUndefined, kNull, kScalar, kSequence, kMap };
   struct Entry;
 
   Node() = default;
+  /// Shares `other`'s items and entries and marks them shared (Children::shared).
+  Node(const Node& other);
+  Node& operator=(const Node& other);
+  Node(Node&&) noexcept = default;
+  Node& operator=(Node&&) noexcept = default;
+  ~Node() = default;
   static Node MakeNull(Mark m = {});
   /// `tag` as the parser reports it: "!" for a quoted scalar, "?" for a plain one.
   static Node MakeScalar(std::string text, std::string tag, Mark m = {});
@@ -109,6 +119,9 @@ struct Node::Entry {
 struct Node::Children {
   std::vector<Node> items;
   std::vector<Entry> entries;
+  /// Set when a second node shares this level (a copy); from then on it is only read, and a
+  /// change copies it first. Atomic: copies of one shared level are made on several threads.
+  std::atomic<bool> shared{false};
 };
 
 /// The most values that aliases (*name) may add to one document: a few aliased lists cannot make
