@@ -1544,16 +1544,11 @@ Vector3d GroundStartPosition(const ScenarioConfig& c, const Reference& flight) {
   return Vector3d(p0.x(), p0.y(), g.z - foot_height + RestingPenetration(g, plant.mass * plant.gravity));
 }
 
-std::unique_ptr<Reference> BuildScenarioReference(const ScenarioConfig& c) {
-  std::unique_ptr<Reference> flight = BuildReference(c.reference);
-  if (!c.takeoff) return flight;
-  const Vector3d start = GroundStartPosition(c, *flight);
-  return std::make_unique<TakeoffReference>(std::move(flight), start, c.takeoff->duration);
-}
-
 FlownReference BuildFlownReference(const ScenarioConfig& c) {
   return AssembleFlownReference(c, [](const std::string&, const auto& make) { return make(); });
 }
+
+std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c) { return BuildFlownReference(c).reference; }
 
 std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
   switch (c.type) {

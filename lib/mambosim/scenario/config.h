@@ -190,8 +190,6 @@ VehicleParams BuildControllerModel(const VehicleParams& vehicle, const ModelOver
 /// Reference object for the config (throws ConfigError-free std::invalid_argument on bad data).
 std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c);
 
-/// The reference flown: the configured one, after the take-off segment if there is one.
-std::unique_ptr<Reference> BuildScenarioReference(const ScenarioConfig& c);
 
 /// The reference a scenario flies, with what identifies it: the duration, control period and
 /// gravity (the grid it is checked and sampled on), the reference section, and with a take-off
@@ -201,8 +199,12 @@ struct FlownReference {
   std::string key;
 };
 
-/// BuildScenarioReference's reference with its key. std::invalid_argument on bad reference data.
+/// The reference flown (the configured one, after the take-off segment if there is one) with its
+/// key. std::invalid_argument on bad reference data.
 FlownReference BuildFlownReference(const ScenarioConfig& c);
+
+/// BuildFlownReference's reference alone.
+std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c);
 
 /// Where a scenario starting on the ground rests: below the reference's start, feet on the ground
 /// holding the plant's weight.

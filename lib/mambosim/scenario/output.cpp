@@ -44,7 +44,7 @@ std::string MetricsJson(const RunReport& r) {
 
 namespace {
 
-// Flies `s` with `controller`, made for this run (Scenario::MakeController).
+// Flies `scenario` with `controller`, made for this run (Scenario::MakeController).
 RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutput& output,
               const ReferenceSamples* samples = nullptr) {
   const ScenarioConfig& config = scenario.config();
