@@ -1,4 +1,4 @@
-# scenarios/hardware_like.yaml flown indoors, as the paper's hardware flight was: the same lemniscate,
+# scenarios/hardware_like.yaml flown indoors (a lab flight; the paper does not say where it flew): the same lemniscate,
 # Simulink estimator on the Mambo's sensors, rotor drag and flapping, 10 % heavier plant with 10 %
 # weaker rotors, one period of actuation delay; only the air differs. hardware_like.yaml has
 # MIL-F-8785C *light* low-altitude turbulence (W20 = 15 kt: σu = σv = 1.52 m/s), an outdoor
