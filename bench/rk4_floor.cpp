@@ -4,7 +4,7 @@
 // plant integrated by a hand-written classical fixed-step RK4 loop on a stack-allocated state
 // instead of CVODE, with no metrics.json, no resolved.yaml and no checks beyond the flight itself.
 // Its whole-process time is what a run costs with nothing around the simulation; `mambosim run`
-// is compared against it in the README's performance section.
+// is compared against it in docs/performance.md.
 //
 //   rk4_floor SCENARIO.yaml [--controller NAME] [--set KEY=VALUE]... [--substeps N] [--out DIR]
 //

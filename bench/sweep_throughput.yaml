@@ -1,4 +1,4 @@
-# The sweep-throughput benchmark (README, "Accuracy and performance"): 200 paper_lemniscate
+# The sweep-throughput benchmark (docs/performance.md): 200 paper_lemniscate
 # TG-ELQR runs with a random plant mass, the controller designed for each run's mass. Measure on
 # one core, e.g.
 #   taskset -c 1 build/release/apps/mambosim/mambosim sweep bench/sweep_throughput.yaml --jobs 1 --out /tmp/tp

@@ -1,6 +1,6 @@
 # A realistic indoor Mambo mission: 7 waypoints (5 distinct interior ones) over about 2.2 × 1.5 m,
 # altitude 0.75–1.5 m, with heading changes, flown as a minimum-snap trajectory (docs/design.md §6).
-# Times come from the allocation rule (README "Waypoint references"): rest-to-rest trapezoid times
+# Times come from the allocation rule (docs/configuration.md "Waypoint references"): rest-to-rest trapezoid times
 # for max_speed / max_acceleration, then one common stretch so the binding limit is met exactly.
 name: waypoints_minsnap
 duration: 14.0               # s: 11.9 s of mission, then hold at the last waypoint

@@ -48,7 +48,7 @@ class PlotError(Exception):
     pass
 
 
-# A metric's unit is the suffix of its name (README "Metrics": one vocabulary, each name ending
+# A metric's unit is the suffix of its name (docs/outputs.md "Metrics": one vocabulary, each name ending
 # in its unit); counts (samples, cvode_*) have none.
 METRIC_SUFFIX_UNITS = (("_mps", "m/s"), ("_deg", "deg"), ("_nm", "N·m"), ("_n", "N"), ("_m", "m"), ("_s", "s"),
                        ("_fraction", "fraction of steps"))
@@ -58,9 +58,9 @@ def metric_unit(name):
     return next((u for suffix, u in METRIC_SUFFIX_UNITS if name.endswith(suffix)), "count")
 
 
-# Names renamed in this version, old → new (README "Renamed in this version"). Metrics: the table
+# Names renamed in this version, old → new (CHANGELOG.md "Renamed"). Metrics: the table
 # mambosim itself refuses old names with (lib/mambosim/metrics/metric_table.cpp), a key nested in
-# an old metrics.json object written as its dotted path; timeseries columns: README
+# an old metrics.json object written as its dotted path; timeseries columns: docs/outputs.md
 # "timeseries.csv". tests/plot_check.py holds both against the binary and scripts/check-identical.
 RENAMED_METRICS = {
     "rmse_x_m": "rmse_position_x_m", "rmse_y_m": "rmse_position_y_m", "rmse_z_m": "rmse_position_z_m",
@@ -97,7 +97,7 @@ def metrics_json_names(metrics):
     return [f"{k}.{sub}" for k, v in metrics.items() if isinstance(v, dict) for sub in v] + list(metrics)
 
 
-# Units of the parameters studies sweep most (README "Configuration"); a key ending in _deg is in
+# Units of the parameters studies sweep most (docs/configuration.md); a key ending in _deg is in
 # degrees; other keys are shown by name alone.
 PARAM_UNITS = {
     "vehicle.mass": "kg", "vehicle.inertia": "kg·m²", "vehicle.arm_length": "m", "vehicle.motor_time_constant": "s",

@@ -81,7 +81,7 @@ foreach(group paths names sizes lock signals stale merge resume io codes)
   set_tests_properties(cli_robustness_${group} PROPERTIES LABELS cli TIMEOUT 120)
 endforeach()
 
-# Bad input: errors name where they are, nothing half-runs (README "Exit codes").
+# Bad input: errors name where they are, nothing half-runs (docs/cli.md "Exit codes").
 mambosim_add_test(test_input_errors SOURCES test_input_errors.cpp DEPS mambosim::sweep LABELS config)
 # yaml-cpp directly: the archive's tree is checked against an independent YAML::Load of every shipped file.
 mambosim_add_test(test_yaml SOURCES test_yaml.cpp DEPS mambosim::sweep ${MAMBOSIM_YAML_CPP_LIBS} LABELS config)
@@ -124,6 +124,12 @@ add_test(NAME plot_figures
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_figures)
 set_tests_properties(plot_figures PROPERTIES LABELS io)
 
+# The documentation site: mkdocs build --strict over docs/ (no broken link, no page missing from the
+# nav; tests/docs_site.sh). Skipped without Debian's mkdocs, except under CI=true.
+add_test(NAME docs_site COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_site.sh ${PROJECT_SOURCE_DIR}
+                               ${CMAKE_CURRENT_BINARY_DIR}/docs_site)
+set_tests_properties(docs_site PROPERTIES LABELS docs SKIP_RETURN_CODE 77)
+
 # The library surface: install this build, build examples/custom_controller against the installed
 # package and fly it (tests/example_consumer.cmake). The static release/CI build only: the
 # sanitizer build's archives need the sanitizer runtime in every consumer.
@@ -133,5 +139,11 @@ if(MAMBOSIM_STATIC_DEPS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_consumer -DCXX=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/example_consumer.cmake)
   set_tests_properties(example_custom_controller PROPERTIES LABELS install)
+  # The README's five-minute tour, every command as shown, in a fresh directory (its last step
+  # installs this build and builds examples/custom_controller against it, hence here).
+  add_test(NAME readme_tour
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour.py $<TARGET_FILE:mambosim>
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/readme_tour)
+  set_tests_properties(readme_tour PROPERTIES LABELS "docs;install" TIMEOUT 900)
 endif()
 mambosim_add_test(test_sense SOURCES test_sense.cpp DEPS mambosim::scenario LABELS physics)

@@ -1,4 +1,4 @@
-# The command line on bad input (README "Exit codes"): each case's exit code, that stderr names
+# The command line on bad input (docs/cli.md "Exit codes"): each case's exit code, that stderr names
 # where the problem is, and that nothing was written. Run by ctest with -DMAMBOSIM=... -DSOURCE=...
 # -DWORK=... (a scratch directory, emptied first).
 file(REMOVE_RECURSE ${WORK})

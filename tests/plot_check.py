@@ -8,8 +8,8 @@ the pid_mass_wind sweep and a small tune (the plant mass under TG-ELQR, 6 evalua
 run, sweep and tune figures as PNG and PDF; checks each file
 exists, is not trivially small and has a valid PNG / PDF header; checks the default labels say
 what differs between the runs; and checks bad input exits 2 writing nothing. scripts/plot_runs.py
-draws the runs too. Both scripts refuse a name of before the renames (README "Renamed in this
-version": a --metric option, a run, sweep or tune directory written with the old names) naming
+draws the runs too. Both scripts refuse a name of before the renames (CHANGELOG.md "Renamed":
+a --metric option, a run, sweep or tune directory written with the old names) naming
 the new one, and plot.py's rename tables say what mambosim and scripts/check-identical say.
 """
 import contextlib

@@ -19,7 +19,7 @@ namespace {
 using testing::LoadShipped;
 using testing::MamboParams;
 
-// The Mambo's coefficients as derived in the README (rotor geometry, blade-element theory).
+// The Mambo's coefficients as derived in docs/hardware-like.md (rotor geometry, blade-element theory).
 AeroParams MamboAero() {
   AeroParams a;
   a.rotor_drag = 6.96e-7;

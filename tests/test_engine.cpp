@@ -149,7 +149,7 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
   constexpr double kTightGap = 1e-7;
   EXPECT_LT(MaxPositionGap(tight_adams.sim, tight_bdf.sim), kTightGap);
   // and every default-tolerance run stays within 1 mm of the tight reference over 25 s of
-  // closed-loop flight (the stated engine accuracy bound, README "Accuracy"),
+  // closed-loop flight (the stated engine accuracy bound, docs/performance.md),
   constexpr double kDefaultGap = 1e-3;
   const double gap_adams = MaxPositionGap(nominal.sim, tight_bdf.sim);
   const double gap_bdf = MaxPositionGap(nominal_bdf.sim, tight_bdf.sim);
@@ -169,7 +169,7 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
 INSTANTIATE_TEST_SUITE_P(Controllers, EngineAccuracy, ::testing::Values("pid", "tgelqr"));
 
 TEST(Engine, TheSmallestShippedMetricIsIntegrationAccurate) {
-  // GIVEN the most integration-sensitive figure of the README's table: TG-ELQR with integral
+  // GIVEN the most integration-sensitive figure of the paper table (docs/paper.md): TG-ELQR with integral
   // action on the yawing circle, ~9 µm RMSE (restarting CVODE for quaternion drift once made
   // it 0.46 mm of integration error)
   const ScenarioConfig c = LoadShipped("circle_yaw", "tgelqr_integral");

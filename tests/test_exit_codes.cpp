@@ -1,4 +1,4 @@
-// The exception a command ends with becomes one exit code of the README "Exit codes" table
+// The exception a command ends with becomes one exit code of the docs/cli.md "Exit codes" table
 // (apps/mambosim/exit_code.cpp). Exit 3, internal error, is what a bug ends in: no input reaches
 // it (tests/cli_robustness.sh makes every other code happen through the command line), so the
 // mapping is proved here, with the exceptions the code really throws: a failed MAMBOSIM_CHECK, a

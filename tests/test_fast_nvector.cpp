@@ -170,7 +170,7 @@ TEST_P(FastNVector, AvxKernelsGiveTheBaselineBits) {
 // The one-pass error weights round like cvEwtSetSS' four passes (|y|, ·rtol, +atol, 1/·, here
 // with SUNDIALS' own serial kernels), in either build: bit for bit.
 TEST_P(FastNVector, ErrorWeightsRoundLikeCvodesFourPasses) {
-  const double rtol = 1e-6, atol = 1e-8;  // integrator.rtol and .atol by default (README: Configuration)
+  const double rtol = 1e-6, atol = 1e-8;  // integrator.rtol and .atol by default (docs/configuration.md)
   N_Vector y = ref_[0], scratch = ref_[2], expected = ref_[3], got = fast_[3];
   N_VAbs(y, scratch);
   N_VScale(rtol, scratch, scratch);

@@ -161,14 +161,14 @@ TEST(MetricTable, SummaryColumnsAreTheTablesSummaryMetrics) {
     EXPECT_EQ(std::stod(row[i]), Expected(r).at(header[i])) << header[i];
 }
 
-TEST(MetricTable, TheReadmeDocumentsEveryMetric) {
-  // The README's metrics table is where a user looks a name up: every metric has its row.
-  std::ifstream in(std::string(MAMBOSIM_SOURCE_DIR) + "/README.md");
+TEST(MetricTable, TheDocumentationDocumentsEveryMetric) {
+  // docs/outputs.md's metrics table is where a user looks a name up: every metric has its row.
+  std::ifstream in(std::string(MAMBOSIM_SOURCE_DIR) + "/docs/outputs.md");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string readme = ss.str();
   for (const MetricDef& m : MetricTable())
-    EXPECT_NE(readme.find(std::string("| `") + m.name + "` |"), std::string::npos) << m.name << " has no README row";
+    EXPECT_NE(readme.find(std::string("| `") + m.name + "` |"), std::string::npos) << m.name << " has no row in docs/outputs.md";
 }
 
 }  // namespace

@@ -161,7 +161,7 @@ TEST(TimeseriesColumns, EachNamedColumnHoldsTheFieldItsNameSays) {
   std::istringstream hs(head), rs(row);
   for (std::string h, v; std::getline(hs, h, ',') && std::getline(rs, v, ',');) at[h] = std::stod(v);
   // THEN the columns named after w_B, rotor_speed and the estimate's w_B hold exactly those
-  // (README "timeseries.csv"; renamed from p q r, w1..w4, est_p..r), and the old names are gone
+  // (docs/outputs.md "timeseries.csv"; renamed from p q r, w1..w4, est_p..r), and the old names are gone
   const std::map<std::string, double> want = {
       {"wx_B", 0.11},          {"wy_B", -0.22},         {"wz_B", 0.33},          {"rotor_speed1", 401.0},
       {"rotor_speed2", 402.0}, {"rotor_speed3", 403.0}, {"rotor_speed4", 404.0}, {"cmd1", 101.0},

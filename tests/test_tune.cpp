@@ -206,7 +206,7 @@ TEST_F(TuneTest, BadTuneFilesNameFileKeyAndLine) {
        "objective: {metric: rmse, failure_value: 10}\n"
        "optimizer: {algorithm: sbplx, max_evaluations: 5}\nheld_out: {seed: 4}\n",
        4, "objective.metric", "unknown metric rmse (known: rmse_position_x_m,"},
-      // An old name (README "Renamed in this version") is refused, naming today's.
+      // An old name (CHANGELOG.md "Renamed") is refused, naming today's.
       {"sweep: runs.yaml\nparameters:\n  vehicle.mass: {min: 0.04, max: 0.09}\n"
        "objective: {metric: rmse_3d_m, failure_value: 10}\n"
        "optimizer: {algorithm: sbplx, max_evaluations: 5}\nheld_out: {seed: 4}\n",

@@ -132,7 +132,7 @@ void AddSweepCommands(CLI::App& app) {
   };
   auto sa = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a parameter sweep (grid and/or seeded random samples) in parallel");
-  sweep->add_option("sweep", sa->file, "Sweep YAML file (README: Parameter sweeps)")->required();
+  sweep->add_option("sweep", sa->file, "Sweep YAML file (docs/sweeps.md)")->required();
   sweep->add_option("--jobs,-j", sa->jobs, "Parallel runs (default: all cores); results do not depend on it")
       ->check(CLI::Range(0, kMaxJobs));
   sweep->add_option("--out", sa->out, "Output directory (default sweeps/<name>, or sweeps/<name>-shard-K-of-N)")
@@ -204,7 +204,7 @@ void AddSweepCommands(CLI::App& app) {
       "sweeps (sweep.json fingerprints) and run ids present in two directories; lists missing run ids\n"
       "(sweep --resume --out DIR then runs just those).\n"
       "Exit codes: 0 every run present and completed; 1 runs missing or not completed; 2 mismatched shards,\n"
-      "or --out holds another sweep; 4 I/O error or --out in use (README: Exit codes).");
+      "or --out holds another sweep; 4 I/O error or --out in use (docs/cli.md: Exit codes).");
   merge->callback([ma] {
     const SweepOutcome r = MergeSweeps(ma->dirs, ma->out);
     fmt::print("merged {} directories: {} of {} runs; {}\n  summary: {}\n", ma->dirs.size(), r.rows, r.total,

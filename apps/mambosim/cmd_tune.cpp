@@ -25,7 +25,7 @@ void AddTuneCommands(CLI::App& app) {
   };
   auto ta = std::make_shared<TuneArgs>();
   CLI::App* tune = app.add_subcommand("tune", "Tune parameters with an NLopt optimiser over the statistics of a sweep's runs");
-  tune->add_option("tune", ta->file, "Tune YAML file (README: Tuning)")->required();
+  tune->add_option("tune", ta->file, "Tune YAML file (docs/sweeps.md: Tuning)")->required();
   tune->add_option("--jobs,-j", ta->jobs, "Parallel runs of each evaluation (default: all cores); results do not depend on it")
       ->check(CLI::Range(0, kMaxJobs));
   tune->add_option("--out", ta->out, "Output directory (default tunes/<name>)")->check(kNonEmpty);

@@ -1,5 +1,5 @@
 #pragma once
-// Exit codes (README "Exit codes"), and the one place an exception a command ends with becomes a
+// Exit codes (docs/cli.md "Exit codes"), and the one place an exception a command ends with becomes a
 // message and one of them:
 //   0 success; 1 a run ended early / a regression failed / a sweep had failing runs;
 //   2 bad input (configuration or command line); 3 internal error; 4 I/O error (disk full, permission

@@ -26,7 +26,7 @@ enum class CvodeRestart {
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::kAdams;
-  CvodeRestart restart = CvodeRestart::kContinue;  // chosen by measurement: README "Performance"
+  CvodeRestart restart = CvodeRestart::kContinue;  // chosen by measurement: docs/performance.md
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;        // s; 0 = no limit

@@ -1,7 +1,7 @@
 #pragma once
 /// Failures of the machine rather than of the input: a file system that refuses a write (disk
 /// full, permission denied, read-only), an output directory another process is writing, and an
-/// interruption by a signal. The command line gives each its own exit code (README "Exit codes").
+/// interruption by a signal. The command line gives each its own exit code (docs/cli.md "Exit codes").
 
 #include <atomic>
 #include <stdexcept>

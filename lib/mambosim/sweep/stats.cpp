@@ -251,7 +251,7 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
       acc.back().g.values = key;
     }
     Acc& a = acc[it->second];
-    const bool completed = RanToEnd(f[status_col]);  // completed, or landed (README "Statistics")
+    const bool completed = RanToEnd(f[status_col]);  // completed, or landed (docs/sweeps.md "Statistics")
     ++a.g.runs;
     ++s.runs;
     a.g.completed += completed ? 1 : 0;

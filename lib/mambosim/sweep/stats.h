@@ -1,5 +1,5 @@
 #pragma once
-/// Statistics of a sweep's runs per group of parameter values (README "Statistics"): counts,
+/// Statistics of a sweep's runs per group of parameter values (docs/sweeps.md "Statistics"): counts,
 /// completion, and per metric the distribution over the completed runs, with the metrics of the
 /// runs that did not complete reported apart, and a ranking that counts failures first.
 
@@ -70,7 +70,7 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
 /// its group look better.
 void RankGroups(std::vector<GroupStats>& groups, const std::string& rank_metric);
 
-/// stats.csv: one row per group and metric (see README "Statistics").
+/// stats.csv: one row per group and metric (see docs/sweeps.md "Statistics").
 std::string StatsCsv(const SweepStats& s);
 
 /// The statistics as JSON, numbers in shortest round-trip form (null when not finite).

@@ -212,7 +212,7 @@ std::vector<double> ResolvedNumbers(const std::string& resolved_yaml, const std:
 }
 
 /// The base value of every `{scale: ...}` parameter, from the base scenario resolved with the
-/// fixed controller and overrides (README "Parameter sweeps").
+/// fixed controller and overrides (docs/sweeps.md).
 void ResolveScaleBases(SweepSpec& spec, const std::vector<std::string>& search_dirs) {
   bool any = false;
   for (const auto& p : spec.random) any = any || p.scale;

@@ -1,7 +1,7 @@
 #pragma once
 /// Sweep files: a base scenario and parameters (any dotted config key, or `controller`) as grids
 /// and/or seeded random samples; parsing with strict validation and expansion into runs
-/// (docs/design.md §9, README "Parameter sweeps").
+/// (docs/design.md §9, docs/sweeps.md).
 ///
 /// Expansion order (the run ids): grid blocks in file order; inside a block, the cartesian product
 /// with the first-listed parameter varying slowest and the last fastest (nested loops in file
@@ -18,7 +18,7 @@
 
 namespace mambosim {
 
-/// The most runs a sweep may have (README "Parameter sweeps"; sweep.cpp says why).
+/// The most runs a sweep may have (docs/sweeps.md; sweep.cpp says why).
 inline constexpr int kMaxSweepRuns = 100'000;
 
 /// One swept key with its grid values, each as YAML text (numbers in shortest round-trip form).

@@ -1,5 +1,5 @@
 #pragma once
-/// Tuning (README "Tuning"): controller (or any numeric config) parameters chosen by a seeded,
+/// Tuning (docs/sweeps.md "Tuning"): controller (or any numeric config) parameters chosen by a seeded,
 /// derivative-free NLopt optimiser to minimise an objective over the statistics of a sweep's runs;
 /// every evaluation is a sweep (lib/mambosim/sweep) flown in parallel, a journal (history.csv) lets an
 /// interrupted tune resume, and the best and the initial parameters are compared on held-out
