@@ -20,7 +20,7 @@
 #include <string>
 
 #include <mambosim/scenario/config.h>
-#include <mambosim/io/timeseries.h>
+#include <mambosim/sim/timeseries.h>
 #include <mambosim/model/allocator.h>
 #include <mambosim/model/vehicle.h>
 

@@ -1,17 +1,17 @@
 # One target per module; dependencies point one way (docs/contributing.md, "Module dependencies"):
-# math ← model ← control ← metrics ← sim ← scenario ← sweep ← tune, with io (file formats, on
-# metrics) under scenario, trajectory (math) under control, and integrate (math + SUNDIALS, not
-# the model) under metrics (whose table reads CVODE's counters) and sim.
-# sense (sensors and estimators, on model) sits under metrics and sim.
+# math ← model ← control ← sim ← metrics ← scenario ← sweep ← tune, with io (file formats, on
+# math) under sim, trajectory (math) under control, integrate (math + SUNDIALS, not the model)
+# under sim and metrics (whose table reads CVODE's counters), and sense (sensors and estimators,
+# on model) under sim.
 add_subdirectory(mambosim/math)
 add_subdirectory(mambosim/model)
 add_subdirectory(mambosim/sense)
 add_subdirectory(mambosim/integrate)
 add_subdirectory(mambosim/trajectory)
 add_subdirectory(mambosim/control)
-add_subdirectory(mambosim/metrics)
-add_subdirectory(mambosim/sim)
 add_subdirectory(mambosim/io)
+add_subdirectory(mambosim/sim)
+add_subdirectory(mambosim/metrics)
 add_subdirectory(mambosim/scenario)
 add_subdirectory(mambosim/sweep)
 add_subdirectory(mambosim/tune)

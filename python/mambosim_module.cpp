@@ -16,7 +16,7 @@
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
 #include <mambosim/io/text_file.h>
-#include <mambosim/io/timeseries.h>
+#include <mambosim/sim/timeseries.h>
 #include <mambosim/sweep/runner.h>
 #include <mambosim/sweep/sweep.h>
 

@@ -147,3 +147,8 @@ if(MAMBOSIM_STATIC_DEPS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set_tests_properties(readme_tour PROPERTIES LABELS "docs;install" TIMEOUT 900)
 endif()
 mambosim_add_test(test_sense SOURCES test_sense.cpp DEPS mambosim::scenario LABELS physics)
+# Tests beside their module (lib/mambosim/<module>/test/).
+mambosim_add_test(test_timeseries_columns SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/sim/test/test_timeseries_columns.cpp
+                  DEPS mambosim::sim LABELS io)
+mambosim_add_test(test_simulator SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/sim/test/test_simulator.cpp
+                  DEPS mambosim::scenario LABELS physics)

@@ -1,3 +1,3 @@
 mambosim_add_library(control
-  SOURCES pid.cpp flatness.cpp care.cpp error_state.cpp attitude.cpp tgelqr.cpp registry.cpp
+  SOURCES pid.cpp command.cpp flatness.cpp care.cpp error_state.cpp attitude.cpp tgelqr.cpp registry.cpp
   DEPS mambosim::model mambosim::trajectory PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS})

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include <mambosim/control/command.h>
 #include <mambosim/control/flatness.h>
 #include <mambosim/model/allocator.h>
 #include <mambosim/model/vehicle.h>
@@ -30,6 +31,15 @@ class Controller {
   /// computing it again. Returns what Step(t, x, ref.flat) returns, bit for bit.
   virtual Wrench StepWithFlatState(double t, const State& x, const FlatReference& ref) {
     return Step(t, x, ref.flat);
+  }
+  /// The level this controller commands at (control/command.h): kWrench, Step's wrench, unless
+  /// it says otherwise; the engine flies a higher level through the FCS's inner loops and a
+  /// lower one past the mixer.
+  virtual CommandLevel level() const { return CommandLevel::kWrench; }
+  /// One step at level(): by default Step's wrench. A controller of another level overrides this
+  /// (and gives Step the wrench its command makes, or throws if it has none).
+  virtual Command StepCommand(double t, const State& x, const FlatReference& ref) {
+    return WrenchCommand(StepWithFlatState(t, x, ref));
   }
   /// What the allocator made of the wrench the last Step returned (the motor commands and whether
   /// they saturated), before the next Step: the input of an anti-windup that needs to know. The

@@ -27,6 +27,42 @@ struct PidParams {
   double thrust_limit_fraction = 0.92;  // |F| ≤ 4 · fraction · max rotor thrust (1.20204 N)
 };
 
+/// The Simulink FCS's attitude loop: PID on roll and pitch (forward-Euler integrators, clamped,
+/// with the anti-windup feedback of their delayed output), PD on yaw, derivative on the body
+/// rates (docs/design.md §5.1). PidController is its position loop on top of this; the attitude
+/// command level (control/command.h) flies it alone.
+class SimulinkAttitudeLoop {
+ public:
+  explicit SimulinkAttitudeLoop(const PidParams& gains) : p_(gains) {}
+  /// τ_B for the attitude references, from the state's ZYX Euler angles and body rates.
+  Vector3d Torque(const Vector3d& euler, const Vector3d& w_B, double roll_ref, double pitch_ref, double yaw_ref);
+  void Reset();
+
+ private:
+  // Simulink Discrete-Time Integrator, forward Euler, saturated, with the anti-windup input
+  // e − k_aw · (its output one step earlier).
+  struct Integrator {
+    double state = 0.0;        // x[k]
+    double prev_output = 0.0;  // y[k−1]
+  };
+  double StepIntegrator(Integrator& integ, double error) const;
+
+  PidParams p_;
+  Integrator pitch_integrator_, roll_integrator_;
+};
+
+/// Roll and pitch references (rad) and the thrust magnitude (N, along −z_B).
+struct AttitudeSetpoint {
+  double roll = 0.0, pitch = 0.0, thrust = 0.0;
+};
+
+/// The Simulink FCS's position loop: the heading-frame position error (saturated) through a PD
+/// with the derivative on the body-frame velocity → roll and pitch references; the altitude PD
+/// with the hover feed-forward −m g (model's mass), saturated at ±thrust_limit → the thrust.
+/// `euler`: the state's ZYX angles.
+AttitudeSetpoint SimulinkPositionLoop(const PidParams& gains, const VehicleParams& model, double thrust_limit,
+                                      const State& x, const Vector3d& euler, const Vector3d& p_ref);
+
 class PidController final : public Controller {
  public:
   /// `model` is the controller's view of the vehicle (mass for the hover feed-forward and the
@@ -47,18 +83,10 @@ class PidController final : public Controller {
   double thrust_limit() const { return thrust_limit_; }
 
  private:
-  // Simulink Discrete-Time Integrator, forward Euler, saturated, with the anti-windup input
-  // e − k_aw · (its output one step earlier).
-  struct Integrator {
-    double state = 0.0;        // x[k]
-    double prev_output = 0.0;  // y[k−1]
-  };
-  double StepIntegrator(Integrator& integ, double error) const;
-
   PidParams params_;
   VehicleParams model_;
   double thrust_limit_;        // N
-  Integrator pitch_integrator_, roll_integrator_;
+  SimulinkAttitudeLoop attitude_;
 };
 
 }  // namespace mambosim

@@ -1,1 +1,1 @@
-mambosim_add_library(metrics SOURCES metrics.cpp metric_table.cpp DEPS mambosim::control mambosim::sense mambosim::integrate PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS})
+mambosim_add_library(metrics SOURCES metrics.cpp metric_table.cpp DEPS mambosim::sim mambosim::integrate PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS})

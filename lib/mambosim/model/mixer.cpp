@@ -19,6 +19,10 @@ Vector4d Mixer::CommandsFromThrusts(const Vector4d& rotor_thrusts) const {
   return rotor_thrusts / (vehicle_.thrust_coefficient * vehicle_.command_to_speed_sq);
 }
 
+Vector4d Mixer::ThrustsFromCommands(const Vector4d& cmd) const {
+  return cmd * (vehicle_.thrust_coefficient * vehicle_.command_to_speed_sq);
+}
+
 Wrench Mixer::WrenchFromThrusts(const Vector4d& rotor_thrusts) const {
   const Vector4d u = allocation_ * rotor_thrusts;
   return Wrench{u[0], Vector3d(u[1], u[2], u[3])};

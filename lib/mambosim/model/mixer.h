@@ -17,6 +17,9 @@ class Mixer {
   /// Motor commands (unsaturated) that produce per-rotor thrusts T in steady state.
   Vector4d CommandsFromThrusts(const Vector4d& rotor_thrusts) const;
 
+  /// Per-rotor thrusts that commands produce in steady state: T = b c cmd.
+  Vector4d ThrustsFromCommands(const Vector4d& cmd) const;
+
   /// The wrench the (unsaturated) per-rotor thrusts produce: the forward map M T.
   Wrench WrenchFromThrusts(const Vector4d& rotor_thrusts) const;
 

@@ -117,4 +117,30 @@ void DrydenTurbulence::Step() {
   current_I_ = R_I_turb_ * CurrentUvw();
 }
 
+MilSpecWind::MilSpecWind(const WindParams& params, const Vector3d& extra_I, double ts)
+    : p_(params), extra_I_(extra_I), ts_(ts), airspeed_(FrozenFieldAirspeed(params)) {
+  if (p_.dryden) {
+    turbulence_.emplace(*p_.dryden, airspeed_, ts_, TurbulenceAxes(p_.mean_I));
+    turbulence_k_ = turbulence_->current_I();
+    turbulence_->Step();
+    turbulence_next_ = turbulence_->current_I();
+  }
+}
+
+void MilSpecWind::Advance(long k) {
+  if (turbulence_ && k > 0) {
+    turbulence_k_ = turbulence_next_;
+    turbulence_->Step();
+    turbulence_next_ = turbulence_->current_I();
+  }
+  t_k_ = static_cast<double>(k) * ts_;
+}
+
+Vector3d MilSpecWind::VelocityAt(double t, const Vector3d& /*p_I*/) const {
+  Vector3d w_I = extra_I_ + p_.mean_I;
+  if (p_.gust) w_I += GustVelocity(*p_.gust, airspeed_, t);
+  if (turbulence_) w_I += turbulence_k_ + ((t - t_k_) / ts_) * (turbulence_next_ - turbulence_k_);
+  return w_I;
+}
+
 }  // namespace mambosim

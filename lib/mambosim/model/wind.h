@@ -93,4 +93,33 @@ class DrydenTurbulence {
   Vector3d current_I_ = Vector3d::Zero();
 };
 
+/// A wind field the engine samples: advanced once per control period, read anywhere inside it.
+class WindField {
+ public:
+  virtual ~WindField() = default;
+  /// Moves the field to the control instant t_k = k·ts (k = 0, 1, ... in order).
+  virtual void Advance(long k) = 0;
+  /// The wind velocity in I at time t of the current period [t_k, t_k+1] at position p_I, m/s.
+  virtual Vector3d VelocityAt(double t, const Vector3d& p_I) const = 0;
+};
+
+/// The field of WindParams plus a constant `extra_I` (the disturbance's wind): mean + discrete
+/// gust (continuous in t) + Dryden turbulence, the turbulence sampled exactly at the control
+/// instants and interpolated linearly inside each period (continuous, so CVODE sees no jump).
+/// Uniform in space: a frozen field at the scale of a vehicle.
+class MilSpecWind final : public WindField {
+ public:
+  MilSpecWind(const WindParams& params, const Vector3d& extra_I, double ts);
+  void Advance(long k) override;
+  Vector3d VelocityAt(double t, const Vector3d& p_I) const override;
+
+ private:
+  WindParams p_;
+  Vector3d extra_I_;
+  double ts_, airspeed_;
+  std::optional<DrydenTurbulence> turbulence_;
+  Vector3d turbulence_k_ = Vector3d::Zero(), turbulence_next_ = Vector3d::Zero();
+  double t_k_ = 0.0;
+};
+
 }  // namespace mambosim

@@ -525,8 +525,7 @@ void VisitPid(A& a, PidParams& c) {
   });
 }
 
-const std::vector<std::pair<const char*, TimeseriesFormat>> kTimeseriesFormats = {{"csv", TimeseriesFormat::kCsv},
-                                                                                  {"npy", TimeseriesFormat::kNpy}};
+const std::vector<std::pair<const char*, TimeseriesFormat>> kTimeseriesFormats = TimeseriesFormatNames();
 const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
 
 template <class A>

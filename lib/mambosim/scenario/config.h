@@ -16,6 +16,7 @@
 #include <mambosim/control/tgelqr.h>
 #include <mambosim/io/config_error.h>
 #include <mambosim/io/timeseries.h>
+#include <mambosim/metrics/metrics.h>
 #include <mambosim/sim/engine.h>
 #include <mambosim/trajectory/min_snap.h>
 #include <mambosim/trajectory/reference.h>

@@ -7,7 +7,7 @@
 
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/scenario/config.h>
-#include <mambosim/io/timeseries.h>
+#include <mambosim/sim/timeseries.h>
 #include <mambosim/metrics/metric_table.h>
 #include <mambosim/metrics/metrics.h>
 #include <mambosim/sim/engine.h>

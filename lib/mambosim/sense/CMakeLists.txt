@@ -1,1 +1,1 @@
-mambosim_add_library(sense SOURCES sensors.cpp estimator.cpp DEPS mambosim::model)
+mambosim_add_library(sense SOURCES sensors.cpp estimator.cpp truth.cpp DEPS mambosim::model)

@@ -223,4 +223,19 @@ const State& StateEstimator::Update(const SensorReadings& r_in) {
   return x_;
 }
 
+OnboardEstimator::OnboardEstimator(const EstimatorParams& params, const SensorSuiteParams& sensors, double ts,
+                                   double gravity, double ground_z)
+    : sensors_(sensors, ts, gravity, ground_z), estimator_(params, sensors, ts, gravity, params.ground_z.value_or(ground_z)) {}
+
+const State& OnboardEstimator::Estimate(long k, const State& truth, PlantProbe& plant) {
+  readings_ = sensors_.Sample(k, truth, plant.AccelerationAt(k));
+  return estimator_.Update(readings_);
+}
+
+std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const SensorOptions& truth,
+                                         const SensorSuiteParams& sensors, double ts, double gravity, double ground_z) {
+  if (params.type == EstimatorType::kTruth) return std::make_unique<TruthEstimator>(truth);
+  return std::make_unique<OnboardEstimator>(params, sensors, ts, gravity, ground_z);
+}
+
 }  // namespace mambosim

@@ -10,12 +10,14 @@
 
 #include <array>
 #include <deque>
+#include <memory>
 #include <optional>
 
 #include <Eigen/Core>
 
 #include <mambosim/model/vehicle.h>
 #include <mambosim/sense/sensors.h>
+#include <mambosim/sense/truth.h>
 
 namespace mambosim {
 
@@ -105,5 +107,29 @@ class StateEstimator {
   Vector3d last_gyro_ = Vector3d::Zero(), last_accel_ = Vector3d::Zero();
   State x_;
 };
+
+/// The onboard path as an Estimator: the sensor suite sampled at each control instant and the
+/// flight software's estimator (StateEstimator) run on its readings.
+class OnboardEstimator final : public Estimator {
+ public:
+  /// `ground_z`: the plane the range sensor and the flow camera see (NED); the estimator measures
+  /// altitude from params.ground_z, or from that plane when it is not set.
+  OnboardEstimator(const EstimatorParams& params, const SensorSuiteParams& sensors, double ts, double gravity,
+                   double ground_z);
+  void Reset(const State& x0) override { estimator_.Reset(x0); }
+  const State& Estimate(long k, const State& truth, PlantProbe& plant) override;
+  const SensorReadings* readings() const override { return &readings_; }
+
+ private:
+  SensorSuite sensors_;
+  StateEstimator estimator_;
+  SensorReadings readings_;
+};
+
+/// The estimator `params` selects: the truth path (with `truth`'s delay and noise) for
+/// EstimatorType::kTruth, the onboard path otherwise.
+std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const SensorOptions& truth,
+                                         const SensorSuiteParams& sensors, double ts, double gravity,
+                                         double ground_z);
 
 }  // namespace mambosim

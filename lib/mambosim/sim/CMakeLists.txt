@@ -1,1 +1,1 @@
-mambosim_add_library(sim SOURCES engine.cpp DEPS mambosim::integrate mambosim::control mambosim::metrics mambosim::sense PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS})
+mambosim_add_library(sim SOURCES engine.cpp simulator.cpp status.cpp termination.cpp timeseries.cpp vec_simulator.cpp DEPS mambosim::integrate mambosim::control mambosim::sense mambosim::io PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS} Threads::Threads)

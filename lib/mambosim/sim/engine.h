@@ -11,36 +11,21 @@
 
 #include <mambosim/control/controller.h>
 #include <mambosim/control/flatness.h>
+#include <mambosim/control/pid.h>
 #include <mambosim/integrate/cvode_integrator.h>
-#include <mambosim/metrics/metrics.h>
 #include <mambosim/model/aerodynamics.h>
 #include <mambosim/model/ground.h>
 #include <mambosim/model/vehicle.h>
 #include <mambosim/model/wind.h>
 #include <mambosim/sense/estimator.h>
 #include <mambosim/sense/sensors.h>
+#include <mambosim/sense/truth.h>
+#include <mambosim/sim/sample.h>
+#include <mambosim/sim/status.h>
+#include <mambosim/sim/termination.h>
 #include <mambosim/trajectory/reference.h>
 
 namespace mambosim {
-
-/// Run ends: bounds beyond which a run is "diverged", and the ground plane for "crashed".
-struct TerminationBounds {
-  double max_position = 100.0;         // m, |p_I|
-  double max_speed = 50.0;             // m/s, |v_I|
-  double max_rate = 200.0;             // rad/s, |w_B|
-  std::optional<double> ground_z = 0.0;  // m (NED): z > ground_z is a ground strike; none = off
-};
-
-/// What the controller sees: the true state, optionally delayed by whole control periods and
-/// with white Gaussian noise (seeded; the same seed gives the same run).
-struct SensorOptions {
-  int delay_steps = 0;           // control periods (Simulink's model has one)
-  double position_noise = 0.0;   // m, 1σ per axis
-  double velocity_noise = 0.0;   // m/s
-  double attitude_noise = 0.0;   // rad, 1σ of a body-frame rotation vector
-  double rate_noise = 0.0;       // rad/s
-  std::uint64_t seed = 1;
-};
 
 /// External loads: constant force and torque, and linear body drag relative to a constant wind.
 struct DisturbanceOptions {
@@ -76,13 +61,10 @@ struct SimOptions {
   // Ground contact at bounds.ground_z (which then no longer ends a run at first touch); none = off.
   std::optional<GroundParams> ground;
   AttitudeMode reference_attitude = AttitudeMode::kHeading;  // for the logged q_ref
+  // The gains of the inner loops that fly command levels above the wrench (control/inner_loops.h):
+  // the Simulink FCS's (configs/controllers/pid.yaml); ts is the control period above.
+  PidParams inner_loops;
 };
-
-/// kLanded: the run went its full duration and ended with the vehicle on the ground (contact on).
-enum class RunStatus { kCompleted, kDiverged, kCrashed, kIntegratorFailed, kControllerFailed, kLanded };
-std::string ToString(RunStatus status);
-/// The run went its full duration (completed, or landed).
-inline bool RanToEnd(RunStatus s) { return s == RunStatus::kCompleted || s == RunStatus::kLanded; }
 
 struct SimResult {
   RunStatus status = RunStatus::kCompleted;
@@ -138,11 +120,13 @@ class ReferenceSamples {
   std::vector<FlatReference> samples_;
 };
 
-/// Fly `controller` along `ref` from x0 for options.duration on the plant. Its wrench goes through
-/// an Allocator(controller.model(), plant) (model/allocator.h): mixed with what the controller
-/// believes, clamped to the plant's command range, reported back by Allocated. `samples`, if given,
-/// must be `ref`'s (checked at t = 0); it replaces evaluating the reference and its flatness map
-/// at every step when it covers the run (ReferenceSamples::Covers), and the result is the same.
+/// Fly `controller` along `ref` from x0 for options.duration on the plant: a Simulator
+/// (sim/simulator.h) stepped with the controller's wrench at every instant. The wrench goes
+/// through an Allocator(controller.model(), plant) (model/allocator.h): mixed with what the
+/// controller believes, clamped to the plant's command range, reported back by Allocated.
+/// `samples`, if given, must be `ref`'s (checked at t = 0); it replaces evaluating the reference
+/// and its flatness map at every step when it covers the run (ReferenceSamples::Covers), and the
+/// result is the same.
 SimResult Simulate(const VehicleParams& plant, Controller& controller, const Reference& ref,
                    const State& x0, const SimOptions& options, const SampleOutput& output = {},
                    const ReferenceSamples* samples = nullptr);

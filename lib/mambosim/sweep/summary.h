@@ -12,15 +12,14 @@
 
 namespace mambosim {
 
-/// Statuses beyond RunStatus: the run's configuration was rejected, its outputs could not be
-/// written (--save-runs on a full disk, say: --resume flies it again), or anything else went wrong.
-inline constexpr const char* kStatusConfigError = "config_error";
-inline constexpr const char* kStatusIoError = "io_error";
-inline constexpr const char* kStatusError = "error";
-inline constexpr const char* kStatusCompleted = "completed";
-inline constexpr const char* kStatusLanded = "landed";
-/// The run went its full duration: completed, or landed (ended on the ground, contact on).
-inline bool RanToEnd(const std::string& status) { return status == kStatusCompleted || status == kStatusLanded; }
+/// Status names a sweep writes itself: the run's configuration was rejected, its outputs could
+/// not be written (--save-runs on a full disk, say: --resume flies it again), or anything else went
+/// wrong. One vocabulary with the engine's (sim/status.h: RunStatus, ToString, RanToEnd).
+inline const std::string kStatusConfigError = ToString(RunStatus::kConfigError);
+inline const std::string kStatusIoError = ToString(RunStatus::kIoError);
+inline const std::string kStatusError = ToString(RunStatus::kError);
+inline const std::string kStatusCompleted = ToString(RunStatus::kCompleted);
+inline const std::string kStatusLanded = ToString(RunStatus::kLanded);
 
 /// What one run of a sweep or a regression case reports. Never thrown, always a value.
 struct RunOutcome {
