@@ -150,6 +150,8 @@ py::dict Sweep(const std::string& path, const std::string& out, int jobs, const 
 }
 
 }  // namespace
+
+void BindSimulator(py::module_& m);  // simulator_binding.cpp
 }  // namespace mambosim
 
 PYBIND11_MODULE(_mambosim, m) {
@@ -183,4 +185,18 @@ PYBIND11_MODULE(_mambosim, m) {
         py::arg("save_runs"), py::arg("progress"));
   // The base columns; switched-on effects append theirs (wind_x, ...).
   m.def("timeseries_columns", [] { return TimeseriesColumns(); });
+  BindSimulator(m);
+  // The column table (sim/timeseries.h): each field's columns, unit, meaning and group.
+  m.def("timeseries_fields", [] {
+    py::list fields;
+    for (const TimeseriesField& f : TimeseriesFields()) {
+      py::dict d;
+      d["columns"] = std::vector<std::string>(f.names.begin(), f.names.begin() + f.width);
+      d["unit"] = f.unit;
+      d["meaning"] = f.meaning;
+      d["group"] = f.group == ColumnGroup::kBase ? "base" : f.group == ColumnGroup::kWind ? "wind" : "estimation";
+      fields.append(d);
+    }
+    return fields;
+  });
 }

@@ -51,6 +51,12 @@ if(MAMBOSIM_BUILD_PYTHON)
             MAMBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
             ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py)
   set_tests_properties(python_bindings PROPERTIES LABELS python)
+  # The stepping API (Simulator, MamboEnv, VecSimulator) and the column table.
+  add_test(NAME python_stepping
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${MAMBOSIM_PYTHON_DIR} MAMBOSIM=$<TARGET_FILE:mambosim>
+            MAMBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
+            ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_stepping.py)
+  set_tests_properties(python_stepping PROPERTIES LABELS python)
 endif()
 
 # Every docs/design.md §N citation names an existing section; nothing points outside the repository.

@@ -21,7 +21,8 @@ import os
 from . import _mambosim
 
 __all__ = ["ConfigError", "Scenario", "RunResult", "SweepResult", "load", "validate", "run", "sweep",
-           "read_timeseries", "TIMESERIES_COLUMNS"]
+           "read_timeseries", "TIMESERIES_COLUMNS", "TIMESERIES_TABLE",
+           "Simulator", "VecSimulator", "COMMAND_LEVELS"]
 
 
 class ConfigError(ValueError):
@@ -37,6 +38,9 @@ class ConfigError(ValueError):
 
 
 TIMESERIES_COLUMNS = tuple(_mambosim.timeseries_columns())
+# The column table (docs/timeseries-columns.md): {column: (unit, meaning, group)}, every group's columns.
+TIMESERIES_TABLE = {c: (f["unit"], f["meaning"], f["group"])
+                    for f in _mambosim.timeseries_fields() for c in f["columns"]}
 
 
 def _yaml_value(value):
@@ -135,7 +139,9 @@ def run(scenario, controller=None, overrides=None, out=None):
 def read_timeseries(path):
     """A written time series as {column: NumPy float64 array}, like RunResult.timeseries: `path` is
     a timeseries.csv, a timeseries.npy (output.format: npy) or a run directory holding one of them.
-    Both formats give the same doubles (the CSV's numbers are shortest round-trip text)."""
+    Both formats give the same doubles (the CSV's numbers are shortest round-trip text). Every
+    column must be one of TIMESERIES_TABLE's (docs/timeseries-columns.md): a file of another
+    version says so."""
     import numpy as np
     p = os.fspath(path)
     if os.path.isdir(p):
@@ -145,11 +151,20 @@ def read_timeseries(path):
         data = np.load(p, allow_pickle=False)
         if data.dtype.names is None:
             raise ValueError(f"{p}: not a mambosim time series (no named columns)")
+        _check_columns(p, data.dtype.names)
         return {name: np.ascontiguousarray(data[name], dtype=np.float64) for name in data.dtype.names}
     with open(p, newline="") as f:
         header = next(csv.reader(f))
+        _check_columns(p, header)
         rows = np.array([[float(v) for v in r] for r in csv.reader(f)], dtype=np.float64).reshape(-1, len(header))
     return {name: rows[:, i].copy() for i, name in enumerate(header)}
+
+
+def _check_columns(path, names):
+    unknown = [n for n in names if n not in TIMESERIES_TABLE]
+    if unknown:
+        raise ValueError(f"{path}: not a time series of this version: unknown column(s) {', '.join(unknown)} "
+                         f"(known: {', '.join(TIMESERIES_TABLE)}; docs/timeseries-columns.md)")
 
 
 def _column(values):
@@ -188,3 +203,71 @@ def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, save_runs=Fals
     raw = _mambosim.sweep(os.fspath(sweep_file), os.fspath(out) if out is not None else "", int(jobs),
                           shard or "", bool(resume), bool(save_runs), bool(progress))
     return SweepResult(raw, os.path.dirname(raw["summary_path"]))
+
+
+# The stepping API (docs/stepping.md). Command levels, from the motors up; each takes 4 numbers:
+# motors (cmd1..cmd4), rotor_speeds (rad/s), wrench (F N, tau_B N m), thrust_rates (F, p q r
+# rad/s), attitude (F, roll pitch yaw rad), velocity (v_I m/s NED, yaw), position (p_I m NED, yaw).
+COMMAND_LEVELS = tuple(_mambosim.COMMAND_LEVELS)
+OBSERVATION_SIZE = _mambosim.OBSERVATION_SIZE  # estimate p v q(wxyz) w (13), reference p v a yaw (10)
+STATE_SIZE = _mambosim.STATE_SIZE  # true p v q(wxyz) w rotor_speed (17)
+
+
+def _scenario(scenario, controller=None, overrides=None):
+    if isinstance(scenario, Scenario):
+        if controller is not None or overrides:
+            raise ValueError("pass controller and overrides to load(), not with a Scenario")
+        return scenario
+    return load(scenario, controller, overrides)
+
+
+class Simulator:
+    """One vehicle of a scenario stepped at its control rate: obs = sim.reset(), then
+    obs = sim.step(action) with the 4 numbers of `level` (COMMAND_LEVELS). An observation is a
+    dict: t (s), state (the true state, 17), estimate (what a controller sees, 13), reference (10),
+    motor_cmd, done, status ("running", or how the run ended) and message. `seed` reseeds every
+    noise source (sensors, turbulence); None keeps the scenario's seeds. The same commands give
+    the same flight as `run` bit for bit (the batch engine steps this same loop). The
+    controller named by the scenario is not used: the mixing model is its `model`."""
+
+    def __init__(self, scenario, seed=None, level="wrench", controller=None, overrides=None):
+        self.scenario = _scenario(scenario, controller, overrides)
+        self._sim = _mambosim.Simulator(self.scenario._config, seed, level)
+
+    def reset(self, seed=None):
+        """Back to t = 0 (reseeded if `seed` is given); returns the first observation."""
+        return self._sim.reset(seed)
+
+    def step(self, action):
+        """Apply `action` (4 numbers at the level) over one control period; the next observation."""
+        return self._sim.step(action)
+
+    level = property(lambda self: self._sim.level)
+    control_period = property(lambda self: self._sim.control_period, doc="s")
+    duration = property(lambda self: self._sim.duration, doc="s")
+
+
+class VecSimulator:
+    """n vehicles of one scenario stepped together on C++ threads (the GIL released): obs =
+    vec.reset() is an (n, OBSERVATION_SIZE) array; obs, reward, terminated, truncated =
+    vec.step(actions) with actions (n, 4) at `level`. Vehicle i is seeded with seed + i. reward is
+    -|p - p_ref| (m) of the true position; terminated: the run ended early (crashed, diverged,
+    failed); truncated: it went its full duration. An ended vehicle stays as it is until reset()."""
+
+    def __init__(self, scenario, n, seed=0, level="wrench", threads=0, controller=None, overrides=None):
+        self.scenario = _scenario(scenario, controller, overrides)
+        self._vec = _mambosim.VecSimulator(self.scenario._config, int(n), int(seed), level, int(threads))
+        self.level = level
+
+    def reset(self):
+        return self._vec.reset()
+
+    def step(self, actions):
+        return self._vec.step(actions)
+
+    def states(self):
+        """The true states, (n, STATE_SIZE)."""
+        return self._vec.states()
+
+    def __len__(self):
+        return len(self._vec)
