@@ -19,6 +19,7 @@ nav:
       - Configuration: configuration.md
       - "Hardware-like plant": hardware-like.md
       - Outputs and metrics: outputs.md
+      - "Time series columns": timeseries-columns.md
       - "Sweeps, statistics, tuning": sweeps.md
       - Studies: studies.md
       - On a cluster: cluster.md
@@ -26,6 +27,7 @@ nav:
   - APIs:
       - Python: python.md
       - "C++": cpp-api.md
+      - "Stepping, command levels, VecSimulator": stepping.md
   - Development:
       - Design: design.md
       - Contributing: contributing.md
