@@ -27,6 +27,7 @@ include(cmake/MambosimHelpers.cmake)
 include(cmake/MambosimDeps.cmake)
 
 add_subdirectory(lib)
+add_subdirectory(viewer)
 add_subdirectory(apps/mambosim)
 if(MAMBOSIM_BUILD_PYTHON)
   add_subdirectory(python)

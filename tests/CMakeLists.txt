@@ -136,6 +136,15 @@ add_test(NAME docs_site COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_site.sh ${PROJE
                                ${CMAKE_CURRENT_BINARY_DIR}/docs_site)
 set_tests_properties(docs_site PROPERTIES LABELS docs SKIP_RETURN_CODE 77)
 
+# mambosim view in a real browser: Debian's headless Chromium opens the page of two runs and of a
+# hardware-like run with its estimator (tests/viewer_browser_check.py, viewer_browser.js): no
+# console error, nothing fetched, every run loaded, the canvas not blank, the slider moving each
+# vehicle to where its time series says; the screenshots stay in viewer_browser/.
+add_test(NAME viewer_browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser_check.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR} ${MAMBOSIM_VIEWER_NODE_MODULES} ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+set_tests_properties(viewer_browser PROPERTIES LABELS viewer TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # The library surface: install this build, build examples/custom_controller against the installed
 # package and fly it (tests/example_consumer.cmake). The static release/CI build only: the
 # sanitizer build's archives need the sanitizer runtime in every consumer.

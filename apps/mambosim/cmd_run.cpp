@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "run_labels.h"
 #include <mambosim/scenario/output.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
@@ -50,7 +51,7 @@ const std::vector<CompareRow>& CompareRows() {
   static const std::vector<CompareRow> kRows = [] {
     std::vector<CompareRow> rows;
     for (const MetricDef& m : MetricTable())
-      if (m.compare)
+      if (m.compare || m.group == MetricGroup::kEstimation)
         rows.push_back({*m.unit ? fmt::format("{} [{}]", m.label, m.unit) : m.label, m.name, 1.0, m.digits});
     rows.push_back({"wall time [ms]", "wall_time_s", 1e3, 4});
     return rows;
@@ -60,7 +61,7 @@ const std::vector<CompareRow>& CompareRows() {
 
 /// What compare shows of one run directory, read from its metrics.json.
 struct ComparedRun {
-  std::string controller, status;
+  std::string scenario, controller, status;
   std::vector<double> values;  // CompareRows() order; NaN where the run has none (null)
 };
 
@@ -90,8 +91,8 @@ ComparedRun ReadMetrics(const std::string& dir) {
       throw ConfigError(p, 0, k, fmt::format("written before this version's metric renames ({} is now {}): fly the run again", old, now));
   }
   ComparedRun r;
-  for (const char* key : {"controller", "status"}) {
-    std::string& out = std::string(key) == "controller" ? r.controller : r.status;
+  for (const char* key : {"scenario", "controller", "status"}) {
+    std::string& out = std::string(key) == "scenario" ? r.scenario : std::string(key) == "controller" ? r.controller : r.status;
     out = "?";
     if (!j.contains(key) || j[key].is_null()) continue;
     if (!j[key].is_string()) throw ConfigError(p, 0, key, fmt::format("expected a string, got {}", JsonType(j[key])));
@@ -109,51 +110,17 @@ ComparedRun ReadMetrics(const std::string& dir) {
   return r;
 }
 
-// A label per run directory: its controller, then every resolved.yaml key whose value differs
-// between the runs (keys inside the controller section only when the controllers are the same);
-// numbered when two runs are configured alike. A run without resolved.yaml is labelled by its
-// controller alone. scripts/plot.py labels its curves the same way.
-std::vector<std::string> DefaultLabels(const std::vector<std::string>& dirs, const std::vector<ComparedRun>& m) {
-  std::vector<std::map<std::string, std::string>> flat;
-  std::vector<std::string> keys;
-  for (const auto& d : dirs) {
-    std::map<std::string, std::string> f;
-    const fs::path resolved = fs::path(d) / "resolved.yaml";
-    if (fs::exists(resolved))
-      for (auto& [k, v] : yaml::FlattenFile(resolved.string())) {
-        if (!f.count(k) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
-        f[k] = v;
-      }
-    flat.push_back(std::move(f));
-  }
-  std::set<std::string> controllers;
-  for (const auto& r : m) controllers.insert(r.controller);
-  std::sort(keys.begin(), keys.end());
-  std::vector<std::string> differ;
-  for (const auto& k : keys) {
-    if (k == "name" || (controllers.size() > 1 && k.rfind("controller.", 0) == 0)) continue;
-    std::set<std::string> values;
-    for (const auto& f : flat) values.insert(f.count(k) ? f.at(k) : "");
-    if (values.size() > 1) differ.push_back(k);
-  }
-  std::vector<std::string> labels;
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    std::string l = m[i].controller;
-    for (const auto& k : differ) l += fmt::format(", {}={}", k, flat[i].count(k) ? flat[i].at(k) : "");
-    labels.push_back(l);
-  }
-  if (std::set<std::string>(labels.begin(), labels.end()).size() < labels.size())
-    for (std::size_t i = 0; i < labels.size(); ++i) labels[i] += fmt::format(" #{}", i + 1);
-  return labels;
-}
-
 // Side-by-side table of metrics.json files; the last column is the ratio first/last when two.
 void Compare(const std::vector<std::string>& dirs, std::vector<std::string> labels) {
   std::vector<ComparedRun> m;
   for (const auto& d : dirs) m.push_back(ReadMetrics(d));
   if (!labels.empty() && labels.size() != dirs.size())
     throw ConfigError("--label", 0, "", fmt::format("given {} times for {} run directories", labels.size(), dirs.size()));
-  if (labels.empty()) labels = DefaultLabels(dirs, m);
+  if (labels.empty()) {
+    std::vector<LabelledRun> runs;
+    for (std::size_t i = 0; i < dirs.size(); ++i) runs.push_back({dirs[i], m[i].scenario, m[i].controller});
+    labels = ShortLabels(runs);
+  }
   std::size_t longest = 0;
   for (const auto& l : labels) longest = std::max(longest, l.size());
   const int w = static_cast<int>(std::max<std::size_t>(16, longest + 2));
@@ -165,8 +132,15 @@ void Compare(const std::vector<std::string>& dirs, std::vector<std::string> labe
   fmt::print("\n");
   const auto& rows = CompareRows();
   for (std::size_t i = 0; i < rows.size(); ++i) {
+    // The estimation metrics only when an estimator was in the loop of some run (null otherwise).
+    const MetricDef* def = FindMetric(rows[i].key);
+    if (def && def->group == MetricGroup::kEstimation &&
+        std::none_of(m.begin(), m.end(), [&](const ComparedRun& r) { return std::isfinite(r.values[i]); }))
+      continue;
     fmt::print("{:<30}", rows[i].label);
-    for (const auto& r : m) fmt::print("{:>{}}", fmt::format("{:.{}g}", r.values[i], rows[i].digits), w);
+    for (const auto& r : m)  // a run without an estimator has no estimation metric: "-"
+      fmt::print("{:>{}}", def && def->group == MetricGroup::kEstimation && !std::isfinite(r.values[i])
+                               ? std::string("-") : fmt::format("{:.{}g}", r.values[i], rows[i].digits), w);
     if (m.size() == 2) {
       const double a = m[0].values[i], b = m[1].values[i];
       fmt::print("{:>{}}", std::isfinite(a / b) ? fmt::format("{:.3g}x", a / b) : std::string("-"), w);
@@ -223,8 +197,8 @@ void AddRunCommands(CLI::App& app) {
   CLI::App* compare = app.add_subcommand("compare", "Side-by-side metrics of run directories (metrics.json)");
   compare->add_option("dirs", ca->dirs, "Run directories")->required();
   compare->add_option("--label", ca->labels,
-                      "Column label of each run, in order (default: the controller and the resolved.yaml values "
-                      "that differ between the runs)")
+                      "Column label of each run, in order (default: the scenario when they differ, the controller and "
+                      "the resolved.yaml values that differ between the runs, or else the directory names)")
       ->allow_extra_args(false);
   compare->callback([ca] { Compare(ca->dirs, ca->labels); });
 }

@@ -36,5 +36,6 @@ void AddAnalysisCommands(CLI::App& app);  // gains, reference        (cmd_analys
 void AddSweepCommands(CLI::App& app);     // sweep, merge, regress   (cmd_sweep.cpp)
 void AddTuneCommands(CLI::App& app);      // tune                    (cmd_tune.cpp)
 void AddBenchCommands(CLI::App& app);     // bench                   (cmd_bench.cpp)
+void AddViewCommands(CLI::App& app);      // view                    (cmd_view.cpp)
 
 }  // namespace mambosim::app

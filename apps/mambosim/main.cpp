@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app::AddSweepCommands(app);
   app::AddTuneCommands(app);
   app::AddBenchCommands(app);
+  app::AddViewCommands(app);
   InstallInterruptHandlers();
   try {
     app.parse(argc, argv);
