@@ -26,6 +26,7 @@ from pathlib import Path
 # A rendered figure with axes, lines and text is tens of kB; an empty canvas is a few.
 MIN_BYTES = 8000
 RUN_FIGURES = ["path3d", "position", "error", "attitude", "rates", "motors"]
+ESTIMATION_FIGURES = ["estimation", "estimation_attitude", "sensors", "wind"]
 
 
 def run(*args, ok=(0,)):
@@ -171,6 +172,27 @@ def main():
         errors.append(f"default labels of two PID runs {mod.default_labels([loaded[0], loaded[2]])}")
     if mod.default_labels([loaded[0], loaded[1]]) != ["pid", "tgelqr"]:
         errors.append(f"default labels of pid/tgelqr {mod.default_labels([loaded[0], loaded[1]])}")
+
+    # A run with the estimator in the loop and wind: the estimation, sensor and wind figures too;
+    # beside a run of another scenario, labels name the scenario instead of every differing key.
+    hw = work / "hardware_like"
+    run(mambosim, "run", source / "scenarios/hardware_like.yaml", "--controller", "tgelqr_integral", "--set", "duration=3",
+        "--out", hw, "--quiet")
+    hw_figs = work / "hw_figs"
+    out = run("/usr/bin/python3", plot, hw, runs[0], "--out", hw_figs, "--format", "png").stdout.split()
+    want = sorted(str(hw_figs / f"{n}.png") for n in RUN_FIGURES + ESTIMATION_FIGURES)
+    if sorted(out) != want:
+        errors.append(f"plot.py on an estimator run listed {sorted(out)}, expected {want}")
+    for n in RUN_FIGURES + ESTIMATION_FIGURES:
+        check_file(errors, hw_figs / f"{n}.png")
+    mixed = mod.default_labels([mod.load_run(str(hw)), loaded[0]])
+    if mixed != ["hardware_like, tgelqr_integral", "paper_lemniscate, pid"]:
+        errors.append(f"labels of runs of two scenarios {mixed}")
+    many = [mod.load_run(str(d)) for d in runs]  # four differing keys: the directories' names
+    for r, mass, tc in zip(many, (0.05, 0.06, 0.07), (0.01, 0.02, 0.03)):
+        r["resolved"]["vehicle"].update(mass=mass, motor_time_constant=tc, arm_length=mass, rotor_radius=tc)
+    if mod.default_labels(many) != [d.name for d in runs]:
+        errors.append(f"labels of runs differing in four keys {mod.default_labels(many)}")
 
     # A run written as timeseries.npy (output.format: npy) loads the same doubles as its CSV twin
     # and is drawn like it.
