@@ -7,7 +7,10 @@
 namespace mambosim {
 
 TruthEstimator::TruthEstimator(const SensorOptions& o)
-    : o_(o), noise_(o.seed), history_(static_cast<std::size_t>(std::max(o.delay_steps, 0)) + 1) {}
+    : o_(o),
+      noisy_(o.position_noise > 0 || o.velocity_noise > 0 || o.attitude_noise > 0 || o.rate_noise > 0),
+      noise_(o.seed),
+      history_(static_cast<std::size_t>(std::max(o.delay_steps, 0)) + 1) {}
 
 void TruthEstimator::Reset(const State& /*x0*/) {
   noise_ = NormalRandom(o_.seed);
@@ -15,7 +18,7 @@ void TruthEstimator::Reset(const State& /*x0*/) {
 }
 
 const State& TruthEstimator::Estimate(long /*k*/, const State& truth, PlantProbe& /*plant*/) {
-  const bool noisy = o_.position_noise > 0 || o_.velocity_noise > 0 || o_.attitude_noise > 0 || o_.rate_noise > 0;
+  const bool noisy = noisy_;
   // No delay, no noise: the controller sees the truth itself (no copy).
   if (history_.size() == 1 && !noisy) return truth;
   // The measurement is the oldest of the last delay_steps + 1 true states (no allocation per

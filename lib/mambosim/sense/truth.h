@@ -58,6 +58,7 @@ class TruthEstimator final : public Estimator {
 
  private:
   SensorOptions o_;
+  bool noisy_;                  // some noise is on
   State measured_;
   NormalRandom noise_;
   std::vector<State> history_;  // the last delay_steps + 1 true states, a ring

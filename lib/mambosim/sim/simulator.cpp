@@ -152,6 +152,7 @@ bool Simulator::Reset(const State& x0) {
   estimator_ = MakeEstimator(options_.estimator, options_.sensor, options_.sensors, options_.ts, plant_.gravity,
                              sensed_ground_z);
   estimator_->Reset(x0);
+  readings_ = estimator_->readings();
   // Actuation delay: the command computed at t_k is held over [t_{k+n}, t_{k+n+1}). Until the
   // first one arrives the motors hold the command of the initial rotor speeds (ω² / (ω²/cmd)).
   pending_cmds_.assign(static_cast<std::size_t>(options_.actuator.delay_steps),
@@ -186,8 +187,8 @@ bool Simulator::Observe() {
   try {
     sample_.q_ref = ReferenceAttitude(*reference_);
     estimate_ = &estimator_->Estimate(k_, x_, *this);
-    if (const SensorReadings* r = estimator_->readings()) {
-      sample_.sensors = *r;
+    if (readings_) {
+      sample_.sensors = *readings_;
       sample_.x_est = *estimate_;
       sample_.estimated = true;
     }

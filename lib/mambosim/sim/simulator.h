@@ -93,6 +93,7 @@ class Simulator final : private PlantProbe {
   std::vector<std::unique_ptr<LoadElement>> loads_;
   bool loads_use_attitude_ = false;
   std::unique_ptr<Estimator> estimator_;
+  const SensorReadings* readings_ = nullptr;  // estimator_->readings(): where its readings are, if any
   std::optional<TerminationMonitor> monitor_;
   std::unique_ptr<CvodeIntegrator> integrator_;
   InnerLoops inner_loops_;
