@@ -711,7 +711,7 @@ def plot_tune(tune, out, formats, written):
     ax.set(xlabel="evaluation", ylabel=f"objective [{unit}]",
            title=f"{name}: {meta['algorithm']}, objective = {what}\nover {history[0]['runs']} runs per evaluation")
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=8, loc="center right")
     fig.tight_layout()
     save(fig, out, f"{safe(name)}_convergence", formats, written)
 
