@@ -167,3 +167,5 @@ mambosim_add_test(test_timeseries_columns SOURCES ${PROJECT_SOURCE_DIR}/lib/mamb
                   DEPS mambosim::sim LABELS io)
 mambosim_add_test(test_simulator SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/sim/test/test_simulator.cpp
                   DEPS mambosim::scenario LABELS physics)
+mambosim_add_test(test_baselines SOURCES test_baselines.cpp DEPS mambosim::scenario LABELS physics)
+mambosim_add_test(test_baselines_flight SOURCES test_baselines_flight.cpp DEPS mambosim::scenario LABELS physics)

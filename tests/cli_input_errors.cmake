@@ -30,7 +30,7 @@ expect(set_deep 2 "--set vehicle.nosuch.deep=1: vehicle.nosuch.deep: at vehicle.
 expect(set_empty_value 2 "--set a.b=: a.b: expected a value" validate ${hover} --set a.b=)
 expect(set_empty_part 2 "--set .duration=1: .duration: expected a dotted key" validate ${hover} --set .duration=1)
 # --controller: unknown names list the available ones; an empty name is an error.
-expect(controller_unknown 2 "available: pid, tgelqr, tgelqr_integral" validate ${hover} --controller nosuch)
+expect(controller_unknown 2 "available: indi, mellinger, pid, se3, tgelqr, tgelqr_integral" validate ${hover} --controller nosuch)
 expect(controller_empty 2 "--controller" validate ${hover} --controller "")
 # A controller that cannot be designed: bad input for validate, run and gains alike.
 expect(lqr_validate 2 "--set controller.model.mass=1e300: controller.model.mass: the controller cannot be designed"

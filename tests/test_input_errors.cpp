@@ -98,7 +98,7 @@ TEST(OverrideErrors, AFileErrorIsStillTheFilesWithItsLine) {
 TEST(ControllerOption, AnUnknownNameListsTheAvailableControllers) {
   const ConfigError e = LoadError("hover", {}, "nosuch");
   EXPECT_EQ(e.file(), "--controller nosuch");
-  EXPECT_NE(std::string(e.what()).find("available: pid, tgelqr, tgelqr_integral"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("available: indi, mellinger, pid, se3, tgelqr, tgelqr_integral"), std::string::npos) << e.what();
 }
 
 // ---- Files that are not regular, multi-document, not UTF-8 ----
@@ -339,7 +339,7 @@ TEST_F(BaselineInputTest, AnUnknownOverrideOrControllerIsABadBaselineAtItsLine) 
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.line(), 2) << e.what();
     EXPECT_EQ(e.key(), "controller") << e.what();
-    EXPECT_NE(std::string(e.what()).find("available: pid"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("available: indi, mellinger, pid"), std::string::npos) << e.what();
   }
 }
 

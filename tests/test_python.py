@@ -185,7 +185,7 @@ class ConfigErrors(unittest.TestCase):
             mambosim.validate(scenario("hover"), controller="no_such_controller")
         # Named as given, like --set KEY=VALUE, and with the controllers there are.
         self.assertEqual(cm.exception.file, "--controller no_such_controller")
-        self.assertIn("available: pid, tgelqr", cm.exception.message)
+        self.assertIn("available: indi, mellinger, pid, se3, tgelqr", cm.exception.message)
 
     def test_bad_sweep_file(self):
         with tempfile.TemporaryDirectory() as d:

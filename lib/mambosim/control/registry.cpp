@@ -1,5 +1,7 @@
 #include <mambosim/control/registry.h>
 
+#include <mambosim/control/baselines.h>
+
 #include <algorithm>
 #include <deque>
 #include <mutex>
@@ -11,6 +13,10 @@ namespace mambosim {
 namespace {
 
 struct Registry {
+  // The shipped baselines are registered from the start (docs/design.md §5.3).
+  Registry() {
+    for (auto& f : BaselineControllerFactories()) entries.push_back(std::move(f));
+  }
   std::mutex mutex;
   std::deque<ControllerFactory> entries;  // a deque: pointers to entries survive later additions
 };

@@ -1,7 +1,8 @@
 #pragma once
 /// The controller registry: a library user's own Controller, registered under a name, is
 /// selectable in YAML like the shipped ones (`controller: {type: NAME, params: {...}}`), hence by
-/// --set, in sweeps and in regression baselines. The built-in types (pid, tgelqr) are not in it.
+/// --set, in sweeps and in regression baselines. The built-in types (pid, tgelqr) are not in it;
+/// the geometric baselines (se3, mellinger, indi: control/baselines.h) are, from the start.
 ///
 /// Process-wide by necessity (a sweep or `regress` loads every run's configuration from a file by
 /// name), and the project's only registry: register before loading scenarios; registering is

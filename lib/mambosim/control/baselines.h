@@ -1,0 +1,14 @@
+#pragma once
+/// The geometric baselines' registry entries (se3, mellinger, indi; docs/design.md §5.3): the
+/// registry holds them from its start, so they are selectable like any registered type.
+
+#include <vector>
+
+#include <mambosim/control/registry.h>
+
+namespace mambosim {
+
+/// The factories of se3, mellinger and indi, their `params:` keys with defaults and ranges.
+std::vector<ControllerFactory> BaselineControllerFactories();
+
+}  // namespace mambosim
