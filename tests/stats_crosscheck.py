@@ -7,6 +7,12 @@ Usage: stats_crosscheck.py MAMBOSIM SOURCE_DIR WORK_DIR
    metric and group of `stats --json` and of stats.csv against numpy/scipy on summary.csv.
 2. Flies tests/sweeps/stats_failures.yaml, where one group's runs crash, and checks that
    those runs are reported apart and that the group ranks below every group that completed.
+3. `stats --paired` against numpy/scipy (the differences' mean and Student-t CI, and
+   scipy.stats.wilcoxon with its defaults): on pid_mass_wind, the two masses paired by the wind
+   and the noise samples (8 pairs per wind: the exact distribution), and on
+   tests/sweeps/paired_noise.yaml, PID against TG-ELQR on 60 common noise samples (the normal
+   approximation; cvode_steps, an integer, adds tied differences and simulated_time_s only zero
+   ones, for which the p-value is null where scipy refuses).
 """
 import csv
 import json
@@ -14,6 +20,7 @@ import math
 import shutil
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -133,6 +140,72 @@ def crosscheck(mambosim, d, group_by, errors, by_option=False):
     return got
 
 
+def paired_crosscheck(mambosim, d, column, a, b, metrics, errors, expect_exact):
+    rows = load_summary(d)
+    params = list(rows[0].keys())
+    params = params[1:params.index("status")]
+    args = [mambosim, "stats", str(d), "--json", "--paired", a, b, "--paired-by", column]
+    for m in metrics:
+        args += ["--metric", m]
+    got = json.loads(run(*args).stdout)
+    others = [p for p in params if p != column]
+    if got["pair_by"] != others:
+        errors.append(f"{d.name}: pair_by {got['pair_by']}, expected {others}")
+    group_by = got["group_by"]
+    runs = {}
+    for r in rows:
+        if r[column] in (a, b):
+            runs.setdefault(r[column], {})[tuple(r[p] for p in others)] = r
+    methods = set()
+    for c in got["comparisons"]:
+        key = {k: c["values"][k] for k in group_by}
+        m = c["metric"]
+        pairs = [(ra, runs[b][k]) for k, ra in runs[a].items() if k in runs[b] and all(ra[g] == key[g] for g in group_by)]
+        both = [(x, y) for x, y in pairs if x["status"] == "completed" and y["status"] == "completed" and x[m] and y[m]]
+        where = f"{d.name} {key} {m}"
+        if c["pairs"] != len(pairs) or c["both_completed"] != len(both):
+            errors.append(f"{where}: pairs {c['pairs']}/{c['both_completed']}, expected {len(pairs)}/{len(both)}")
+            continue
+        xa = np.array([float(x[m]) for x, _ in both])
+        xb = np.array([float(y[m]) for _, y in both])
+        diff = xa - xb
+        e = expected_stats(list(diff))
+        got_d = c["difference"]
+        for k in ("mean", "std"):
+            if not close(got_d[k], e[k]):
+                errors.append(f"{where}: difference {k} {got_d[k]}, numpy {e[k]}")
+        if not (close(got_d["ci95"][0], e["ci95"][0]) and close(got_d["ci95"][1], e["ci95"][1])):
+            errors.append(f"{where}: difference ci95 {got_d['ci95']}, expected {e['ci95']}")
+        if not close(c["a"]["mean"], float(np.mean(xa))) or not close(c["b"]["mean"], float(np.mean(xb))):
+            errors.append(f"{where}: means {c['a']['mean']} {c['b']['mean']}")
+        if c["a_lower"] != int(np.sum(xa < xb)):
+            errors.append(f"{where}: a_lower {c['a_lower']}, expected {int(np.sum(xa < xb))}")
+        w = c["wilcoxon"]
+        if np.all(diff == 0):
+            if w["p_value"] is not None:
+                errors.append(f"{where}: p-value {w['p_value']} for all-zero differences (scipy refuses them)")
+            continue
+        nz = diff[diff != 0]
+        ties = len(np.unique(np.abs(nz))) < len(nz)
+        if len(diff) <= 50 and ties and not np.any(diff == 0):
+            errors.append(f"{where}: tied differences on the exact path; this check needs a case scipy 1.10 computes right")
+            continue
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ref = sps.wilcoxon(diff)  # defaults: zero_method='wilcox', correction=False, method='auto'
+        exact = len(diff) <= 50 and not np.any(diff == 0)
+        methods.add("exact" if exact else "normal")
+        if w["method"] != ("exact" if exact else "normal"):
+            errors.append(f"{where}: method {w['method']}, scipy's auto chose {'exact' if exact else 'normal'}")
+        if not close(w["statistic"], float(ref.statistic)):
+            errors.append(f"{where}: Wilcoxon T {w['statistic']}, scipy {ref.statistic}")
+        if not math.isclose(w["p_value"], float(ref.pvalue), rel_tol=1e-12, abs_tol=1e-300):
+            errors.append(f"{where}: Wilcoxon p {w['p_value']}, scipy {ref.pvalue}")
+    if expect_exact not in methods:
+        errors.append(f"{d.name}: no comparison took the {expect_exact} path")
+    return got
+
+
 def main():
     mambosim, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
     shutil.rmtree(work, ignore_errors=True)
@@ -164,6 +237,19 @@ def main():
         errors.append(f"ranks: pid {by_controller['pid']['rank']}, tgelqr {by_controller['tgelqr']['rank']}; expected 1, 2")
     if not by_controller["tgelqr"]["metrics"]["rmse_position_3d_m"]["mean"] < by_controller["pid"]["metrics"]["rmse_position_3d_m"]["mean"]:
         errors.append("stats_failures no longer tests the rule: TG-ELQR's completed run should beat the PID's")
+
+    paired_crosscheck(mambosim, pmw, "vehicle.mass", "0.063", "0.07",
+                      ["rmse_position_3d_m", "max_position_error_m", "rms_thrust_n"], errors, "exact")
+    noise = work / "paired_noise"
+    run(mambosim, "sweep", str(source / "tests/sweeps/paired_noise.yaml"), "--out", str(noise), "--quiet")
+    got = paired_crosscheck(mambosim, noise, "controller", "pid", "tgelqr",
+                            ["rmse_position_3d_m", "cvode_steps", "simulated_time_s"], errors, "normal")
+    steps = [c for c in got["comparisons"] if c["metric"] == "cvode_steps"][0]
+    rows = load_summary(noise)
+    by = {(r["controller"], r["sensor.seed"]): int(r["cvode_steps"]) for r in rows}
+    diffs = [by[("pid", s)] - by[("tgelqr", s)] for c, s in by if c == "pid"]
+    if len({abs(d) for d in diffs if d}) == len([d for d in diffs if d]) or steps["wilcoxon"]["n"] <= 50:
+        errors.append("paired_noise: cvode_steps no longer tests tied differences on the normal approximation")
 
     if errors:
         print("\n".join(errors))

@@ -167,3 +167,38 @@ TEST_F(StatsDirTest, OldMetricNamesAreRefusedNamingTheNewOnes) {
 
 }  // namespace
 }  // namespace mambosim
+
+namespace mambosim {
+namespace {
+
+TEST(Wilcoxon, ExactDistributionAgainstCountedSubsets) {
+  // d = (1, 2, 3): W+ = 6, the top of its range; of the 2³ sign patterns one reaches it: p = 2/8.
+  WilcoxonResult r = WilcoxonSignedRank({1.0, 2.0, 3.0});
+  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.statistic, 0.0);
+  EXPECT_DOUBLE_EQ(r.p_value, 0.25);
+  // d = (1, −2, 3, 4, 5): W− = 2; the subsets of {1..5} with sum ≤ 2 are {}, {1}, {2}: p = 2·3/32.
+  r = WilcoxonSignedRank({1.0, -2.0, 3.0, 4.0, 5.0});
+  EXPECT_EQ(r.statistic, 2.0);
+  EXPECT_DOUBLE_EQ(r.p_value, 6.0 / 32.0);
+  // The centre of the distribution (W+ = n(n+1)/4 = 5 for n = 4: {1, 4} against {2, 3}): p = 1.
+  EXPECT_EQ(WilcoxonSignedRank({1.0, -2.0, -3.0, 4.0}).p_value, 1.0);
+}
+
+TEST(Wilcoxon, ZerosAndTiesTakeTheCorrectedNormalApproximation) {
+  // A zero: dropped, n = 3, mean 3, variance 3·4·7/24; T = 0.
+  WilcoxonResult r = WilcoxonSignedRank({0.0, 1.0, 2.0, 3.0});
+  EXPECT_FALSE(r.exact);
+  EXPECT_EQ(r.n, 3);
+  EXPECT_NEAR(r.p_value, std::erfc(3.0 / std::sqrt(3.5) / std::sqrt(2.0)), 1e-15);
+  // Ties (|d| = 1, 1, 2): mid-ranks 1.5, 1.5, 3; W− = 1.5; variance (3·4·7 − ½·2·3)/24.
+  r = WilcoxonSignedRank({1.0, -1.0, 2.0});
+  EXPECT_FALSE(r.exact);
+  EXPECT_EQ(r.statistic, 1.5);
+  EXPECT_NEAR(r.p_value, std::erfc(std::abs(1.5 - 3.0) / std::sqrt(81.0 / 24.0) / std::sqrt(2.0)), 1e-15);
+  // Nothing but zeros: no test.
+  EXPECT_TRUE(std::isnan(WilcoxonSignedRank({0.0, 0.0}).p_value));
+}
+
+}  // namespace
+}  // namespace mambosim

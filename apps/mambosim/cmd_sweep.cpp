@@ -121,6 +121,26 @@ void PrintStatsTable(const SweepStats& s, const std::vector<std::string>& metric
   }
 }
 
+void PrintPairedTable(const PairedStats& p) {
+  auto g4 = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); };
+  fmt::print("{}: {} = {} (A) against {} (B), runs paired by {}; A − B over the pairs where both completed\n"
+             "(mean ± 95% CI, Student t on the differences; Wilcoxon signed-rank, two-sided)\n",
+             p.name, p.column, p.a, p.b, p.pair_by.empty() ? std::string("nothing") : fmt::format("{}", fmt::join(p.pair_by, ", ")));
+  if (p.unmatched) fmt::print("{} runs of A or B have no partner and are left out\n", p.unmatched);
+  for (const PairedComparison& c : p.comparisons) {
+    fmt::print("\n{}", c.metric);
+    for (std::size_t k = 0; k < c.values.size(); ++k) fmt::print("  {}={}", p.group_by[k], c.values[k]);
+    const double half = c.difference.ci95_high - c.difference.mean;
+    fmt::print("\n  pairs {} (both completed {}, only A failed {}, only B failed {}, both failed {})\n", c.pairs,
+               c.both_completed, c.a_failed, c.b_failed, c.both_failed);
+    fmt::print("  A mean {}   B mean {}   A − B {} ± {}  [{}, {}]\n", g4(c.a.mean), g4(c.b.mean), g4(c.difference.mean),
+               g4(half), g4(c.difference.ci95_low), g4(c.difference.ci95_high));
+    fmt::print("  A lower in {} of {} pairs; Wilcoxon T = {}, p = {} ({}, n = {})\n", c.a_lower, c.both_completed,
+               g4(c.wilcoxon.statistic), g4(c.wilcoxon.p_value), c.wilcoxon.exact ? "exact" : "normal approximation",
+               c.wilcoxon.n);
+  }
+}
+
 }  // namespace
 
 void AddSweepCommands(CLI::App& app) {
@@ -216,7 +236,8 @@ void AddSweepCommands(CLI::App& app) {
   // ---- stats ----
   struct StatsArgs {
     std::string dir, rank;
-    std::vector<std::string> by, metrics;
+    std::vector<std::string> by, metrics, paired;
+    std::string paired_by = "controller";
     bool json = false;
   };
   auto st = std::make_shared<StatsArgs>();
@@ -227,13 +248,28 @@ void AddSweepCommands(CLI::App& app) {
   stats->add_option("--metric", st->metrics, "Metric to show (repeatable; default rmse_position_3d_m, max_position_error_m, saturation_fraction)");
   stats->add_option("--rank", st->rank, "Metric whose mean ranks groups of equal completion (default rmse_position_3d_m)");
   stats->add_flag("--json", st->json, "Print JSON (numbers in shortest round-trip form) instead of the table");
+  stats->add_option("--paired", st->paired, "Compare two values A B of --paired-by on runs sharing every other parameter")
+      ->expected(2);
+  stats->add_option("--paired-by", st->paired_by, "The column --paired compares (default controller)");
   stats->footer(
       "Per group: runs, completed, and per metric over the completed runs n, mean, std, 95% CI of the mean\n"
       "(Student t), min, p5, p50, p95 (linear between order statistics), max, CVaR95 (mean of the worst 5%).\n"
       "Runs that did not complete are reported apart. Groups are ranked by the fraction completed first.\n"
       "sweep and merge write the same statistics for every metric to DIR/stats.csv.\n"
+      "--paired A B: per metric (default rmse_position_3d_m) the differences A − B of runs matched by every\n"
+      "other parameter (the same seeds and samples: common random numbers), their mean with a 95% CI\n"
+      "(Student t) and the Wilcoxon signed-rank p-value (scipy.stats.wilcoxon's defaults: exact for n <= 50\n"
+      "without zeros or ties, else the normal approximation with zeros dropped and the tie correction).\n"
       "Exit codes: 0 success; 2 not a sweep directory, unknown --by column or metric.");
   stats->callback([st] {
+    if (!st->paired.empty()) {
+      std::vector<std::string> metrics = st->metrics;
+      if (metrics.empty()) metrics = {"rmse_position_3d_m"};
+      const PairedStats p = ComputePairedStats(st->dir, st->paired_by, st->paired[0], st->paired[1], metrics, st->by);
+      if (st->json) fmt::print("{}", PairedStatsJson(p));
+      else PrintPairedTable(p);
+      return;
+    }
     const SweepStats s = ComputeSweepStats(st->dir, st->by, st->rank);
     std::vector<std::string> metrics = st->metrics;
     if (metrics.empty()) metrics = {"rmse_position_3d_m", "max_position_error_m", "saturation_fraction"};

@@ -179,18 +179,22 @@ void RankGroups(std::vector<GroupStats>& groups, const std::string& rank_metric)
   }
 }
 
-SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> group_by, const std::string& rank_metric) {
+SummaryTable ReadSummaryTable(const std::string& dir) {
   const std::string json_path = (fs::path(dir) / "sweep.json").string();
-  const std::string summary_path = (fs::path(dir) / "summary.csv").string();
+  SummaryTable t;
+  t.path = (fs::path(dir) / "summary.csv").string();
   nlohmann::json meta;
   try {
     meta = nlohmann::json::parse(ReadText(json_path));
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError(json_path, 0, "", fmt::format("not valid JSON: {}", e.what()));
   }
-  SweepStats s;
-  s.name = meta.value("name", fs::path(dir).filename().string());
-  const std::string text = ReadText(summary_path);
+  t.name = meta.value("name", fs::path(dir).filename().string());
+  if (meta.contains("grid_parameters")) {
+    t.grid_parameters = meta["grid_parameters"].get<std::vector<std::string>>();
+    t.has_grid_parameters = true;
+  }
+  const std::string text = ReadText(t.path);
   std::vector<std::string> lines;
   for (std::size_t pos = 0; pos < text.size();) {
     const std::size_t nl = text.find('\n', pos);
@@ -198,29 +202,44 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
     if (nl == std::string::npos) break;
     pos = nl + 1;
   }
-  std::vector<std::string> header;
+  std::vector<std::string>& header = t.header;
   if (lines.empty() || !SplitCsvLine(lines[0], header) || header.empty() || header[0] != "run_id")
-    throw ConfigError(summary_path, 1, "", "not a sweep summary (its header does not start with run_id)");
+    throw ConfigError(t.path, 1, "", "not a sweep summary (its header does not start with run_id)");
   const auto status_it = std::find(header.begin(), header.end(), "status");
-  if (status_it == header.end()) throw ConfigError(summary_path, 1, "", "no status column");
-  const std::vector<std::string> params(header.begin() + 1, status_it);
-  auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
+  if (status_it == header.end()) throw ConfigError(t.path, 1, "", "no status column");
+  t.parameters.assign(header.begin() + 1, status_it);
   for (const auto& h : header)
     if (const char* now = RenamedMetric(h))
-      throw ConfigError(summary_path, 1, h,
+      throw ConfigError(t.path, 1, h,
                         fmt::format("written before this version's metric renames ({} is now {}): fly the sweep again",
                                     h, now));
   for (const MetricDef* m : SummaryMetrics())
-    if (m->statistics && column(m->name) < header.size()) s.metrics.emplace_back(m->name);
-
-  if (group_by.empty()) {
-    std::vector<std::string> grid;
-    if (meta.contains("grid_parameters")) grid = meta["grid_parameters"].get<std::vector<std::string>>();
-    else grid = params;  // a sweep directory written before the split was recorded
-    group_by = DefaultGroupBy(grid);
+    if (m->statistics && t.Column(m->name) < header.size()) t.metrics.emplace_back(m->name);
+  std::vector<std::string> f;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    if (!SplitCsvLine(lines[i], f) || f.size() != header.size())
+      throw ConfigError(t.path, static_cast<int>(i + 1), "", "malformed row");
+    t.rows.push_back(f);
   }
+  return t;
+}
+
+std::size_t SummaryTable::Column(const std::string& column) const {
+  return static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin());
+}
+
+SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> group_by, const std::string& rank_metric) {
+  const SummaryTable t = ReadSummaryTable(dir);
+  const std::string& summary_path = t.path;
+  const std::vector<std::string>& params = t.parameters;
+  SweepStats s;
+  s.name = t.name;
+  s.metrics = t.metrics;
+  auto column = [&](const std::string& name) { return t.Column(name); };
+
+  if (group_by.empty())  // a sweep directory written before the split was recorded: every parameter
+    group_by = DefaultGroupBy(t.has_grid_parameters ? t.grid_parameters : params);
   for (const auto& g : group_by)
     if (std::find(params.begin(), params.end(), g) == params.end())
       throw ConfigError("--by", 0, g,
@@ -238,11 +257,7 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
   std::vector<Acc> acc;
   std::map<std::vector<std::string>, std::size_t> index;
   const std::size_t status_col = column("status");
-  std::vector<std::string> f;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    if (!SplitCsvLine(lines[i], f) || f.size() != header.size())
-      throw ConfigError(summary_path, static_cast<int>(i + 1), "", "malformed row");
+  for (const std::vector<std::string>& f : t.rows) {
     std::vector<std::string> key;
     for (const auto& g : group_by) key.push_back(f[column(g)]);
     auto [it, added] = index.emplace(key, acc.size());
@@ -346,6 +361,226 @@ std::string StatsJson(const SweepStats& s, const std::vector<std::string>& metri
 
 void WriteStatsCsv(const std::string& dir) {
   WriteFileAtomic((fs::path(dir) / "stats.csv").string(), StatsCsv(ComputeSweepStats(dir)));
+}
+
+}  // namespace mambosim
+
+namespace mambosim {
+
+WilcoxonResult WilcoxonSignedRank(const std::vector<double>& d_all) {
+  WilcoxonResult r;
+  const std::size_t n_all = d_all.size();
+  std::size_t zeros = 0;
+  for (double v : d_all) zeros += v == 0.0 ? 1 : 0;
+  std::vector<double> d;
+  for (double v : d_all)
+    if (v != 0.0) d.push_back(v);
+  r.n = static_cast<int>(d.size());
+  if (d.empty()) {
+    r.statistic = r.p_value = kNaN;
+    return r;
+  }
+  // Mid-ranks of |d| (ties share the mean of their ranks), as scipy.stats.rankdata.
+  const std::size_t n = d.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return std::abs(d[i]) < std::abs(d[j]); });
+  std::vector<double> rank(n);
+  std::vector<double> tie_sizes;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j + 1 < n && std::abs(d[order[j + 1]]) == std::abs(d[order[i]])) ++j;
+    const double mid = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = mid;
+    if (j > i) tie_sizes.push_back(static_cast<double>(j - i + 1));
+    i = j + 1;
+  }
+  double w_plus = 0.0, w_minus = 0.0;
+  for (std::size_t i = 0; i < n; ++i) (d[i] > 0.0 ? w_plus : w_minus) += rank[i];
+  r.statistic = std::min(w_plus, w_minus);
+  const double nd = static_cast<double>(n);
+  if (n_all <= 50 && zeros == 0 && tie_sizes.empty()) {
+    // Exact: the number of subsets of {1..n} with each rank sum (exact in doubles: ≤ 2^50).
+    r.exact = true;
+    const std::size_t total = n * (n + 1) / 2;
+    std::vector<double> count(total + 1, 0.0);
+    count[0] = 1.0;
+    for (std::size_t k = 1; k <= n; ++k)
+      for (std::size_t s = total; s >= k; --s) count[s] += count[s - k];
+    const double scale = std::ldexp(1.0, -static_cast<int>(n));
+    const auto w = static_cast<std::size_t>(w_plus);
+    if (w == total / 2) {
+      r.p_value = 1.0;  // the centre of the distribution (scipy's convention)
+    } else {
+      double p_less = 0.0, p_greater = 0.0;
+      for (std::size_t s = 0; s <= w; ++s) p_less += count[s] * scale;
+      for (std::size_t s = w; s <= total; ++s) p_greater += count[s] * scale;
+      r.p_value = std::clamp(2.0 * std::min(p_less, p_greater), 0.0, 1.0);
+    }
+    return r;
+  }
+  const double mean = nd * (nd + 1.0) * 0.25;
+  double var = nd * (nd + 1.0) * (2.0 * nd + 1.0);
+  for (double t : tie_sizes) var -= 0.5 * t * (t * t - 1.0);
+  const double z = (r.statistic - mean) / std::sqrt(var / 24.0);
+  r.p_value = std::erfc(std::abs(z) / std::sqrt(2.0));
+  return r;
+}
+
+PairedStats ComputePairedStats(const std::string& dir, const std::string& column, const std::string& a,
+                               const std::string& b, const std::vector<std::string>& metrics,
+                               std::vector<std::string> group_by) {
+  const SummaryTable t = ReadSummaryTable(dir);
+  const std::vector<std::string>& params = t.parameters;
+  auto is_param = [&](const std::string& c) { return std::find(params.begin(), params.end(), c) != params.end(); };
+  if (!is_param(column))
+    throw ConfigError("--paired-by", 0, column,
+                      fmt::format("not a parameter of {} (its parameters: {})", t.path,
+                                  params.empty() ? std::string("none") : fmt::format("{}", fmt::join(params, ", "))));
+  if (a == b) throw ConfigError("--paired", 0, a, "compares a value with itself");
+  for (const auto& m : metrics)
+    if (std::find(t.metrics.begin(), t.metrics.end(), m) == t.metrics.end())
+      throw ConfigError("--metric", 0, m, UnknownMetricMessage(m, t.metrics));
+  if (group_by.empty()) {
+    for (const auto& g : DefaultGroupBy(t.has_grid_parameters ? t.grid_parameters : params))
+      if (g != column) group_by.push_back(g);
+  }
+  for (const auto& g : group_by)
+    if (g == column || !is_param(g))
+      throw ConfigError("--by", 0, g,
+                        g == column ? std::string("is the compared column")
+                                    : fmt::format("not a parameter of {}", t.path));
+  PairedStats p;
+  p.name = t.name;
+  p.column = column;
+  p.a = a;
+  p.b = b;
+  p.group_by = group_by;
+  for (const auto& c : params)
+    if (c != column) p.pair_by.push_back(c);
+
+  const std::size_t col = t.Column(column), status_col = t.Column("status");
+  // Runs of A and of B by their values of every other parameter.
+  std::map<std::vector<std::string>, std::size_t> run_a, run_b;
+  bool seen_a = false, seen_b = false;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& f = t.rows[i];
+    const bool is_a = f[col] == a, is_b = f[col] == b;
+    if (!is_a && !is_b) continue;
+    seen_a |= is_a;
+    seen_b |= is_b;
+    std::vector<std::string> key;
+    for (const auto& c : p.pair_by) key.push_back(f[t.Column(c)]);
+    auto& runs = is_a ? run_a : run_b;
+    if (!runs.emplace(key, i).second)
+      throw ConfigError(t.path, 0, column,
+                        fmt::format("two runs of {} = {} have the same values of every other parameter (run ids {} "
+                                    "and {}): pairs are not unique",
+                                    column, f[col], t.rows[runs[key]][0], f[0]));
+  }
+  for (const auto& [v, seen] : {std::pair<std::string, bool>{a, seen_a}, {b, seen_b}})
+    if (!seen) throw ConfigError("--paired", 0, v, fmt::format("no run of {} has {} = {}", t.path, column, v));
+
+  struct Acc {
+    PairedComparison c;
+    std::vector<double> va, vb, d;
+  };
+  std::vector<std::vector<std::string>> group_keys;
+  std::map<std::vector<std::string>, std::vector<Acc>> groups;
+  auto parse = [&](const std::vector<std::string>& f, const std::string& m, double& v) {
+    return ParseDouble(f[t.Column(m)], v);
+  };
+  for (const auto& [key, ia] : run_a) {
+    const auto it = run_b.find(key);
+    if (it == run_b.end()) {
+      ++p.unmatched;
+      continue;
+    }
+    const auto& fa = t.rows[ia];
+    const auto& fb = t.rows[it->second];
+    std::vector<std::string> g;
+    for (const auto& c : group_by) g.push_back(fa[t.Column(c)]);
+    auto [gi, added] = groups.emplace(g, std::vector<Acc>(metrics.size()));
+    if (added) group_keys.push_back(g);
+    const bool ca = RanToEnd(fa[status_col]), cb = RanToEnd(fb[status_col]);
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      Acc& acc = gi->second[k];
+      ++acc.c.pairs;
+      if (!ca && !cb) ++acc.c.both_failed;
+      else if (!ca) ++acc.c.a_failed;
+      else if (!cb) ++acc.c.b_failed;
+      double x = 0.0, y = 0.0;
+      if (ca && cb && parse(fa, metrics[k], x) && parse(fb, metrics[k], y)) {
+        acc.va.push_back(x);
+        acc.vb.push_back(y);
+        acc.d.push_back(x - y);
+        acc.c.a_lower += x < y ? 1 : 0;
+        acc.c.b_lower += y < x ? 1 : 0;
+      }
+    }
+  }
+  for (const auto& [key, ib] : run_b)
+    if (!run_a.count(key)) ++p.unmatched;
+  // Groups in the order of their first run id among A's runs.
+  std::vector<std::pair<std::size_t, std::vector<std::string>>> order;
+  for (const auto& g : group_keys) {
+    std::size_t first = t.rows.size();
+    for (const auto& [key, ia] : run_a) {
+      std::vector<std::string> gv;
+      for (const auto& c : group_by) gv.push_back(t.rows[ia][t.Column(c)]);
+      if (gv == g) first = std::min(first, ia);
+    }
+    order.emplace_back(first, g);
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [first, g] : order) {
+    auto& accs = groups[g];
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      Acc& acc = accs[k];
+      acc.c.values = g;
+      acc.c.metric = metrics[k];
+      acc.c.both_completed = static_cast<int>(acc.d.size());
+      acc.c.a = ComputeStats(acc.va);
+      acc.c.b = ComputeStats(acc.vb);
+      acc.c.difference = ComputeStats(acc.d);
+      acc.c.wilcoxon = WilcoxonSignedRank(acc.d);
+      p.comparisons.push_back(std::move(acc.c));
+    }
+  }
+  return p;
+}
+
+std::string PairedStatsJson(const PairedStats& p) {
+  auto str = [](const std::string& v) { return nlohmann::json(v).dump(); };
+  auto list = [&](const std::vector<std::string>& v) {
+    std::string o = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) o += (i ? ", " : "") + str(v[i]);
+    return o + "]";
+  };
+  auto brief = [&](const MetricStats& x) {
+    return fmt::format("{{\"n\": {}, \"mean\": {}, \"std\": {}, \"ci95\": [{}, {}]}}", x.n, JsonNum(x.mean),
+                       JsonNum(x.std), JsonNum(x.ci95_low), JsonNum(x.ci95_high));
+  };
+  std::string o = fmt::format(
+      "{{\n  \"sweep\": {},\n  \"column\": {},\n  \"a\": {},\n  \"b\": {},\n  \"group_by\": {},\n  \"pair_by\": {},\n"
+      "  \"unmatched_runs\": {},\n  \"comparisons\": [",
+      str(p.name), str(p.column), str(p.a), str(p.b), list(p.group_by), list(p.pair_by), p.unmatched);
+  for (std::size_t i = 0; i < p.comparisons.size(); ++i) {
+    const PairedComparison& c = p.comparisons[i];
+    o += i ? ",\n    {" : "\n    {";
+    o += "\"values\": {";
+    for (std::size_t k = 0; k < c.values.size(); ++k)
+      o += fmt::format("{}{}: {}", k ? ", " : "", str(p.group_by[k]), str(c.values[k]));
+    o += fmt::format(
+        "}}, \"metric\": {}, \"pairs\": {}, \"both_completed\": {}, \"a_failed\": {}, \"b_failed\": {}, "
+        "\"both_failed\": {},\n     \"a\": {}, \"b\": {},\n     \"difference\": {}, \"a_lower\": {}, \"b_lower\": {},\n"
+        "     \"wilcoxon\": {{\"statistic\": {}, \"p_value\": {}, \"method\": {}, \"n\": {}}}}}",
+        str(c.metric), c.pairs, c.both_completed, c.a_failed, c.b_failed, c.both_failed, brief(c.a), brief(c.b),
+        brief(c.difference), c.a_lower, c.b_lower, JsonNum(c.wilcoxon.statistic), JsonNum(c.wilcoxon.p_value),
+        str(c.wilcoxon.exact ? "exact" : "normal"), c.wilcoxon.n);
+  }
+  o += "\n  ]\n}\n";
+  return o;
 }
 
 }  // namespace mambosim

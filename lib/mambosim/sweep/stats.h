@@ -55,6 +55,22 @@ struct SweepStats {
   int runs = 0;
 };
 
+/// A sweep directory's summary.csv as read (sweep.json for the name and the grid parameters).
+struct SummaryTable {
+  std::string path;                          // of summary.csv
+  std::string name;
+  std::vector<std::string> header;
+  std::vector<std::string> parameters;       // the columns between run_id and status
+  std::vector<std::string> grid_parameters;  // sweep.json's, when it records them
+  bool has_grid_parameters = false;
+  std::vector<std::string> metrics;          // statistics columns present, in summary.csv order
+  std::vector<std::vector<std::string>> rows;
+  std::size_t Column(const std::string& column) const;  // header.size() when absent
+};
+
+/// Read DIR/summary.csv and DIR/sweep.json. Throws ConfigError naming the file (and line).
+SummaryTable ReadSummaryTable(const std::string& dir);
+
 /// The default grouping of a sweep: its grid parameters except seeds (a key ending in "seed").
 std::vector<std::string> DefaultGroupBy(const std::vector<std::string>& grid_parameters);
 
@@ -78,5 +94,51 @@ std::string StatsJson(const SweepStats& s, const std::vector<std::string>& metri
 
 /// Write DIR/stats.csv (atomically) from DIR's summary.csv with the default grouping.
 void WriteStatsCsv(const std::string& dir);
+
+/// The Wilcoxon signed-rank test of paired differences d (two-sided), with scipy.stats.wilcoxon's
+/// defaults (zero_method "wilcox", no continuity correction, method "auto"): for n ≤ 50 pairs with
+/// no zero and no tied |d|, the exact distribution of W+ (p = 2 min(P(W+ ≤ w), P(W+ ≥ w)), 1 at
+/// its centre); otherwise the normal approximation with the zeros dropped and the variance
+/// corrected for ties, z = (T − n(n+1)/4)/σ, p = 2 Φ(−|z|). T = min(W+, W−).
+struct WilcoxonResult {
+  double statistic = 0.0;  // T
+  double p_value = 0.0;    // NaN when no non-zero difference is left
+  bool exact = false;
+  int n = 0;               // differences ranked (zeros dropped by the normal approximation)
+};
+WilcoxonResult WilcoxonSignedRank(const std::vector<double>& d);
+
+/// One metric of two values of a column (typically two controllers) compared on the runs that
+/// share every other parameter value (common random numbers: the same seeds and samples).
+struct PairedComparison {
+  std::vector<std::string> values;  // of the grouping columns
+  std::string metric;
+  int pairs = 0;                    // runs of A matched by a run of B
+  int both_completed = 0;           // pairs in the statistics below
+  int a_failed = 0, b_failed = 0;   // pairs where A's (B's) run did not complete, the other's did
+  int both_failed = 0;
+  MetricStats a, b;                 // over the pairs both completed
+  MetricStats difference;           // of A − B over the same pairs (its CI: Student t, paired)
+  int a_lower = 0, b_lower = 0;     // pairs where A's (B's) value is the smaller
+  WilcoxonResult wilcoxon;          // of the differences
+};
+
+struct PairedStats {
+  std::string name, column, a, b;
+  std::vector<std::string> group_by, pair_by;  // grouping columns; the columns matching runs
+  std::vector<PairedComparison> comparisons;   // per group, then per metric
+  int unmatched = 0;                            // runs of A or B without a partner
+};
+
+/// Compare value `a` with value `b` of `column` in DIR's runs: runs are matched by every other
+/// parameter column (a match must be unique), grouped by `group_by` (default: the default
+/// grouping without `column`). Throws ConfigError on an unknown column, value or metric, or a run
+/// matched twice.
+PairedStats ComputePairedStats(const std::string& dir, const std::string& column, const std::string& a,
+                               const std::string& b, const std::vector<std::string>& metrics,
+                               std::vector<std::string> group_by = {});
+
+/// The comparison as JSON, numbers in shortest round-trip form (null when not finite).
+std::string PairedStatsJson(const PairedStats& p);
 
 }  // namespace mambosim
