@@ -22,6 +22,7 @@ nav:
       - "Time series columns": timeseries-columns.md
       - "Sweeps, statistics, tuning": sweeps.md
       - Studies: studies.md
+      - "Baselines and the comparison table": baselines.md
       - On a cluster: cluster.md
       - "Figures and the 3-D viewer": figures.md
   - APIs:
