@@ -757,6 +757,14 @@ void VisitInertialSensor(A& a, InertialSensorParams& c) {
   NumOrInfinity(a, "range", c.range, kPositive);
   a.Num("resolution", c.resolution, kNonNegative, false);
   a.Int("delay_steps", c.delay_steps, 0, 1000, false);
+  // In-flight vibration (docs/design.md §13.4), written only when on.
+  if (A::kReading || c.vibration.enabled())
+    a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
+      g.Vec3("sigma", v.sigma, kNonNegative, true);
+      g.Num("frequency", v.frequency, kPositive, true);
+      g.Num("bandwidth", v.bandwidth, kPositive, true);
+      g.Num("reference_speed", v.reference_speed, kPositive, true);
+    }, false);
 }
 
 template <class A>
@@ -783,6 +791,14 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
     a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative);
   if (A::kReading || e.accelerometer_prefilter) a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false);
   a.U64("seed", s.seed, false);
+  // The start-up calibration (docs/design.md §13.3), written only when on.
+  if (A::kReading || s.calibration.enabled)
+    a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
+      g.Bool("enabled", c.enabled, false);
+      g.Int("samples", c.samples, 1, 1000000, false);
+      g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false);
+      g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false);
+    }, false);
   a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
   a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
   a.Section("sonar", s.sonar, [](auto& g, RangeSensorParams& p) {
@@ -1234,6 +1250,13 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
     const std::pair<const char*, double> rates[] = {
         {"gyro", s.gyro.rate}, {"accelerometer", s.accelerometer.rate}, {"sonar", s.sonar.rate},
         {"optical_flow", s.optical_flow.rate}, {"barometer", s.barometer.rate}, {"mocap", s.mocap.rate}};
+    for (const auto& [name, sensor] : {std::pair<const char*, const InertialSensorParams*>{"gyro", &s.gyro},
+                                       {"accelerometer", &s.accelerometer}}) {
+      if (sensor->vibration.enabled() && !(sensor->vibration.frequency < 0.5 * sensor->rate))
+        reader.Fail(fmt::format("estimator.{}.vibration.frequency", name), root["estimator"][name]["vibration"]["frequency"],
+                    fmt::format("{} Hz is not below the sensor's Nyquist frequency {} Hz (give the band as sampled, folded)",
+                                sensor->vibration.frequency, 0.5 * sensor->rate));
+    }
     for (const auto& [name, rate] : rates) {
       if (rate * c.sim.ts > 1.0 + 1e-9) {
         const yaml::Node& section = root["estimator"][name];

@@ -68,8 +68,8 @@ SensorSuite::SensorSuite(const SensorSuiteParams& params, double ts, double grav
       ts_(ts),
       gravity_(gravity),
       ground_z_(ground_z),
-      gyro_(StreamSeed(params.seed, 0)),
-      accel_(StreamSeed(params.seed, 1)),
+      gyro_(StreamSeed(params.seed, 0), StreamSeed(params.seed, 6)),
+      accel_(StreamSeed(params.seed, 1), StreamSeed(params.seed, 7)),
       sonar_rng_(StreamSeed(params.seed, 2)),
       flow_rng_(StreamSeed(params.seed, 3)),
       baro_rng_(StreamSeed(params.seed, 4)),
@@ -77,6 +77,23 @@ SensorSuite::SensorSuite(const SensorSuiteParams& params, double ts, double grav
       baro_bias_(params.barometer.bias) {
   gyro_.bias = p_.gyro.bias;
   accel_.bias = p_.accelerometer.bias;
+  if (p_.calibration.enabled) {
+    // The start-up calibration (docs/design.md §13.3) removes the turn-on bias and leaves the mean
+    // of its own white noise over its samples (drawn as that mean: one normal of 1σ N √rate/√n per
+    // axis, from a stream of its own) and, for the accelerometer, the floor's tilt: resting tilted
+    // it reads R_floorᵀ(0, 0, −g), which the calibration takes for the level reading.
+    NormalRandom cal_rng(StreamSeed(params.seed, 8));
+    const double n = static_cast<double>(p_.calibration.samples);
+    const Vector3d gyro_mean_noise = p_.gyro.noise_density * std::sqrt(p_.gyro.rate / n) * cal_rng.Normal3();
+    const Vector3d accel_mean_noise = p_.accelerometer.noise_density * std::sqrt(p_.accelerometer.rate / n) * cal_rng.Normal3();
+    const Quaterniond q_floor = QuaternionFromEulerZyx(p_.calibration.floor_tilt.x(), p_.calibration.floor_tilt.y(), 0.0);
+    const Vector3d level = SpecificForce(Quaterniond::Identity(), Vector3d::Zero(), gravity);
+    const Vector3d tilted = SpecificForce(q_floor, Vector3d::Zero(), gravity);
+    gyro_.bias = -gyro_mean_noise;
+    accel_.bias = level - tilted - accel_mean_noise;
+  }
+  SetUpVibration(p_.gyro, gyro_);
+  SetUpVibration(p_.accelerometer, accel_);
   gyro_ch_.rate = p_.gyro.rate;
   gyro_ch_.delay_steps = p_.gyro.delay_steps;
   accel_ch_.rate = p_.accelerometer.rate;
@@ -91,11 +108,36 @@ SensorSuite::SensorSuite(const SensorSuiteParams& params, double ts, double grav
   mocap_ch_.delay_steps = p_.mocap.delay_steps;
 }
 
-Vector3d SensorSuite::MeasureInertial(const InertialSensorParams& p, InertialState& s, const Vector3d& truth) {
+void SensorSuite::SetUpVibration(const InertialSensorParams& p, InertialState& s) {
+  if (!p.vibration.enabled()) return;
+  // The resonance's poles r e^{±iθ}: x_k = a1 x_{k−1} + a2 x_{k−2} + g n_k, whose stationary
+  // variance for unit n is (1 − a2) / ((1 + a2)((1 − a2)² − a1²)) (an AR(2) process).
+  const double theta = 2.0 * M_PI * p.vibration.frequency / p.rate;
+  const double r = std::exp(-M_PI * p.vibration.bandwidth / p.rate);
+  s.a1 = 2.0 * r * std::cos(theta);
+  s.a2 = -r * r;
+  const double var = (1.0 - s.a2) / ((1.0 + s.a2) * ((1.0 - s.a2) * (1.0 - s.a2) - s.a1 * s.a1));
+  s.vib_gain = p.vibration.sigma / std::sqrt(var);
+  // Start in the stationary distribution (lag-1 correlation a1/(1 − a2)), not from rest.
+  const double rho1 = s.a1 / (1.0 - s.a2);
+  const Vector3d n1 = s.vibration_rng.Normal3(), n2 = s.vibration_rng.Normal3();
+  s.vib_2 = p.vibration.sigma.cwiseProduct(n1);
+  s.vib_1 = rho1 * s.vib_2 + std::sqrt(1.0 - rho1 * rho1) * p.vibration.sigma.cwiseProduct(n2);
+}
+
+Vector3d SensorSuite::MeasureInertial(const InertialSensorParams& p, InertialState& s, const Vector3d& truth,
+                                      double rotor_speed) {
   // White noise of density N sampled at f has 1σ = N √f; the bias walks by rw/√f per sample.
   const Vector3d noise = p.noise_density * std::sqrt(p.rate) * s.rng.Normal3();
   const Vector3d walk = s.rng.Normal3();
   Vector3d m = truth + s.bias + noise;
+  if (p.vibration.enabled()) {
+    const Vector3d v = s.a1 * s.vib_1 + s.a2 * s.vib_2 + s.vib_gain.cwiseProduct(s.vibration_rng.Normal3());
+    s.vib_2 = s.vib_1;
+    s.vib_1 = v;
+    const double scale = rotor_speed / p.vibration.reference_speed;
+    m += scale * scale * v;
+  }
   s.bias += p.bias_random_walk / std::sqrt(p.rate) * walk;
   for (int i = 0; i < 3; ++i) m[i] = Quantise(std::clamp(m[i], -p.range, p.range), p.resolution);
   return m;
@@ -111,11 +153,12 @@ SensorReadings SensorSuite::Sample(long k, const State& x, const Vector3d& a_I) 
   };
   SensorReadings r;
 
-  if (gyro_ch_.Due(t)) gyro_ch_.Push(k, MeasureInertial(p_.gyro, gyro_, x.w_B), true);
+  const double rotor_speed = x.rotor_speed.mean();  // rad/s, what the vibration grows with
+  if (gyro_ch_.Due(t)) gyro_ch_.Push(k, MeasureInertial(p_.gyro, gyro_, x.w_B, rotor_speed), true);
   gyro_ch_.Output(k, r.gyro_B, r.gyro_valid, r.gyro_fresh);
 
   if (accel_ch_.Due(t))
-    accel_ch_.Push(k, MeasureInertial(p_.accelerometer, accel_, SpecificForce(x.q_IB, a_I, gravity_)), true);
+    accel_ch_.Push(k, MeasureInertial(p_.accelerometer, accel_, SpecificForce(x.q_IB, a_I, gravity_), rotor_speed), true);
   accel_ch_.Output(k, r.accel_B, r.accel_valid, r.accel_fresh);
 
   if (p_.sonar.enabled) {

@@ -18,6 +18,20 @@ namespace mambosim {
 
 using Eigen::Vector2d;
 
+/// In-flight vibration of an inertial sensor (docs/design.md §13.4): on each axis a narrow band of
+/// noise, the sampled second-order resonance x_k = 2 r cos θ x_{k−1} − r² x_{k−2} + g n_k with
+/// θ = 2π frequency/rate and r = exp(−π bandwidth/rate), g set so that its stationary 1σ is
+/// `sigma`; scaled by (ω̄/reference_speed)², ω̄ the mean rotor speed (imbalance forces grow with ω²,
+/// none with the rotors stopped). frequency is the band's centre as the sensor samples it: rotor
+/// harmonics above the Nyquist frequency appear folded (aliased). Off while sigma is zero.
+struct VibrationParams {
+  Vector3d sigma = Vector3d::Zero();  // unit, 1σ per axis at reference_speed
+  double frequency = 0.0;             // Hz, centre of the sampled band, in (0, rate/2)
+  double bandwidth = 1.0;             // Hz, the resonance's width (r = exp(−π bandwidth/rate))
+  double reference_speed = 1.0;       // rad/s, the mean rotor speed at which sigma holds
+  bool enabled() const { return !sigma.isZero(); }
+};
+
 /// A 3-axis inertial sensor (gyro in rad/s, accelerometer in m/s²).
 struct InertialSensorParams {
   double rate = 200.0;                  // Hz
@@ -27,6 +41,20 @@ struct InertialSensorParams {
   double range = std::numeric_limits<double>::infinity();  // unit, each axis saturates at ±range
   double resolution = 0.0;              // unit, quantisation step; 0 = none
   int delay_steps = 0;                  // control periods
+  VibrationParams vibration;            // in flight, on top of the white noise
+};
+
+/// The flight software's start-up calibration (docs/design.md §13.3): at rest on the floor, before
+/// take-off, it averages `samples` readings of each inertial sensor and takes the mean (the
+/// accelerometer's less the level reading (0, 0, −g)) as its bias. With it on, the configured
+/// `bias` is the sensor's true turn-on bias, which the calibration removes, and what is left is what
+/// the calibration leaves: the mean of its own white noise (1σ = N √rate/√samples), the floor's tilt
+/// (the accelerometer reads R_floorᵀ (0, 0, −g), taken for a level reading), and the bias random
+/// walk from then on.
+struct StartupCalibration {
+  bool enabled = false;
+  int samples = 400;                    // readings averaged (the Rolling Spider: calibCycles = 400, 2 s)
+  Vector2d floor_tilt = Vector2d::Zero();  // rad, the floor's roll and pitch under the vehicle
 };
 
 /// Downward ultrasonic range sensor: the distance to the ground along z_B (down through the tilt).
@@ -84,6 +112,7 @@ struct SensorSuiteParams {
   FlowSensorParams optical_flow;
   BarometerParams barometer;
   MocapParams mocap;
+  StartupCalibration calibration;
   std::uint64_t seed = 1;
 };
 
@@ -148,9 +177,16 @@ class SensorSuite {
   struct InertialState {
     Vector3d bias = Vector3d::Zero();
     NormalRandom rng;
-    explicit InertialState(std::uint64_t seed) : rng(seed) {}
+    // Vibration: its own stream (switching it on leaves the white noise unchanged), the two
+    // previous resonator outputs per axis, and the driving gain and coefficients.
+    NormalRandom vibration_rng;
+    Vector3d vib_1 = Vector3d::Zero(), vib_2 = Vector3d::Zero();
+    Vector3d vib_gain = Vector3d::Zero();
+    double a1 = 0.0, a2 = 0.0;
+    InertialState(std::uint64_t seed, std::uint64_t vibration_seed) : rng(seed), vibration_rng(vibration_seed) {}
   };
-  Vector3d MeasureInertial(const InertialSensorParams& p, InertialState& s, const Vector3d& truth);
+  static void SetUpVibration(const InertialSensorParams& p, InertialState& s);
+  Vector3d MeasureInertial(const InertialSensorParams& p, InertialState& s, const Vector3d& truth, double rotor_speed);
 
   SensorSuiteParams p_;
   double ts_, gravity_, ground_z_;
