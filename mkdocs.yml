@@ -18,6 +18,7 @@ nav:
       - Command line: cli.md
       - Configuration: configuration.md
       - "Hardware-like plant": hardware-like.md
+      - "Against a real flight": hardware.md
       - Outputs and metrics: outputs.md
       - "Time series columns": timeseries-columns.md
       - "Sweeps, statistics, tuning": sweeps.md

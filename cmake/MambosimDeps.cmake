@@ -127,3 +127,28 @@ function(mambosim_static_executable target)
     target_link_options(${target} PRIVATE -static-pie)
   endif()
 endfunction()
+
+# libmatio, the MAT v5 reader of flight logs (lib/mambosim/log, privately): Debian's libmatio-dev.
+# Debian builds it with MAT v7.3 (HDF5) support, so its archive needs HDF5's, szip's and zlib's;
+# the static executable links all of them (only mambosim's log reader calls into them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+if(MAMBOSIM_STATIC_DEPS)
+  find_library(MAMBOSIM_MATIO_ARCHIVE NAMES libmatio.a NO_CACHE)
+  find_library(MAMBOSIM_HDF5_ARCHIVE NAMES libhdf5.a HINTS ${MATIO_STATIC_LIBRARY_DIRS} ${MATIO_LIBRARY_DIRS} NO_CACHE)
+  find_library(MAMBOSIM_SZ_ARCHIVE NAMES libsz.a NO_CACHE)
+  find_library(MAMBOSIM_AEC_ARCHIVE NAMES libaec.a NO_CACHE)
+  find_library(MAMBOSIM_Z_ARCHIVE NAMES libz.a NO_CACHE)
+  foreach(_a MAMBOSIM_MATIO_ARCHIVE MAMBOSIM_HDF5_ARCHIVE MAMBOSIM_SZ_ARCHIVE MAMBOSIM_AEC_ARCHIVE MAMBOSIM_Z_ARCHIVE)
+    if(NOT ${_a})
+      message(FATAL_ERROR "MAMBOSIM_STATIC_DEPS=ON needs ${_a} (Debian: libmatio-dev, libhdf5-dev, libaec-dev, zlib1g-dev); "
+                          "configure with -DMAMBOSIM_STATIC_DEPS=OFF to link shared libraries")
+    endif()
+  endforeach()
+  set(MAMBOSIM_MATIO_LIBS ${MAMBOSIM_MATIO_ARCHIVE} ${MAMBOSIM_HDF5_ARCHIVE} ${MAMBOSIM_SZ_ARCHIVE} ${MAMBOSIM_AEC_ARCHIVE}
+                          ${MAMBOSIM_Z_ARCHIVE} ${CMAKE_DL_LIBS} m)
+  set(MAMBOSIM_MATIO_INCLUDE_DIRS ${MATIO_INCLUDE_DIRS})
+else()
+  set(MAMBOSIM_MATIO_LIBS PkgConfig::MATIO)
+  set(MAMBOSIM_MATIO_INCLUDE_DIRS "")
+endif()

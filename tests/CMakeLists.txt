@@ -169,3 +169,10 @@ mambosim_add_test(test_simulator SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/sim/
                   DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_baselines SOURCES test_baselines.cpp DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_baselines_flight SOURCES test_baselines_flight.cpp DEPS mambosim::scenario LABELS physics)
+
+# Flight logs (lib/mambosim/log): the Rolling Spider example flight through its mapping, the
+# reader's errors on bad logs (MAT v5 fixtures written with libmatio), the estimator replay.
+mambosim_add_test(test_log SOURCES test_log.cpp DEPS mambosim::log mambosim::scenario ${MAMBOSIM_MATIO_LIBS} LABELS io)
+if(MAMBOSIM_MATIO_INCLUDE_DIRS)
+  target_include_directories(test_log PRIVATE ${MAMBOSIM_MATIO_INCLUDE_DIRS})
+endif()

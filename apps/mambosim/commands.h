@@ -37,5 +37,6 @@ void AddSweepCommands(CLI::App& app);     // sweep, merge, regress   (cmd_sweep.
 void AddTuneCommands(CLI::App& app);      // tune                    (cmd_tune.cpp)
 void AddBenchCommands(CLI::App& app);     // bench                   (cmd_bench.cpp)
 void AddViewCommands(CLI::App& app);      // view                    (cmd_view.cpp)
+void AddLogCommands(CLI::App& app);       // replay, vibration, predict, fit, fly-log (cmd_log.cpp)
 
 }  // namespace mambosim::app

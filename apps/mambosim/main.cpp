@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   app::AddTuneCommands(app);
   app::AddBenchCommands(app);
   app::AddViewCommands(app);
+  app::AddLogCommands(app);
   InstallInterruptHandlers();
   try {
     app.parse(argc, argv);

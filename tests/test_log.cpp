@@ -1,0 +1,280 @@
+// Flight logs: the Rolling Spider example flight (tests/data/rolling_spider/) through
+// configs/logs/rolling_spider.yaml, the reader's errors on bad logs, the estimator replay.
+
+#include <cmath>
+#include <fstream>
+
+#include <matio.h>
+
+#include <gtest/gtest.h>
+
+#include <mambosim/io/config_error.h>
+#include <mambosim/log/flight_log.h>
+#include <mambosim/log/replay.h>
+#include <mambosim/math/so3.h>
+#include <mambosim/log/signals.h>
+#include <mambosim/log/vibration.h>
+
+#include "test_helpers.h"
+
+namespace mambosim {
+namespace {
+
+using testing::SourcePath;
+
+const std::string kLog = SourcePath("tests/data/rolling_spider/RSdata_exampleflight.mat");
+const std::string kMapping = SourcePath("configs/logs/rolling_spider.yaml");
+
+// The message of the ConfigError `f` throws ("" if none).
+template <class F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FlightLog, ReadsTheRollingSpiderExampleFlight) {
+  const SignalTable table = ReadMatLog(kLog);
+  // rt_yout's 29 ports and its time.
+  EXPECT_EQ(table.signals.size(), 31u) << table.Names();  // rt_tout, rt_yout.time and its 29 ports
+  ASSERT_NE(table.Find("motors_refout"), nullptr);
+  EXPECT_EQ(table.Find("motors_refout")->values.cols(), 4);
+
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  ASSERT_EQ(log.size(), 3600);
+  EXPECT_DOUBLE_EQ(log.rate, 200.0);
+  EXPECT_DOUBLE_EQ(log.t[0], 0.0);
+  EXPECT_NEAR(log.t[3599], 17.995, 1e-9);
+  EXPECT_EQ(log.channels.size(), 18u);  // every channel of the schema but time
+  // The reversed motors (2 and 4) come out positive: the spin sign is gone.
+  const Eigen::MatrixXd& m = log.Channel("commands.motors", "test");
+  EXPECT_GT(m.minCoeff(), 0.0);
+  EXPECT_NEAR(m(0, 1), 293.5089, 1e-3);
+  // The flow port times 20 is a velocity (params opticalFlowToVelocity_gain).
+  const Eigen::MatrixXd& cal = log.Channel("calibration.accelerometer", "test");
+  EXPECT_NEAR(cal(0, 2), -9.5454, 1e-4);
+  EXPECT_TRUE((cal.rowwise() - cal.row(0)).isZero(0.0));  // the start-up calibration is one value
+  // A constant channel.
+  EXPECT_DOUBLE_EQ(log.Channel("calibration.gyro_gain", "test")(1234, 1), 1.00644);
+}
+
+// The calibration is the flight software's: the onboard body rates p, q are (raw − sensorCal)
+// divided by the gyro gains, to the last bits (r is low-pass filtered onboard, IIR_IMUgyro_r).
+TEST(FlightLog, CalibrationIsTheFlightSoftwares) {
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  const CalibratedImu imu = CalibrateImu(log, 9.81);
+  const Eigen::MatrixXd& onboard = log.Channel("estimate.body_rates", "test");
+  for (int axis = 0; axis < 2; ++axis)
+    EXPECT_LT((imu.gyro_B.col(axis) - onboard.col(axis)).cwiseAbs().maxCoeff(), 1e-12) << axis;
+}
+
+class FlightLogErrors : public testing::TempDirTest {
+ protected:
+  // A flat MAT v5 file (one variable per signal) of the log's first 200 samples, with `edit`
+  // applied to the variables first.
+  template <class Edit>
+  std::string WriteFlat(const std::string& name, Edit edit) {
+    const SignalTable table = ReadMatLog(kLog);
+    std::vector<LogSignal> vars;
+    for (const LogSignal& s : table.signals) vars.push_back({s.name, s.values.topRows(200)});
+    edit(vars);
+    const std::string path = (dir_ / name).string();
+    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    EXPECT_NE(mat, nullptr);
+    for (const LogSignal& v : vars) {
+      size_t dims[2] = {static_cast<size_t>(v.values.rows()), static_cast<size_t>(v.values.cols())};
+      Eigen::MatrixXd data = v.values;  // column-major, as MAT stores it
+      matvar_t* var = Mat_VarCreate(v.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data.data(), 0);
+      Mat_VarWrite(mat, var, MAT_COMPRESSION_NONE);
+      Mat_VarFree(var);
+    }
+    Mat_Close(mat);
+    return path;
+  }
+  std::string WriteText(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  static void Drop(std::vector<LogSignal>& v, const std::string& name) {
+    v.erase(std::remove_if(v.begin(), v.end(), [&](const LogSignal& s) { return s.name == name; }), v.end());
+  }
+  static LogSignal& Named(std::vector<LogSignal>& v, const std::string& name) {
+    for (LogSignal& s : v)
+      if (s.name == name) return s;
+    throw std::runtime_error(name);
+  }
+};
+
+TEST_F(FlightLogErrors, AFlatMatFileReadsLikeTheStructure) {
+  const FlightLog log = LoadFlightLog(WriteFlat("flat.mat", [](auto&) {}), kMapping);
+  const FlightLog full = LoadFlightLog(kLog, kMapping);
+  ASSERT_EQ(log.size(), 200);
+  for (const auto& [name, m] : log.channels) EXPECT_TRUE(m == full.channels.at(name).topRows(200)) << name;
+}
+
+TEST_F(FlightLogErrors, AMissingSignalIsNamedWithTheMappingsLineAndKey) {
+  const std::string e = ErrorOf([&] { LoadFlightLog(WriteFlat("missing.mat", [](auto& v) { Drop(v, "ddzb"); }), kMapping); });
+  EXPECT_NE(e.find("no signal 'ddzb'"), std::string::npos) << e;
+  EXPECT_NE(e.find("rolling_spider.yaml:15: sensors.accelerometer.signals[2]"), std::string::npos) << e;
+}
+
+TEST_F(FlightLogErrors, AWrongLengthIsNamed) {
+  const std::string e = ErrorOf([&] {
+    LoadFlightLog(WriteFlat("short.mat", [](auto& v) { Named(v, "prsb").values.conservativeResize(150, 1); }), kMapping);
+  });
+  EXPECT_NE(e.find("prsb: 150 samples where time has 200"), std::string::npos) << e;
+  EXPECT_NE(e.find("rolling_spider.yaml:18: sensors.pressure.signal"), std::string::npos) << e;
+}
+
+TEST_F(FlightLogErrors, ANanIsNamedWithItsSample) {
+  const std::string e = ErrorOf([&] {
+    LoadFlightLog(WriteFlat("nan.mat", [](auto& v) { Named(v, "ddxb").values(100, 0) = std::nan(""); }), kMapping);
+  });
+  EXPECT_NE(e.find("ddxb: nan at sample 100"), std::string::npos) << e;
+}
+
+TEST_F(FlightLogErrors, AMatV73FileIsRefused) {
+  // The 128-byte header MATLAB writes before the HDF5 data of a -v7.3 file.
+  std::string header = "MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Mon Jan  1 00:00:00 2024 HDF5 schema 1.00 .";
+  header.resize(116, ' ');
+  header += std::string(8, '\0');
+  header += std::string("\x00\x02IM", 4);
+  header += std::string(384, '\0');
+  const std::string e = ErrorOf([&] { LoadFlightLog(WriteText("v73.mat", header), kMapping); });
+  EXPECT_NE(e.find("MAT v7.3 (HDF5)"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf([&] { ReadMatLog(WriteText("junk.mat", "hello")); }).find("not a MAT file"), std::string::npos);
+}
+
+TEST_F(FlightLogErrors, MappingErrorsNameFileLineAndKey) {
+  const std::string base = testing::ReadFile(kMapping);
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return WriteText("mapping.yaml", text);
+  };
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("  gyro: {signals", "  gyroscope: {signals")); })
+                .find("mapping.yaml:16: sensors.gyroscope: unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("unit: rad/s}\n  sonar", "unit: rpm}\n  sonar")); })
+                .find("sensors.gyro.unit: unknown rate unit 'rpm' (known: rad/s, deg/s)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("[ddxb, ddyb, ddzb]", "[ddxb, ddyb]")); })
+                .find("sensors.accelerometer.signals: expected a list of 3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("columns: [0, 1, 2, 3]", "columns: [0, 1, 2, 4]")); })
+                .find("signal 'motors_refout' has 4 column(s), no column 4"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("rate: 200", "rate: 100")); }).find("not 1/rate = 0.01 s"), std::string::npos);
+}
+
+TEST_F(FlightLogErrors, CsvLogs) {
+  const std::string mapping = WriteText("m.yaml",
+                                        "rate: 100\ntime: {signal: t, unit: ms}\n"
+                                        "commands:\n  motors: {signal: cmd, unit: command, scale: [1, -1, 1, -1]}\n");
+  const FlightLog log = LoadFlightLog(WriteText("a.csv", "t,cmd[0],cmd[1],cmd[2],cmd[3]\n0,1,-2,3,-4\n10,5,-6,7,-8\n"), mapping);
+  ASSERT_EQ(log.size(), 2);
+  EXPECT_DOUBLE_EQ(log.t[1], 0.01);
+  EXPECT_EQ(log.Channel("commands.motors", "test").row(1), Eigen::RowVector4d(5, 6, 7, 8));
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(WriteText("b.csv", "t,cmd[0],cmd[1],cmd[2],cmd[3]\n0,1,2,3\n"), mapping); })
+                .find("b.csv:2: 4 cells where the header has 5"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(WriteText("c.csv", "t,cmd[0],cmd[1],cmd[2],cmd[3]\n0,1,x,3,4\n10,1,2,3,4\n"), mapping); })
+                .find("c.csv:2: cell 'x' (column 3) is not a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(WriteText("d.csv", "t,cmd[0],cmd[1],cmd[2],cmd[3]\n0,1,2,3,nan\n10,1,2,3,4\n"), mapping); })
+                .find("cmd: nan at sample 0 (column 3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(WriteText("e.csv", "t,cmd\n0,1\n10,1\n"), mapping); })
+                .find("signal 'cmd' has 1 column(s), no column 1"),
+            std::string::npos);
+}
+
+// mambosim's estimator on the flight's own sensors against the onboard estimate
+// (docs/hardware.md). The attitude is the same complementary filter (gyro integration, the 0.2 %
+// accelerometer gate open on under 1 % of samples) and agrees to < 0.001 rad RMS; the velocity is
+// the flow through both filters (0.027 m/s); x, y are integrated velocity in both (their
+// take-off offsets taken out) and z the sonar through different altitude filters. Bounds are
+// about twice the measured values: a wrong calibration (the gyro bias of 0.035 rad/s left in)
+// drifts the attitude by 0.5 rad over the flight, a wrong flow conversion gives 0.1 m/s.
+TEST(Replay, MambosimsEstimatorFollowsTheOnboardOne) {
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  const ScenarioConfig c = testing::LoadShipped("rolling_spider_flight");
+  const ReplayResult r = ReplayEstimator(log, c.sim.estimator, c.sim.sensors);
+  EXPECT_NEAR(r.t[r.compare_from], 1.495, 1e-9);  // 0.5 s after the take-off phase
+  EXPECT_LT(r.Signal("roll").rmse, 0.0015);
+  EXPECT_LT(r.Signal("pitch").rmse, 0.0015);
+  EXPECT_LT(r.Signal("yaw").rmse, 0.0005);
+  EXPECT_LT(r.Signal("vx").rmse, 0.05);
+  EXPECT_LT(r.Signal("vy").rmse, 0.05);
+  EXPECT_LT(r.Signal("x").rmse, 0.02);
+  EXPECT_LT(r.Signal("y").rmse, 0.03);
+  EXPECT_LT(r.Signal("z").rmse, 0.2);
+  EXPECT_LT(r.Signal("vz").rmse, 0.5);
+  EXPECT_LT(r.gate_open_fraction, 0.02);  // the vibration keeps the gate shut
+  // Without the calibration the gyro bias is integrated: the attitude drifts away.
+  FlightLog uncalibrated = log;
+  uncalibrated.channels["calibration.gyro"].setZero();
+  EXPECT_GT(ReplayEstimator(uncalibrated, c.sim.estimator, c.sim.sensors).Signal("roll").max_abs, 0.1);
+}
+
+// The hover vibration of the log (one window, 2.49–6.5 s: 4 s after the first set point settles)
+// and the fitted model's: σ in the 40–100 Hz band within 10 % per axis over a 60 s simulated hover
+// (the estimate of a narrow band's variance from 60 s has ~5 % 1σ), the centre within 5 Hz.
+TEST(Vibration, TheFittedModelReproducesTheHoverBand) {
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  const std::vector<TimeWindow> hover = HoverWindows(log);
+  ASSERT_EQ(hover.size(), 1u);
+  EXPECT_NEAR(hover[0].start, 2.49, 1e-9);
+  EXPECT_NEAR(hover[0].end, 6.505, 1e-9);
+  const ScenarioConfig c = testing::LoadShipped("rolling_spider_flight");
+  const VibrationStats measured = LogVibration(log, hover, c.vehicle.command_to_speed_sq);
+  EXPECT_NEAR(measured.accel[2].sigma, 2.24, 0.1);  // m/s², ~170 times the at-rest 1σ
+  EXPECT_NEAR(measured.accel[2].centre, 72.5, 3.0);
+  EXPECT_NEAR(measured.rotor_speed, 1896.0, 5.0);
+  SensorSuiteParams sensors = c.sim.sensors;
+  sensors.accelerometer.vibration = FitVibration(measured.accel, measured.rotor_speed, log.rate);
+  sensors.gyro.vibration = FitVibration(measured.gyro, measured.rotor_speed, log.rate);
+  const VibrationStats sim = SimulatedHoverVibration(sensors, c.sim.ts, c.vehicle.gravity, 60.0, measured.rotor_speed);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(sim.accel[a].sigma / measured.accel[a].sigma, 1.0, 0.1) << a;
+    EXPECT_NEAR(sim.gyro[a].sigma / measured.gyro[a].sigma, 1.0, 0.1) << a;
+    EXPECT_NEAR(sim.accel[a].centre, measured.accel[a].centre, 5.0) << a;
+  }
+  // The shipped estimator file carries this fit (configs/estimators/rolling_spider.yaml).
+  EXPECT_NEAR(c.sim.sensors.accelerometer.vibration.sigma.z(), sensors.accelerometer.vibration.sigma.z(), 1e-3);
+  // Vibration grows with ω²: at half the rotor speed a quarter of the σ.
+  const VibrationStats slow = SimulatedHoverVibration(sensors, c.sim.ts, c.vehicle.gravity, 60.0, 0.5 * measured.rotor_speed);
+  EXPECT_NEAR(slow.accel[2].sigma / sim.accel[2].sigma, 0.25, 0.03);
+}
+
+// The start-up calibration leaves only what it cannot see: the turn-on bias is gone, the floor's
+// tilt stays as an accelerometer bias g·(sin θ, −sin φ cos θ, ...) − level, the mean of its own
+// noise as 1σ N √rate/√n.
+TEST(Calibration, LeavesTheFloorTiltAndItsOwnNoise) {
+  SensorSuiteParams p;
+  p.accelerometer.bias = Vector3d(0.3, -0.2, 0.25);  // turn-on, removed
+  p.gyro.bias = Vector3d(0.03, -0.01, 0.02);
+  p.calibration.enabled = true;
+  p.calibration.samples = 400;
+  p.calibration.floor_tilt = Vector2d(0.01, -0.02);  // rad
+  SensorSuite suite(p, 0.005, 9.81, 0.0);
+  const Vector3d tilted = SpecificForce(QuaternionFromEulerZyx(0.01, -0.02, 0.0), Vector3d::Zero(), 9.81);
+  EXPECT_TRUE(suite.accel_bias().isApprox(Vector3d(0, 0, -9.81) - tilted, 1e-12));
+  EXPECT_TRUE(suite.gyro_bias().isZero(0.0));  // noise-free sensors: nothing else is left
+  p.gyro.noise_density = 5e-5;
+  double sum2 = 0.0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    p.seed = seed;
+    sum2 += SensorSuite(p, 0.005, 9.81, 0.0).gyro_bias().squaredNorm() / 3.0;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / 400.0), 5e-5 * std::sqrt(200.0 / 400.0), 0.1 * 5e-5 * std::sqrt(0.5));
+}
+
+}  // namespace
+}  // namespace mambosim
