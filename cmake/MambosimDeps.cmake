@@ -1,12 +1,13 @@
 # Which builds of the third-party libraries mambosim links.
 #
 # Static (the default): SUNDIALS from Debian's static archives, yaml-cpp's archive, fmt as headers,
-# and the mambosim executable linked fully static. A dynamically linked mambosim spends about 4 ms
-# of every run loading nine shared objects (measured with `hyperfine 'mambosim --version'`), which
-# is a third of a whole paper-lemniscate run; a static one starts in about 1 ms. Sweeps and CI
-# start thousands of processes, so this is the default. MAMBOSIM_STATIC_DEPS=OFF links the shared
+# and the mambosim executable linked statically but for the C library (mambosim_static_executable
+# below). A dynamically linked mambosim spends about 4 ms of every run loading nine shared objects
+# (measured with `hyperfine 'mambosim --version'`), which is a third of a whole paper-lemniscate
+# run; a static one starts in about 1 ms. Sweeps and CI start thousands of processes, so this is
+# the default. MAMBOSIM_STATIC_DEPS=OFF links the shared
 # libraries instead (for distributions without the archives).
-option(MAMBOSIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp and fmt statically and the mambosim executable fully static" ON)
+option(MAMBOSIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, fmt and the C++ runtime statically into the mambosim executable" ON)
 
 include(GNUInstallDirs)
 
@@ -118,13 +119,17 @@ else()
   set(MAMBOSIM_NLOPT_INCLUDE_DIRS "")
 endif()
 
-# mambosim_static_executable(TARGET): links TARGET fully static when MAMBOSIM_STATIC_DEPS is on.
-# A static PIE, not plain -static: the latter registers its unwind tables with crtbeginT.o, and
-# the first exception then sorts every FDE in the binary (3 ms; CLI11 throws for --help/--version).
+# mambosim_static_executable(TARGET): links every library into TARGET but the C library when
+# MAMBOSIM_STATIC_DEPS is on: SUNDIALS, yaml-cpp, NLopt, libstdc++ and libgcc from archives, libc and
+# libm shared. Only the C library is loaded at start (a fully dynamic mambosim loads nine shared
+# objects, about 4 ms a process; this one starts within a fraction of a millisecond of the fully
+# static PIE it replaced), and a process with the dynamic loader can dlopen controller plugins
+# (<mambosim/plugin.h>): a fully static executable cannot load a shared library that uses libc
+# and threads (glibc's static dlopen crashes in the plugin's first call on another thread).
 function(mambosim_static_executable target)
   if(MAMBOSIM_STATIC_DEPS)
     set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    target_link_options(${target} PRIVATE -static-pie)
+    target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc)
   endif()
 endfunction()
 

@@ -24,3 +24,15 @@ add_library(mambosim::mambosim ALIAS mambosim_mambosim)
 set_target_properties(mambosim_mambosim PROPERTIES EXPORT_NAME mambosim)
 target_link_libraries(mambosim_mambosim INTERFACE mambosim::sweep mambosim::tune)
 set_property(GLOBAL APPEND PROPERTY MAMBOSIM_LIBRARIES mambosim_mambosim)
+
+# mambosim::plugin, what a controller plugin builds against (docs/plugins.md): the C ABI
+# <mambosim/plugin.h> and the header-only C++ layer <mambosim/plugin_cpp.h> (with Eigen); no
+# library of mambosim is linked into a plugin.
+add_library(mambosim_plugin INTERFACE)
+add_library(mambosim::plugin ALIAS mambosim_plugin)
+set_target_properties(mambosim_plugin PROPERTIES EXPORT_NAME plugin)
+target_include_directories(mambosim_plugin INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(mambosim_plugin INTERFACE Eigen3::Eigen)
+set_property(GLOBAL APPEND PROPERTY MAMBOSIM_LIBRARIES mambosim_plugin)

@@ -176,3 +176,10 @@ mambosim_add_test(test_log SOURCES test_log.cpp DEPS mambosim::log mambosim::sce
 if(MAMBOSIM_MATIO_INCLUDE_DIRS)
   target_include_directories(test_log PRIVATE ${MAMBOSIM_MATIO_INCLUDE_DIRS})
 endif()
+
+# Controller plugins: the example and hostile plugins (tests/plugins), loaded by test_plugin.
+add_subdirectory(plugins)
+mambosim_add_test(test_plugin SOURCES test_plugin.cpp DEPS mambosim::scenario LABELS config)
+target_compile_definitions(test_plugin PRIVATE MAMBOSIM_TEST_PLUGIN_DIR="${MAMBOSIM_TEST_PLUGIN_DIR}")
+add_dependencies(test_plugin geometric_c geometric_cpp hostile_ok hostile_abi hostile_no_symbol hostile_nan
+                 hostile_error hostile_level hostile_attitude hostile_create hostile_throwing)

@@ -1,0 +1,86 @@
+/* Plugins that misbehave, one kind per library (HOSTILE_* defined by tests/plugins/CMakeLists.txt),
+ * for test_plugin: each must end in a clear error before anything flies, or in a run status with
+ * its message, never a crash. The controller itself holds a hover: thrust m g, no torque (or, at
+ * the attitude level, HOSTILE_ATTITUDE, thrust m g and a level attitude). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <mambosim/plugin.h>
+
+typedef struct hover {
+  double weight; /* N */
+  double gain;
+} hover;
+
+static const mambosim_param kParams[] = {{"gain", 1.0, 0.0, 100.0}};
+
+static void* create(const mambosim_create_args* a, char* error, size_t error_size) {
+  hover* h;
+#ifdef HOSTILE_CREATE
+  if (a->params[0] > 10.0) {
+    snprintf(error, error_size, "gain %g is above 10: the loop would be unstable", a->params[0]);
+    return NULL;
+  }
+#endif
+  h = (hover*)calloc(1, sizeof *h);
+  if (!h) {
+    snprintf(error, error_size, "out of memory");
+    return NULL;
+  }
+  h->weight = a->model->mass * a->model->gravity;
+  h->gain = a->params[0];
+  return h;
+}
+
+static void reset(void* self) { (void)self; }
+
+static int step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, size_t error_size) {
+  const hover* h = (const hover*)self;
+  (void)error;
+  (void)error_size;
+  out->u[0] = h->weight;
+#ifdef HOSTILE_NAN
+  if (in->t >= 0.5) out->u[0] = NAN;
+#endif
+#ifdef HOSTILE_ERROR
+  if (in->t >= 0.5) {
+    snprintf(error, error_size, "attitude estimate diverged at t = %.3f s", in->t);
+    return 1;
+  }
+#endif
+  (void)in;
+  return 0;
+}
+
+static void destroy(void* self) { free(self); }
+
+#if defined(HOSTILE_LEVEL)
+#define LEVEL 9 /* no such level */
+#elif defined(HOSTILE_ATTITUDE)
+#define LEVEL MAMBOSIM_COMMAND_ATTITUDE /* u = (thrust m g, roll 0, pitch 0, yaw 0): a level hover */
+#else
+#define LEVEL MAMBOSIM_COMMAND_WRENCH
+#endif
+
+static const mambosim_controller kControllers[] = {
+    {"hostile", MAMBOSIM_INPUT_ESTIMATE, LEVEL, kParams, 1, 0, create, reset, step, NULL, destroy}};
+
+#ifdef HOSTILE_ABI
+static const mambosim_plugin_table kTable = {999, 1, kControllers};
+#else
+static const mambosim_plugin_table kTable = {MAMBOSIM_PLUGIN_ABI_VERSION, 1, kControllers};
+#endif
+
+#ifdef HOSTILE_NO_SYMBOL
+/* The entry point under another name: the loader must say which symbol it missed. */
+MAMBOSIM_PLUGIN_EXPORT const mambosim_plugin_table* mambosim_plugin_v0(uint32_t host_abi_version) {
+  (void)host_abi_version;
+  return &kTable;
+}
+#else
+MAMBOSIM_PLUGIN_EXPORT const mambosim_plugin_table* mambosim_plugin(uint32_t host_abi_version) {
+  (void)host_abi_version;
+  return &kTable;
+}
+#endif
