@@ -30,6 +30,7 @@ nav:
       - Python: python.md
       - "C++": cpp-api.md
       - "Stepping, command levels, VecSimulator": stepping.md
+      - "Your own controller (plugins)": plugins.md
   - Development:
       - Design: design.md
       - Contributing: contributing.md
