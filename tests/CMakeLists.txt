@@ -183,3 +183,10 @@ mambosim_add_test(test_plugin SOURCES test_plugin.cpp DEPS mambosim::scenario LA
 target_compile_definitions(test_plugin PRIVATE MAMBOSIM_TEST_PLUGIN_DIR="${MAMBOSIM_TEST_PLUGIN_DIR}")
 add_dependencies(test_plugin geometric_c geometric_cpp hostile_ok hostile_abi hostile_no_symbol hostile_nan
                  hostile_error hostile_level hostile_attitude hostile_create hostile_throwing)
+
+# scripts/benchmark-suite: a re-flown subset equals the committed docs/benchmark/benchmark.csv bit for
+# bit, and the README's comparison table is rendered from it (tests/benchmark_check.py).
+add_test(NAME benchmark_suite
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_check.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmark_suite)
+set_tests_properties(benchmark_suite PROPERTIES LABELS sweep)
