@@ -4,6 +4,7 @@
 # under sim and metrics (whose table reads CVODE's counters), and sense (sensors and estimators,
 # on model) under sim.
 add_subdirectory(mambosim/math)
+add_subdirectory(mambosim/schema)
 add_subdirectory(mambosim/model)
 add_subdirectory(mambosim/sense)
 add_subdirectory(mambosim/integrate)

@@ -239,8 +239,14 @@ TEST(Config, ShippedMamboIsTheDesignTable) {
 }
 
 TEST(Config, PidIntegratorRunsAtTheControlPeriod) {
-  EXPECT_DOUBLE_EQ(LoadShipped("hover").controller.pid.ts, 0.005);
-  EXPECT_DOUBLE_EQ(LoadShipped("hover", "", {"control_period=0.01"}).controller.pid.ts, 0.01);
+  const auto ts = [](const Scenario& s) { return dynamic_cast<const PidController&>(*s.MakeController()).params().ts; };
+  LoadOptions o;
+  o.controller = "pid";
+  o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  const std::string hover = SourcePath("scenarios/hover.yaml");
+  EXPECT_DOUBLE_EQ(ts(LoadScenario(hover, o)), 0.005);
+  o.overrides = {"control_period=0.01"};
+  EXPECT_DOUBLE_EQ(ts(LoadScenario(hover, o)), 0.01);
 }
 
 // ---- ScenarioLoader: a sweep's cached loads equal LoadScenario's, errors included. ----
@@ -437,7 +443,7 @@ TEST_F(NominalModel, HoverSagsByTheWeightTheControllerDoesNotKnow) {
   // z − z_ref = (m − m_model) g / 0.8: 0.1159 m lower (NED: +z).
   const ScenarioConfig nominal = LoadScenarioConfig(Write(", mass: 0.07245", ", model: nominal"));
   const ScenarioConfig learned = LoadScenarioConfig(Write(", mass: 0.07245", ""));
-  const double sag = (0.07245 - kMambo) * nominal.vehicle.gravity / nominal.controller.pid.z_p;
+  const double sag = (0.07245 - kMambo) * nominal.vehicle.gravity / nominal.controller.Params<PidParams>().z_p;
   // The mixer's 1530.7268 = 1/(b · 13840.8) has 8 digits (thrust off by ~1e-8 relative) and the
   // altitude loop (ω_n ≈ 3.3 rad/s, ζ ≈ 0.6) has settled to e^(−20) after 10 s: 1e-6 m is ample.
   constexpr double kSettledTol = 1e-6;  // m

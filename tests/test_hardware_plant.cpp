@@ -84,7 +84,7 @@ TEST(PlantMismatch, WeakerThrustSagsTheLqrHoverByTheClosedForm) {
   // GIVEN TG-ELQR (no integral action) hovering a plant 10 % heavier with 10 % weaker thrust
   ScenarioConfig c = LoadShipped("hover", "tgelqr", {"plant_mismatch={mass: 1.1, thrust: 0.9}", "duration=30"});
   const VehicleParams model = BuildControllerModel(BuildVehicle(c.vehicle), c.controller.model);
-  const TgElqrController ctrl(c.controller.tgelqr, model);
+  const TgElqrController ctrl(c.controller.Params<TgElqrParams>(), model);
   const RunResult r = RunScenario(c);
   ASSERT_EQ(r.report.status, RunStatus::kCompleted);
   // THEN at steady state the plant's thrust 0.9 F_cmd holds its weight 1.1 m g, and the LQR's

@@ -11,7 +11,7 @@ namespace {
 using testing::LoadShipped;
 using testing::MamboParams;
 
-PidParams ShippedGains() { return LoadShipped("hover").controller.pid; }
+PidParams ShippedGains() { return LoadShipped("hover").controller.Params<PidParams>(); }
 
 TEST(Pid, MatchesTheSimulinkExpressionsAtOneInstant) {
   // GIVEN an arbitrary state and reference (yawed, moving, off the reference)

@@ -362,35 +362,41 @@ TEST(ScenarioLoader, RunsOnSeveralThreadsAreTheRunsFlownAlone) {
 
 // ---- The TG-ELQR hover design, computed once per run. ----
 
-// GIVEN the design the configuration's validation computed
-// THEN a controller built from that configuration takes it (the same object), with the gains a
-// fresh design gives bit for bit; a model or weights that changed after loading are designed anew.
+// GIVEN the design the scenario's load computed
+// THEN every run's controller takes it (the same object), with the gains a fresh design gives bit
+// for bit; a model or weights that changed after loading are designed anew.
 TEST(TgElqrHoverDesign, ReusedOnlyForTheInputsItWasMadeFrom) {
-  ScenarioConfig c = LoadShipped("paper_lemniscate", "tgelqr_integral");
-  ASSERT_NE(c.controller.tgelqr_design, nullptr);
+  LoadOptions o;
+  o.controller = "tgelqr_integral";
+  o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  const Scenario scenario = LoadScenario(SourcePath("scenarios/paper_lemniscate.yaml"), o);
+  const ScenarioConfig& c = scenario.config();
+  const TgElqrParams& params = c.controller.Params<TgElqrParams>();
   const VehicleParams model = BuildControllerModel(BuildVehicle(c.vehicle), c.controller.model);
-  const TgElqrController fresh(c.controller.tgelqr, model);
-  const auto built = BuildController(c.controller, model);
-  const auto& reused = static_cast<const TgElqrController&>(*built);
-  EXPECT_EQ(reused.hover_design(), c.controller.tgelqr_design);
+  const TgElqrController fresh(params, model);
+  const auto built = scenario.MakeController(), again = scenario.MakeController();
+  const auto& reused = dynamic_cast<const TgElqrController&>(*built);
+  const std::shared_ptr<const TgElqrHoverDesign> design = reused.hover_design();
+  ASSERT_NE(design, nullptr);
+  EXPECT_EQ(dynamic_cast<const TgElqrController&>(*again).hover_design(), design);
   EXPECT_TRUE(SameBits(reused.hover_gains().K, fresh.hover_gains().K));
   EXPECT_EQ(reused.hover_gains().care_residual, fresh.hover_gains().care_residual);
 
   // A heavier model (B = −e3/m changes) and other Bryson weights (Q changes): designed again.
   VehicleParams heavier = model;
   heavier.mass *= 1.2;
-  const TgElqrController heavy(c.controller.tgelqr, heavier, c.controller.tgelqr_design);
-  EXPECT_NE(heavy.hover_design(), c.controller.tgelqr_design);
-  EXPECT_TRUE(SameBits(heavy.hover_gains().K, TgElqrController(c.controller.tgelqr, heavier).hover_gains().K));
-  TgElqrParams weights = c.controller.tgelqr;
+  const TgElqrController heavy(params, heavier, design);
+  EXPECT_NE(heavy.hover_design(), design);
+  EXPECT_TRUE(SameBits(heavy.hover_gains().K, TgElqrController(params, heavier).hover_gains().K));
+  TgElqrParams weights = params;
   weights.max_position_error.z() = 0.5;
-  const TgElqrController tighter(weights, model, c.controller.tgelqr_design);
-  EXPECT_NE(tighter.hover_design(), c.controller.tgelqr_design);
+  const TgElqrController tighter(weights, model, design);
+  EXPECT_NE(tighter.hover_design(), design);
   EXPECT_TRUE(SameBits(tighter.hover_gains().K, TgElqrController(weights, model).hover_gains().K));
   // Without integral action the state has 9 dimensions, not 12: not the same design either.
-  TgElqrParams plain = c.controller.tgelqr;
+  TgElqrParams plain = params;
   plain.integral_action = false;
-  EXPECT_EQ(TgElqrController(plain, model, c.controller.tgelqr_design).hover_gains().K.cols(), 9);
+  EXPECT_EQ(TgElqrController(plain, model, design).hover_gains().K.cols(), 9);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "../examples/custom_controller/geometric_controller.h"
+#include <mambosim/control/pid.h>
 #include <mambosim/control/registry.h>
+#include <mambosim/io/timeseries.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
 #include <mambosim/sweep/baseline.h>
@@ -49,18 +51,145 @@ TEST_F(RegistryTest, RefusesBuiltInDuplicateAndMalformedRegistrations) {
   EXPECT_EQ(FindRegisteredController("ok1"), nullptr);
 }
 
+// ---- A typed registration: the parameter kinds a controller from elsewhere (a plugin) declares. ----
+
+enum class ProbeMode { kPlain, kFancy };
+struct ProbeParams {
+  std::string library;                   // a file, relative to the YAML file naming it
+  std::string label = "probe";
+  std::map<std::string, double> extra;   // an open mapping of numbers
+  Vector3d weights = Vector3d::Ones();
+  double scale = 1.0;
+  ProbeMode mode = ProbeMode::kPlain;
+  bool verbose = false;
+  PidParams gains;                       // the shipped PID's, flown as they are
+};
+
+void VisitProbe(Archive& a, ProbeParams& p) {
+  a.Path("library", p.library, true, {"", "a shared library"});
+  a.String("label", p.label, false);
+  a.NumberMap("extra", p.extra);
+  a.Section("tuning", [&p](Archive& s) {
+    s.Vec3("weights", p.weights, kPositive);
+    s.Number("scale", p.scale, Range(0.0, 10.0), false, {"", "a factor"});
+    s.Check(p.scale <= 5.0 * p.weights.x(), "scale", "must not exceed 5 weights[0]");
+  }, false);
+  a.Enum("mode", p.mode, {{"plain", ProbeMode::kPlain}, {"fancy", ProbeMode::kFancy}}, false);
+  a.Bool("verbose", p.verbose, false);
+  a.Section("gains", [&p](Archive& s) { VisitPidParams(s, p.gains); });
+}
+
+void RegisterProbe() {
+  if (FindRegisteredController("probe")) return;
+  RegisterController<ProbeParams>("probe", "a test's typed controller", VisitProbe,
+                                  [](const ProbeParams& p, const ControllerContext& context) {
+                                    PidParams g = p.gains;
+                                    g.ts = context.control_period;
+                                    return std::make_unique<PidController>(g, context.model);
+                                  });
+}
+
+TEST_F(RegistryTest, TypedParametersReadValidateRoundTripAndFlyAsTheBuiltIn) {
+  RegisterProbe();
+  // GIVEN a controller file in its own folder naming a library one folder up, with the PID's gains
+  fs::create_directories(dir_ / "ctl");
+  fs::create_directories(dir_ / "lib");
+  std::ofstream(dir_ / "lib" / "libprobe.so") << "not really a library\n";
+  std::string gains;
+  {
+    std::ifstream pid(testing::SourcePath("configs/controllers/pid.yaml"));
+    std::string line;
+    bool in_gains = false;
+    while (std::getline(pid, line)) {
+      if (line.rfind("gains:", 0) == 0) in_gains = true;
+      else if (!line.empty() && line[0] != ' ' && line[0] != '#') in_gains = false;
+      if (in_gains) gains += line + "\n";
+    }
+  }
+  const fs::path file = dir_ / "ctl" / "probe.yaml";
+  std::ofstream(file) << "type: probe\nlibrary: ../lib/libprobe.so\nextra: {b: 2, a: 1.5}\n"
+                      << "tuning: {weights: [1, 2, 3], scale: 4}\nmode: fancy\n" << gains;
+  // WHEN it is loaded THEN every kind is read, the path made absolute from the file's folder
+  const ScenarioConfig c = testing::LoadShipped("hover", file.string());
+  const auto& p = c.controller.Params<ProbeParams>();
+  EXPECT_EQ(p.library, (dir_ / "lib" / "libprobe.so").lexically_normal().string());
+  EXPECT_EQ(p.label, "probe");
+  EXPECT_EQ(p.extra, (std::map<std::string, double>{{"a", 1.5}, {"b", 2.0}}));
+  EXPECT_EQ(p.weights, Vector3d(1, 2, 3));
+  EXPECT_EQ(p.scale, 4.0);
+  EXPECT_EQ(p.mode, ProbeMode::kFancy);
+  EXPECT_FALSE(p.verbose);
+  // AND resolved.yaml reads back to the same configuration, from another folder
+  const std::string resolved = ResolvedYaml(c);
+  EXPECT_NE(resolved.find("library: \"" + p.library + "\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("extra:\n    a: 1.5\n    b: 2\n"), std::string::npos) << resolved;
+  fs::create_directories(dir_ / "elsewhere");
+  const fs::path again = dir_ / "elsewhere" / "resolved.yaml";
+  std::ofstream(again) << resolved;
+  EXPECT_EQ(ResolvedYaml(LoadScenarioConfig(again.string())), resolved);
+  // AND it flies exactly as the built-in PID with the same gains (the context's control period
+  // reaches it as the built-in's does)
+  const RunResult probe = RunScenario(c);
+  const RunResult pid = RunScenario(testing::LoadShipped("hover", "pid"));
+  EXPECT_EQ(TimeseriesCsv(probe.sim.log, 1), TimeseriesCsv(pid.sim.log, 1));
+
+  // Errors name the key, its file and line.
+  const auto error = [&](const std::vector<std::string>& overrides) {
+    try {
+      testing::LoadShipped("hover", file.string(), overrides);
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "accepted";
+    return ConfigError("", 0, "", "");
+  };
+  EXPECT_EQ(error({"controller.tuning.scale=11"}).key(), "controller.tuning.scale");
+  const ConfigError relation = error({"controller.tuning.weights=[0.5, 1, 1]"});
+  EXPECT_EQ(relation.key(), "controller.tuning.scale");
+  EXPECT_NE(std::string(relation.what()).find("must not exceed 5 weights[0]"), std::string::npos) << relation.what();
+  EXPECT_EQ(error({"controller.mode=odd"}).key(), "controller.mode");
+  EXPECT_EQ(error({"controller.extra.k=x"}).key(), "controller.extra.k");
+  const ConfigError missing = error({"controller.library=nosuch.so"});
+  EXPECT_EQ(missing.key(), "controller.library");
+  EXPECT_NE(std::string(missing.what()).find("cannot open"), std::string::npos) << missing.what();
+  std::ofstream(dir_ / "ctl" / "bad.yaml") << "type: probe\nlibrary: missing.so\n" << gains;
+  const ConfigError in_file = testing::ScenarioLoadError(testing::SourcePath("scenarios/hover.yaml"), [&] {
+    LoadOptions o;
+    o.controller = (dir_ / "ctl" / "bad.yaml").string();
+    return o;
+  }());
+  EXPECT_EQ(in_file.file(), (dir_ / "ctl" / "bad.yaml").string());
+  EXPECT_EQ(in_file.line(), 2);
+  EXPECT_EQ(in_file.key(), "controller.library");
+}
+
+TEST_F(RegistryTest, AnUnknownTypeListsTheRegisteredOnes) {
+  const fs::path unknown = dir_ / "cascade.yaml";
+  std::ofstream(unknown) << "type: cascade\n";
+  const ConfigError e = testing::ScenarioLoadError(testing::SourcePath("scenarios/hover.yaml"), [&] {
+    LoadOptions o;
+    o.controller = unknown.string();
+    return o;
+  }());
+  EXPECT_EQ(e.key(), "controller.type");
+  EXPECT_EQ(e.line(), 1);
+  const std::string what = e.what();
+  EXPECT_NE(what.find("'cascade'"), std::string::npos) << what;
+  EXPECT_NE(what.find("pid, tgelqr"), std::string::npos) << what;
+  EXPECT_NE(what.find("RegisterController"), std::string::npos) << what;
+}
+
 TEST_F(RegistryTest, RegisteredTypeLoadsWithDefaultsAndRoundTripsThroughResolvedYaml) {
   // GIVEN the example's controller file, and the same controller with no params section.
   const ScenarioConfig c = testing::LoadShipped("paper_lemniscate", kGeometricYaml);
-  EXPECT_EQ(c.controller.type, ControllerType::kRegistered);
-  EXPECT_EQ(c.controller.registered_type, "geometric");
+  EXPECT_EQ(c.controller.type, "geometric");
   EXPECT_EQ(c.controller.name, "geometric");
-  ASSERT_EQ(c.controller.params.size(), 4u);
-  EXPECT_EQ(c.controller.params.at("attitude_omega"), 20.0);
+  ASSERT_EQ(c.controller.Params<ControllerParameters>().size(), 4u);
+  EXPECT_EQ(c.controller.Params<ControllerParameters>().at("attitude_omega"), 20.0);
   const fs::path bare = dir_ / "bare.yaml";
   std::ofstream(bare) << "type: geometric\n";
   const ScenarioConfig d = testing::LoadShipped("paper_lemniscate", bare.string());
-  EXPECT_EQ(d.controller.params, c.controller.params);  // the file states the defaults
+  EXPECT_EQ(d.controller.Params<ControllerParameters>(), c.controller.Params<ControllerParameters>());  // the file states the defaults
   // WHEN resolved.yaml is written and read back THEN it names the type and every parameter.
   const std::string resolved = ResolvedYaml(c);
   EXPECT_NE(resolved.find("type: geometric"), std::string::npos) << resolved;
@@ -73,7 +202,7 @@ TEST_F(RegistryTest, RegisteredTypeLoadsWithDefaultsAndRoundTripsThroughResolved
 TEST_F(RegistryTest, ParametersAreStrictKeysWithRangesAndOverrides) {
   const ScenarioConfig c =
       testing::LoadShipped("paper_lemniscate", kGeometricYaml, {"controller.params.position_omega=3.5"});
-  EXPECT_EQ(c.controller.params.at("position_omega"), 3.5);
+  EXPECT_EQ(c.controller.Params<ControllerParameters>().at("position_omega"), 3.5);
   try {
     testing::LoadShipped("paper_lemniscate", kGeometricYaml, {"controller.params.position_omega=100"});
     ADD_FAILURE() << "an out-of-range parameter was accepted";

@@ -453,8 +453,8 @@ TEST_F(SweepTest, MappingValuesSetTheKeysBelow) {
   const LoadOptions lo = RunLoadOptions(spec, cols, runs[0], {});
   EXPECT_EQ(lo.overrides, (std::vector<std::string>{"controller.gains.xy.p=0.2", "controller.gains.xy.d=0.05"}));
   const ScenarioConfig c = LoadScenarioConfig(spec.scenario, RunLoadOptions(spec, cols, runs[1], {}));
-  EXPECT_EQ(c.controller.pid.xy_p, 0.3);
-  EXPECT_EQ(c.controller.pid.xy_d, 0.1);  // the file's value, untouched
+  EXPECT_EQ(c.controller.Params<PidParams>().xy_p, 0.3);
+  EXPECT_EQ(c.controller.Params<PidParams>().xy_d, 0.1);  // the file's value, untouched
 }
 
 TEST_F(SweepTest, ScaleDrawsEachComponentAroundTheBaseValue) {

@@ -20,12 +20,13 @@ namespace fs = std::filesystem;
 
 void PrintGains(const Scenario& scenario, bool json) {
   const ScenarioConfig& c = scenario.config();
-  if (c.controller.type != ControllerType::kTgElqr) {
+  const std::unique_ptr<Controller> made = scenario.MakeController();
+  const auto* ctrl = dynamic_cast<const TgElqrController*>(made.get());
+  if (!ctrl) {
     throw std::runtime_error(fmt::format("gains: controller '{}' has no LQR gains (try --controller tgelqr)",
                                          c.controller.name));
   }
-  const TgElqrController ctrl(c.controller.tgelqr, scenario.model(), c.controller.tgelqr_design);
-  const TgElqrGains& g = ctrl.hover_gains();
+  const TgElqrGains& g = ctrl->hover_gains();
   const bool integral = g.K.cols() > 9;
   if (json) {
     nlohmann::ordered_json j;

@@ -3,6 +3,7 @@
 /// cascaded PID on Euler angles (docs/design.md §5.1). Gains come from configs/controllers/pid.yaml.
 
 #include <mambosim/control/controller.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -63,6 +64,9 @@ struct AttitudeSetpoint {
 AttitudeSetpoint SimulinkPositionLoop(const PidParams& gains, const VehicleParams& model, double thrust_limit,
                                       const State& x, const Vector3d& euler, const Vector3d& p_ref);
 
+/// Declares the `gains:` keys (configs/controllers/pid.yaml); `ts` is the scenario's control period.
+void VisitPidParams(Archive& a, PidParams& p);
+
 class PidController final : public Controller {
  public:
   /// `model` is the controller's view of the vehicle (mass for the hover feed-forward and the
@@ -79,6 +83,7 @@ class PidController final : public Controller {
   void Reset() override;
   std::string Name() const override { return "pid"; }
 
+  const PidParams& params() const { return params_; }
   /// Saturation of the signed altitude force (N).
   double thrust_limit() const { return thrust_limit_; }
 

@@ -8,23 +8,12 @@
 #include <set>
 #include <stdexcept>
 
+#include <mambosim/control/pid.h>
+#include <mambosim/control/tgelqr.h>
+
 namespace mambosim {
 
 namespace {
-
-struct Registry {
-  // The shipped baselines are registered from the start (docs/design.md §5.3).
-  Registry() {
-    for (auto& f : BaselineControllerFactories()) entries.push_back(std::move(f));
-  }
-  std::mutex mutex;
-  std::deque<ControllerFactory> entries;  // a deque: pointers to entries survive later additions
-};
-
-Registry& TheRegistry() {
-  static Registry r;
-  return r;
-}
 
 bool IsName(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
@@ -32,15 +21,84 @@ bool IsName(const std::string& s) {
   });
 }
 
+// The shipped controllers, registered like a library user's.
+ControllerRegistration PidRegistration() {
+  ControllerRegistration r;
+  r.type = "pid";
+  r.doc = "the Simulink flight control system's cascaded PID (docs/design.md §5.1)";
+  r.defaults = PidParams{};
+  r.visit = [](Archive& a, std::any& p) { a.Section("gains", [&p](Archive& s) { VisitPidParams(s, std::any_cast<PidParams&>(p)); }); };
+  r.design = [](const std::any& p, const ControllerContext& context) -> ControllerMaker {
+    PidParams params = std::any_cast<const PidParams&>(p);
+    params.ts = context.control_period;  // its forward-Euler integrators run at the control period
+    PidController check(params, context.model);
+    return [params, model = context.model] { return std::make_unique<PidController>(params, model); };
+  };
+  return r;
+}
+
+ControllerRegistration TgElqrRegistration() {
+  ControllerRegistration r;
+  r.type = "tgelqr";
+  r.doc = "the paper's trajectory-generation error-state LQR (docs/design.md §5.2)";
+  r.defaults = TgElqrParams{};
+  r.visit = [](Archive& a, std::any& p) { VisitTgElqrParams(a, std::any_cast<TgElqrParams&>(p)); };
+  r.design = [](const std::any& p, const ControllerContext& context) -> ControllerMaker {
+    const TgElqrParams& params = std::any_cast<const TgElqrParams&>(p);
+    // The hover CARE is solved once here; every run's controller reuses the design.
+    const std::shared_ptr<const TgElqrHoverDesign> design = TgElqrController(params, context.model).hover_design();
+    return [params, model = context.model, design] { return std::make_unique<TgElqrController>(params, model, design); };
+  };
+  return r;
+}
+
+void CheckRegistration(const ControllerRegistration& r) {
+  if (!IsName(r.type)) throw std::invalid_argument("controller type '" + r.type + "': expected letters, digits and _");
+  if (!r.visit || !r.design || !r.defaults.has_value())
+    throw std::invalid_argument("controller type '" + r.type + "': no factory function");
+}
+
 }  // namespace
 
-void RegisterController(ControllerFactory factory) {
+/// A ControllerFactory as a registration: `params:` holds each declared number once.
+ControllerRegistration FromFactory(ControllerFactory factory);
+
+namespace {
+
+struct Registry {
+  // The shipped controllers, then the geometric baselines (docs/design.md §5.3), from the start.
+  Registry() {
+    for (ControllerRegistration r : {PidRegistration(), TgElqrRegistration()}) entries.push_back(std::move(r));
+    for (ControllerFactory& f : BaselineControllerFactories()) entries.push_back(FromFactory(std::move(f)));
+  }
+  std::mutex mutex;
+  std::deque<ControllerRegistration> entries;  // a deque: pointers to entries survive later additions
+};
+
+Registry& TheRegistry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+void RegisterController(ControllerRegistration r) {
+  CheckRegistration(r);
+  Registry& reg = TheRegistry();
+  const std::lock_guard<std::mutex> lock(reg.mutex);
+  for (const auto& e : reg.entries)
+    if (e.type == r.type) throw std::invalid_argument("controller type '" + r.type + "' is registered already");
+  reg.entries.push_back(std::move(r));
+}
+
+void RegisterController(ControllerFactory factory) { RegisterController(FromFactory(std::move(factory))); }
+
+ControllerRegistration FromFactory(ControllerFactory factory) {
   if (!IsName(factory.type))
     throw std::invalid_argument("controller type '" + factory.type + "': expected letters, digits and _");
-  if (factory.type == "pid" || factory.type == "tgelqr")
-    throw std::invalid_argument("controller type '" + factory.type + "' is built in");
   if (!factory.make) throw std::invalid_argument("controller type '" + factory.type + "': no factory function");
   std::set<std::string> names;
+  ControllerParameters defaults;
   for (const auto& p : factory.parameters) {
     if (!IsName(p.name))
       throw std::invalid_argument("controller type '" + factory.type + "': parameter '" + p.name +
@@ -50,16 +108,31 @@ void RegisterController(ControllerFactory factory) {
     if (!(p.min <= p.default_value && p.default_value <= p.max))
       throw std::invalid_argument("controller type '" + factory.type + "': parameter '" + p.name +
                                   "': default outside [min, max]");
+    defaults.emplace(p.name, p.default_value);
   }
-  Registry& r = TheRegistry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
-  for (const auto& e : r.entries)
-    if (e.type == factory.type)
-      throw std::invalid_argument("controller type '" + factory.type + "' is registered already");
-  r.entries.push_back(std::move(factory));
+  ControllerRegistration r;
+  r.type = factory.type;
+  r.defaults = std::move(defaults);
+  // `params:` holds each declared number once, absent ones at their default.
+  r.visit = [parameters = factory.parameters](Archive& a, std::any& p) {
+    auto& values = std::any_cast<ControllerParameters&>(p);
+    a.Section("params", [&](Archive& s) {
+      for (const ControllerParameter& d : parameters) {
+        double& v = values.emplace(d.name, d.default_value).first->second;
+        s.Number(d.name.c_str(), v, Range(d.min, d.max), false);
+      }
+    }, false);
+  };
+  r.design = [make = std::move(factory.make), type = factory.type](const std::any& p,
+                                                                   const ControllerContext& context) -> ControllerMaker {
+    const auto& params = std::any_cast<const ControllerParameters&>(p);
+    if (!make(params, context.model)) throw std::invalid_argument("controller type '" + type + "': its factory made none");
+    return [make, params, model = context.model] { return make(params, model); };
+  };
+  return r;
 }
 
-const ControllerFactory* FindRegisteredController(const std::string& type) {
+const ControllerRegistration* FindRegisteredController(const std::string& type) {
   Registry& r = TheRegistry();
   const std::lock_guard<std::mutex> lock(r.mutex);
   for (const auto& e : r.entries)
@@ -73,6 +146,14 @@ std::vector<std::string> RegisteredControllerTypes() {
   std::vector<std::string> types;
   for (const auto& e : r.entries) types.push_back(e.type);
   return types;
+}
+
+std::string UnknownControllerMessage(const std::string& type) {
+  std::string all;
+  for (const std::string& t : RegisteredControllerTypes()) all += (all.empty() ? "" : ", ") + t;
+  return "unknown controller type '" + type + "'; the registered types are " + all +
+         " (a library user's controller is registered with RegisterController, mambosim/control/registry.h, "
+         "before the scenario is loaded)";
 }
 
 }  // namespace mambosim

@@ -289,3 +289,60 @@ Wrench TgElqrController::StepFrom(double t, const State& x, const FlatState& fs)
 }
 
 }  // namespace mambosim
+
+namespace mambosim {
+
+namespace {
+// Bryson's-rule maxima (TG-ELQR weights 1/max²): 10⁻⁶ … 10⁶ in their units. Their weights then
+// span 24 decades, and the hover CARE is still solved to its residual tolerance with any one of
+// them at either end; a few decades further (10⁸ … 10²⁰, depending on the key) it is numerically
+// singular, and at 10^±154 the weight itself over- or underflows. Combinations inside the bounds
+// that still defeat the design are caught by the design check at load.
+const Bounds kBrysonMax = Range(1e-6, 1e6);
+}  // namespace
+
+void VisitTgElqrParams(Archive& a, TgElqrParams& c) {
+  a.Section("lqr", [&c](Archive& s) {
+    // Bryson's rule maxima (paper §IV.D): Q = diag(1/max²), R = diag(1/max²).
+    s.Section("max_error", [&c](Archive& m) {
+      m.Number("x", c.max_position_error.x(), kBrysonMax, true, {"m", "Bryson maximum of δx (in I)"});
+      m.Number("y", c.max_position_error.y(), kBrysonMax, true, {"m", "Bryson maximum of δy (in I)"});
+      m.Number("z", c.max_position_error.z(), kBrysonMax, true, {"m", "Bryson maximum of δz (in I)"});
+      m.Number("u", c.max_velocity_error.x(), kBrysonMax, true, {"m/s", "Bryson maximum of δu (in B)"});
+      m.Number("v", c.max_velocity_error.y(), kBrysonMax, true, {"m/s", "Bryson maximum of δv (in B)"});
+      m.Number("w", c.max_velocity_error.z(), kBrysonMax, true, {"m/s", "Bryson maximum of δw (in B)"});
+      m.Vec3("angle", c.max_attitude_error, kBrysonMax, true, {"rad", "Bryson maxima of δθ (in B)"});
+    });
+    s.Section("max_input", [&c](Archive& m) {
+      m.Number("thrust", c.max_thrust, kBrysonMax, true, {"N", "Bryson maximum of δF"});
+      m.Vec3("rate", c.max_rate, kBrysonMax, true, {"rad/s", "Bryson maxima of δp, δq, δr"});
+    });
+    s.Enum("linearisation", c.linearisation,
+           {{"hover", Linearisation::kHover}, {"reference", Linearisation::kReference}}, true,
+           {"", "one gain at hover rotated with the heading, or the CARE re-solved about the reference"});
+    s.Integer("relinearise_every", c.relinearise_every, 1, 1000000, false,
+              {"", "control steps between CARE re-solves (linearisation: reference)"});
+  });
+  a.Section("integral", [&c](Archive& s) {
+    s.Bool("enabled", c.integral_action, true, {"", "integral action on δp (the LQR augmented with ∫δp)"});
+    s.Vec3("max_error", c.max_position_integral, kBrysonMax, false, {"m·s", "Bryson maxima of ∫δp"});
+    s.Vec3("limit", c.integral_limit, kPositive, false, {"m·s", "clamp of each |∫δp| component"});
+    s.Bool("conditional", c.conditional_integration, false,
+           {"", "stop integrating outward while the motors saturate"});
+  }, false);
+  a.Section("attitude", [&c](Archive& s) {
+    s.Enum("reference", c.attitude_mode, {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}},
+           true, {"", "reference attitude from the thrust direction: following ψ, or the least tilt (paper)"});
+    s.Enum("target", c.attitude_target,
+           {{"trajectory", AttitudeTarget::kTrajectory}, {"integrated", AttitudeTarget::kIntegrated}}, true,
+           {"", "the attitude PD tracks q_ref, or the integrated rate command"});
+    s.Enum("integrated_start", c.integrated_target_start,
+           {{"reference", IntegratedTargetStart::kReference}, {"measured", IntegratedTargetStart::kMeasured}}, false,
+           {"", "where the integrated target starts"});
+    s.Vec3("kp", c.attitude.k_p, kPositive, true, {"N·m", "attitude PD gains per body axis, per unit of quaternion vector error"});
+    s.Vec3("kd", c.attitude.k_d, kPositive, true, {"N·m/(rad/s)", "attitude PD rate gains per body axis"});
+    s.Bool("gyroscopic_feedforward", c.attitude.gyroscopic_feedforward, false, {"", "add w × J w"});
+  });
+}
+
+}  // namespace mambosim

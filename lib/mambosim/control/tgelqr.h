@@ -16,6 +16,7 @@
 #include <mambosim/control/controller.h>
 #include <mambosim/control/error_state.h>
 #include <mambosim/control/flatness.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -80,6 +81,9 @@ struct TgElqrParams {
   AttitudeTarget attitude_target = AttitudeTarget::kTrajectory;
   IntegratedTargetStart integrated_target_start = IntegratedTargetStart::kReference;
 };
+
+/// Declares the controller section's lqr, integral and attitude keys (configs/controllers/tgelqr.yaml).
+void VisitTgElqrParams(Archive& a, TgElqrParams& p);
 
 /// An LQR design of the controller (for `mambosim gains` and tests).
 struct TgElqrGains {

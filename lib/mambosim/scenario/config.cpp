@@ -34,30 +34,14 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
 
-/// Allowed interval for a number; open or closed at each end.
-struct Bounds {
-  double lo = -kInf, hi = kInf;
-  bool lo_open = false, hi_open = false;
-  std::string Describe() const {
-    if (lo == -kInf && hi == kInf) return "a finite number";
-    if (hi == kInf) return fmt::format("a number {} {}", lo_open ? ">" : "≥", lo);
-    if (lo == -kInf) return fmt::format("a number {} {}", hi_open ? "<" : "≤", hi);
-    return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
-  }
-  bool Contains(double v) const {
-    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-};
+/// How a number's bounds read in errors.
+std::string Describe(const Bounds& b) {
+  if (b.lo == -kInf && b.hi == kInf) return "a finite number";
+  if (b.hi == kInf) return fmt::format("a number {} {}", b.lo_open ? ">" : "≥", b.lo);
+  if (b.lo == -kInf) return fmt::format("a number {} {}", b.hi_open ? "<" : "≤", b.hi);
+  return fmt::format("a number in {}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
+}
 const Bounds kAny{};
-const Bounds kPositive{0.0, kInf, true, false};
-const Bounds kNonNegative{0.0, kInf, false, false};
-Bounds Range(double lo, double hi) { return Bounds{lo, hi, false, false}; }
-// Bryson's-rule maxima (TG-ELQR weights 1/max²): 10⁻⁶ … 10⁶ in their units. Their weights then
-// span 24 decades, and the hover CARE is still solved to its residual tolerance with any one of
-// them at either end; a few decades further (10⁸ … 10²⁰, depending on the key) it is numerically
-// singular, and at 10^±154 the weight itself over- or underflows. Combinations inside the bounds
-// that still defeat the design are caught by the design check in LoadScenario.
-const Bounds kBrysonMax = Range(1e-6, 1e6);
 
 /// Where each part of the composed tree came from (longest key-path prefix wins), and which key
 /// paths were set on the command line.
@@ -111,7 +95,7 @@ std::string Join(const std::string& path, const std::string& key) {
 }
 
 /// Reads a YAML map into a struct, recording the keys it knows; Finish() rejects the rest.
-class Reader {
+class Reader final : public Archive {
  public:
   static constexpr bool kReading = true;
 
@@ -133,6 +117,89 @@ class Reader {
 
   bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
   void MarkKnown(const char* key) { known_.emplace_back(key); }
+
+  // ---- The Archive (mambosim/schema/archive.h): what registered parameter structs declare ----
+  bool reading() const override { return true; }
+  void Number(const char* key, double& v, const Bounds& b, bool required, const Doc&) override {
+    Num(key, v, b, required);
+  }
+  void Integer(const char* key, int& v, int lo, int hi, bool required, const Doc&) override {
+    Int(key, v, lo, hi, required);
+  }
+  void Bool(const char* key, bool& v, bool required, const Doc&) override { Bool(key, v, required); }
+  void Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc&) override {
+    Vec3(key, v, b, required);
+  }
+  void String(const char* key, std::string& v, bool required, const Doc&) override { Str(key, v, required); }
+  void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool required,
+              const Doc&) override {
+    const yaml::Node* found = Take(key, required);
+    if (!found) return;
+    const yaml::Node& n = *found;
+    std::string all;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (n.IsScalar() && n.Scalar() == names[i]) {
+        index = i;
+        return;
+      }
+      all += (all.empty() ? "" : ", ") + std::string(names[i]);
+    }
+    Fail(Join(path_, key), n, fmt::format("expected one of {}, got {}", all, yaml::Show(n)));
+  }
+  void Path(const char* key, std::string& v, bool required, const Doc&) override {
+    const yaml::Node* found = Take(key, required);
+    if (!found) return;
+    const yaml::Node& n = *found;
+    if (!n.IsScalar() || n.Scalar().empty())
+      Fail(Join(path_, key), n, fmt::format("expected a file name, got {}", yaml::Show(n)));
+    // Relative to the file that names it; a --set's value relative to the current directory.
+    const Provenance::Source src = prov_.Origin(Join(path_, key));
+    const fs::path dir = src.is_override ? fs::path() : fs::path(src.origin).parent_path();
+    const fs::path file = fs::absolute(dir / n.Scalar()).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      Fail(Join(path_, key), n, fmt::format("cannot open '{}' (a file, relative to {})", Printable(file.string()),
+                                            src.is_override ? "the current directory" : Printable(src.origin)));
+    v = file.string();
+  }
+  void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds& b, bool required,
+                 const Doc&) override {
+    const yaml::Node* found = Take(key, required);
+    if (!found) return;
+    const yaml::Node& n = *found;
+    const std::string path = Join(path_, key);
+    if (!n.IsMap()) Fail(path, n, fmt::format("expected a mapping of names to numbers, got {}", yaml::Show(n)));
+    v.clear();
+    for (const auto& kv : n.entries()) {
+      const std::string& k = kv.key.Scalar();
+      const bool name = !k.empty() && std::all_of(k.begin(), k.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+      });
+      if (!name) Fail(Join(path, k), kv.key, "expected a name of letters, digits and _");
+      v[k] = ParseNumber(kv.value, [&path, &k] { return Join(path, k); }, b);
+    }
+  }
+  void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc&) override {
+    const yaml::Node* found = Take(key, required);
+    if (!found) return;
+    Reader sub(*found, Join(path_, key), prov_);
+    visit(sub);
+    sub.Finish();
+  }
+  void Check(bool ok, const char* key, const std::string& message) override {
+    if (ok) return;
+    const yaml::Node& n = node_[key];
+    Fail(Join(path_, key), n.IsDefined() ? n : node_, message);
+  }
+  /// `controller.type`: a registered controller type (control/registry.h).
+  void RegisteredType(const char* key, std::string& v) {
+    const yaml::Node* found = Take(key, true);
+    const yaml::Node& n = *found;
+    if (!n.IsScalar() || !FindRegisteredController(n.Scalar()))
+      Fail(Join(path_, key), n, n.IsScalar() ? UnknownControllerMessage(n.Scalar())
+                                            : fmt::format("expected a controller type, got {}", yaml::Show(n)));
+    v = n.Scalar();
+  }
   const yaml::Node& Node(const char* key) const { return node_[key]; }
 
   void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true) {
@@ -318,8 +385,8 @@ class Reader {
   template <class P>
   double ParseNumber(const yaml::Node& n, const P& p, const Bounds& b) const {
     double v = 0.0;
-    if (!yaml::ParseNumberText(n, v)) Fail(p(), n, fmt::format("expected {}, got {}", b.Describe(), yaml::Show(n)));
-    if (!b.Contains(v)) Fail(p(), n, fmt::format("expected {}, got {}", b.Describe(), n.Scalar()));
+    if (!yaml::ParseNumberText(n, v)) Fail(p(), n, fmt::format("expected {}, got {}", Describe(b), yaml::Show(n)));
+    if (!b.Contains(v)) Fail(p(), n, fmt::format("expected {}, got {}", Describe(b), n.Scalar()));
     return v;
   }
   template <class P>
@@ -347,10 +414,41 @@ class Reader {
 /// mappings indented by two spaces, number lists in flow style, strings double-quoted: the layout
 /// yaml-cpp's Emitter produced, written directly (the Emitter checks every scalar with regular
 /// expressions: 3.3M instructions per resolved.yaml, a tenth of a run's fixed cost).
-class Writer {
+class Writer final : public Archive {
  public:
   static constexpr bool kReading = false;
   explicit Writer(std::string& out) : out_(out) {}
+
+  // ---- The Archive (mambosim/schema/archive.h) ----
+  bool reading() const override { return false; }
+  void Number(const char* key, double& v, const Bounds&, bool, const Doc&) override { Put(key, Fmt(v)); }
+  void Integer(const char* key, int& v, int, int, bool, const Doc&) override { Put(key, fmt::format("{}", v)); }
+  void Bool(const char* key, bool& v, bool, const Doc&) override { Put(key, v ? "true" : "false"); }
+  void Vec3(const char* key, Vector3d& v, const Bounds&, bool, const Doc&) override {
+    PutList(key, {v.x(), v.y(), v.z()}, 1.0);
+  }
+  void String(const char* key, std::string& v, bool, const Doc&) override { Put(key, DoubleQuoted(v)); }
+  void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool, const Doc&) override {
+    if (index < names.size()) Put(key, names[index]);
+  }
+  void Path(const char* key, std::string& v, bool, const Doc&) override { Put(key, DoubleQuoted(v)); }
+  void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds&, bool, const Doc&) override {
+    if (v.empty()) {
+      Put(key, "{}");
+      return;
+    }
+    Line(std::string(key) + ":");
+    for (const auto& [k, x] : v) Line("  " + k + ": " + Fmt(x));
+  }
+  void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc&) override {
+    Line(std::string(key) + ":");
+    const std::size_t header_end = out_.size();
+    indent_ += 2;
+    visit(*this);
+    indent_ -= 2;
+    if (out_.size() == header_end) out_.insert(header_end - 1, " {}");  // nothing inside: an empty mapping
+  }
+  void Check(bool, const char*, const std::string&) override {}
 
   bool Has(const char*) const { return true; }
   void Num(const char* key, double& v, const Bounds& = kAny, bool = true) { Put(key, Fmt(v)); }
@@ -492,84 +590,8 @@ void VisitVehicle(A& a, VehicleConfig& c) {
   a.Num("gravity", c.gravity, kPositive);
 }
 
-template <class A>
-void VisitPid(A& a, PidParams& c) {
-  a.Section("xy", c, [](auto& s, PidParams& p) {
-    s.Num("p", p.xy_p);
-    s.Num("d", p.xy_d);
-    s.Num("error_limit", p.xy_error_limit, kPositive);
-  });
-  a.Section("pitch", c, [](auto& s, PidParams& p) {
-    s.Num("p", p.pitch_p);
-    s.Num("i", p.pitch_i);
-    s.Num("d", p.pitch_d);
-  });
-  a.Section("roll", c, [](auto& s, PidParams& p) {
-    s.Num("p", p.roll_p);
-    s.Num("i", p.roll_i);
-    s.Num("d", p.roll_d);
-  });
-  a.Section("integrator", c, [](auto& s, PidParams& p) {
-    s.Num("limit", p.integrator_limit, kPositive);
-    s.Num("anti_windup_gain", p.anti_windup_gain, kNonNegative);
-  });
-  a.Section("yaw", c, [](auto& s, PidParams& p) {
-    s.Num("p", p.yaw_p);
-    s.Num("d", p.yaw_d);
-    s.Bool("wrap_error", p.wrap_yaw_error);
-  });
-  a.Section("altitude", c, [](auto& s, PidParams& p) {
-    s.Num("p", p.z_p);
-    s.Num("d", p.z_d);
-    s.Num("thrust_limit_fraction", p.thrust_limit_fraction, Bounds{0.0, 1.0, true, false});
-  });
-}
-
 const std::vector<std::pair<const char*, TimeseriesFormat>> kTimeseriesFormats = TimeseriesFormatNames();
 const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
-
-template <class A>
-void VisitTgElqr(A& a, TgElqrParams& c) {
-  a.Section("lqr", c, [](auto& s, TgElqrParams& p) {
-    // Bryson's rule maxima (paper §IV.D): Q = diag(1/max²), R = diag(1/max²).
-    s.Section("max_error", p, [](auto& m, TgElqrParams& q) {
-      m.Num("x", q.max_position_error.x(), kBrysonMax);
-      m.Num("y", q.max_position_error.y(), kBrysonMax);
-      m.Num("z", q.max_position_error.z(), kBrysonMax);
-      m.Num("u", q.max_velocity_error.x(), kBrysonMax);
-      m.Num("v", q.max_velocity_error.y(), kBrysonMax);
-      m.Num("w", q.max_velocity_error.z(), kBrysonMax);
-      m.Vec3("angle", q.max_attitude_error, kBrysonMax);
-    });
-    s.Section("max_input", p, [](auto& m, TgElqrParams& q) {
-      m.Num("thrust", q.max_thrust, kBrysonMax);
-      m.Vec3("rate", q.max_rate, kBrysonMax);
-    });
-    s.Enum("linearisation", p.linearisation,
-           std::vector<std::pair<const char*, Linearisation>>{{"hover", Linearisation::kHover},
-                                                              {"reference", Linearisation::kReference}});
-    s.Int("relinearise_every", p.relinearise_every, 1, 1000000, false);
-  });
-  a.Section("integral", c, [](auto& s, TgElqrParams& p) {
-    s.Bool("enabled", p.integral_action);
-    s.Vec3("max_error", p.max_position_integral, kBrysonMax, false);
-    s.Vec3("limit", p.integral_limit, kPositive, false);
-    s.Bool("conditional", p.conditional_integration, false);
-  }, false);
-  a.Section("attitude", c, [](auto& s, TgElqrParams& p) {
-    s.Enum("reference", p.attitude_mode, kAttitudeModes);
-    s.Enum("target", p.attitude_target,
-           std::vector<std::pair<const char*, AttitudeTarget>>{{"trajectory", AttitudeTarget::kTrajectory},
-                                                               {"integrated", AttitudeTarget::kIntegrated}});
-    s.Enum("integrated_start", p.integrated_target_start,
-           std::vector<std::pair<const char*, IntegratedTargetStart>>{{"reference", IntegratedTargetStart::kReference},
-                                                                      {"measured", IntegratedTargetStart::kMeasured}},
-           false);
-    s.Vec3("kp", p.attitude.k_p, kPositive);
-    s.Vec3("kd", p.attitude.k_d, kPositive);
-    s.Bool("gyroscopic_feedforward", p.attitude.gyroscopic_feedforward, false);
-  });
-}
 
 template <class A>
 void VisitModelOverride(A& a, ModelOverride& m) {
@@ -578,35 +600,13 @@ void VisitModelOverride(A& a, ModelOverride& m) {
   a.OptNum("thrust_scale", m.thrust_scale, kPositive);
 }
 
-const std::vector<std::pair<const char*, ControllerType>> kControllerTypes = {
-    {"pid", ControllerType::kPid}, {"tgelqr", ControllerType::kTgElqr}};
-
-/// The built-in types, then every registered one (control/registry.h).
-std::vector<std::pair<const char*, ControllerType>> ControllerTypeNames() {
-  std::vector<std::pair<const char*, ControllerType>> names = kControllerTypes;
-  for (const std::string& t : RegisteredControllerTypes())
-    names.emplace_back(FindRegisteredController(t)->type.c_str(), ControllerType::kRegistered);
-  return names;
-}
-
-/// A registered controller's `params:`: each declared key once, absent ones at their default.
-template <class A>
-void VisitRegisteredParams(A& a, const ControllerFactory& f, ControllerParameters& p) {
-  for (const ControllerParameter& d : f.parameters) {
-    double& v = p.emplace(d.name, d.default_value).first->second;
-    a.Num(d.name.c_str(), v, Bounds{d.min, d.max, false, false}, false);
-  }
-}
-
 template <class A>
 void VisitController(A& a, ControllerConfig& c) {
   if constexpr (A::kReading) {
-    a.Enum("type", c.type, ControllerTypeNames());
-    if (c.type == ControllerType::kRegistered) c.registered_type = a.Node("type").Scalar();
-  } else if (c.type == ControllerType::kRegistered) {
-    a.Name("type", c.registered_type);
+    a.RegisteredType("type", c.type);
+    c.params = FindRegisteredController(c.type)->defaults;
   } else {
-    a.Enum("type", c.type, kControllerTypes);
+    a.Name("type", c.type);
   }
   a.Str("name", c.name, false);
   if constexpr (A::kReading) {
@@ -623,18 +623,10 @@ void VisitController(A& a, ControllerConfig& c) {
   } else {
     a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false);
   }
-  if (c.type == ControllerType::kPid) {
-    a.Section("gains", c.pid, [](auto& s, PidParams& p) { VisitPid(s, p); });
-  } else if (c.type == ControllerType::kTgElqr) {
-    VisitTgElqr(a, c.tgelqr);
-  } else {
-    const ControllerFactory& f = *FindRegisteredController(c.registered_type);
-    // An absent section is every default: filled here, so resolved.yaml and the factory see them.
-    if (!a.Has("params")) {
-      for (const ControllerParameter& d : f.parameters) c.params.emplace(d.name, d.default_value);
-    }
-    a.Section("params", c.params, [&f](auto& s, ControllerParameters& p) { VisitRegisteredParams(s, f, p); }, false);
-  }
+  // The type's own keys, declared once with its registration (control/registry.h).
+  const ControllerRegistration* r = FindRegisteredController(c.type);
+  if (!r) throw std::invalid_argument("controller type '" + c.type + "' is not registered");
+  r->visit(a, c.params);
 }
 
 const std::vector<std::pair<const char*, ReferenceType>> kReferenceTypes = {
@@ -1212,10 +1204,7 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   if (c.controller.model.nominal) ApplyNominalModel(c, nominal_vehicle, prov);
   if (c.controller.name.empty()) {
     const auto it = prov.files.find("controller");
-    c.controller.name = it != prov.files.end() ? fs::path(it->second).stem().string()
-                                               : c.controller.type == ControllerType::kPid      ? "pid"
-                                               : c.controller.type == ControllerType::kTgElqr ? "tgelqr"
-                                                                                              : c.controller.registered_type;
+    c.controller.name = it != prov.files.end() ? fs::path(it->second).stem().string() : c.controller.type;
   }
   // Names become output directories (runs/<scenario>-<controller>/).
   if (const std::string why = PathNameProblem(c.name); !why.empty())
@@ -1269,8 +1258,6 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
       reader.Fail("estimator.mocap.enabled", root["estimator"], "estimator.type: mocap needs the motion-capture pose "
                                                                 "(estimator.mocap.enabled: true)");
   }
-  // The PID's forward-Euler integrators run at the control period.
-  c.controller.pid.ts = c.sim.ts;
   // Build the reference now so bad waypoint data is reported as a configuration error, and
   // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
   if (c.ground) {
@@ -1338,10 +1325,9 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   // Design the controller now, as the run will: a design that fails (an LQR whose CARE has no
   // stabilising solution for these weights and this model) is a configuration error, reported by
   // `validate` and as config_error in sweeps. One hover CARE solve, microseconds.
+  ControllerMaker controller;
   try {
-    const std::unique_ptr<Controller> built = BuildController(c.controller, model);
-    if (c.controller.type == ControllerType::kTgElqr)
-      c.controller.tgelqr_design = static_cast<const TgElqrController&>(*built).hover_design();
+    controller = DesignController(c.controller, ControllerContext{model, c.sim.ts});
   } catch (const std::invalid_argument& e) {
     // Blame the one override that can have caused it, if there is one; else the section.
     std::vector<std::string> suspects;
@@ -1364,7 +1350,7 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   if (!check.ok)
     reader.Fail("reference", root["reference"],
                 "the vehicle cannot fly this reference: " + check.message + prov.OverridesBelow("reference"));
-  return Scenario(std::move(c), std::move(flown));
+  return Scenario(std::move(c), std::move(flown), std::move(controller));
 }
 
 }  // namespace
@@ -1572,19 +1558,14 @@ FlownReference BuildFlownReference(const ScenarioConfig& c) {
 
 std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c) { return BuildFlownReference(c).reference; }
 
-std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model) {
-  switch (c.type) {
-    case ControllerType::kPid: return std::make_unique<PidController>(c.pid, model);
-    case ControllerType::kTgElqr: return std::make_unique<TgElqrController>(c.tgelqr, model, c.tgelqr_design);
-    case ControllerType::kRegistered: {
-      const ControllerFactory* f = FindRegisteredController(c.registered_type);
-      if (!f) throw std::invalid_argument("controller type '" + c.registered_type + "' is not registered");
-      std::unique_ptr<Controller> controller = f->make(c.params, model);
-      if (!controller) throw std::invalid_argument("controller type '" + c.registered_type + "': its factory made none");
-      return controller;
-    }
-  }
-  throw std::invalid_argument("unknown controller type");
+ControllerMaker DesignController(const ControllerConfig& c, const ControllerContext& context) {
+  const ControllerRegistration* r = FindRegisteredController(c.type);
+  if (!r) throw std::invalid_argument(UnknownControllerMessage(c.type));
+  return r->design(c.params, context);
+}
+
+std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const ControllerContext& context) {
+  return DesignController(c, context)();
 }
 
 State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref) {
@@ -1613,13 +1594,22 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
 Scenario::Scenario(ScenarioConfig config) : Scenario(config, BuildFlownReference(config)) {}
 
 Scenario::Scenario(ScenarioConfig config, FlownReference reference)
+    : Scenario(std::move(config), std::move(reference), nullptr) {}
+
+Scenario::Scenario(ScenarioConfig config, FlownReference reference, ControllerMaker controller)
     : config_(std::move(config)),
       plant_(BuildPlant(config_)),
       model_(BuildControllerModel(BuildVehicle(config_.vehicle), config_.controller.model)),
-      reference_(std::move(reference)) {
+      reference_(std::move(reference)),
+      controller_(std::move(controller)) {
   if (!reference_.reference) throw std::invalid_argument("Scenario: no reference");
+  if (!controller_) controller_ = DesignController(config_.controller, ControllerContext{model_, config_.sim.ts});
 }
 
-std::unique_ptr<Controller> Scenario::MakeController() const { return BuildController(config_.controller, model_); }
+std::unique_ptr<Controller> Scenario::MakeController() const {
+  std::unique_ptr<Controller> controller = controller_();
+  if (!controller) throw std::invalid_argument("controller type '" + config_.controller.type + "': its factory made none");
+  return controller;
+}
 
 }  // namespace mambosim

@@ -2,6 +2,7 @@
 /// Scenario configuration: YAML → config structs with strict validation (docs/design.md §7). Read through
 /// the YAML archive (mambosim/io/yaml.h). Every error names the file, the key path and the line.
 
+#include <any>
 #include <array>
 #include <map>
 #include <memory>
@@ -94,20 +95,19 @@ struct InitialStateConfig {
   Vector3d rate_offset = Vector3d::Zero();      // rad/s
 };
 
-/// kRegistered: a library user's controller (control/registry.h), named by `registered_type`.
-enum class ControllerType { kPid, kTgElqr, kRegistered };
-
+/// The controller section: a registered type (control/registry.h: pid, tgelqr, or a library
+/// user's), the controller's own vehicle model, and the type's parameters as its registered
+/// struct (PidParams for pid, TgElqrParams for tgelqr, ControllerParameters for a
+/// ControllerFactory's numbers), edited in code as `Params<PidParams>().xy_p = 0.3`.
 struct ControllerConfig {
-  ControllerType type = ControllerType::kPid;
+  std::string type = "pid";
   std::string name;          // file stem or type name, for output directories
-  PidParams pid;
-  TgElqrParams tgelqr;
-  std::string registered_type;      // kRegistered: the registry's type name
-  ControllerParameters params;      // kRegistered: its `params:` (every declared key, defaults filled)
   ModelOverride model;
-  /// Not configuration (resolved.yaml does not hold it): TG-ELQR's hover design as validating the
-  /// configuration computed it, which BuildController reuses while its inputs are unchanged.
-  std::shared_ptr<const TgElqrHoverDesign> tgelqr_design;
+  std::any params = PidParams{};
+  template <class P>
+  P& Params() { return std::any_cast<P&>(params); }
+  template <class P>
+  const P& Params() const { return std::any_cast<const P&>(params); }
 };
 
 /// Dryden turbulence as configured: MIL-F-8785C low-altitude values from W20 and the height, or
@@ -211,8 +211,12 @@ std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c)
 /// holding the plant's weight.
 Vector3d GroundStartPosition(const ScenarioConfig& c, const Reference& flight);
 
-/// Controller object for the config, using `model` as its view of the vehicle.
-std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const VehicleParams& model);
+/// The controller's design for the config (its registered type's, once per scenario): the maker of
+/// each run's controller. std::invalid_argument if it cannot be designed.
+ControllerMaker DesignController(const ControllerConfig& c, const ControllerContext& context);
+
+/// One controller for the config: DesignController's maker, called once.
+std::unique_ptr<Controller> BuildController(const ControllerConfig& c, const ControllerContext& context);
 
 /// The initial state for the scenario.
 State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, const Reference& ref);
@@ -224,7 +228,8 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
 /// fresh for each run (MakeController). Copies share the reference.
 class Scenario {
  public:
-  /// Builds the objects of `config`. std::invalid_argument if a builder rejects its data:
+  /// Builds the objects of `config` and designs its controller. std::invalid_argument if a builder
+  /// rejects its data:
   /// LoadScenario reports such data as a ConfigError naming file, key and line, so build from a
   /// configuration edited in code only.
   explicit Scenario(ScenarioConfig config);
@@ -240,14 +245,17 @@ class Scenario {
   /// The reference flown, the take-off segment included, and its key.
   const Reference& reference() const { return *reference_.reference; }
   const std::string& reference_key() const { return reference_.key; }
-  /// A new controller for one run: BuildController with model() (TG-ELQR reuses the hover design
-  /// the load computed, config().controller.tgelqr_design).
+  /// With the controller designed already (DesignController for this configuration).
+  Scenario(ScenarioConfig config, FlownReference reference, ControllerMaker controller);
+  /// A new controller for one run, from the design made when the scenario was built (TG-ELQR's
+  /// hover CARE is solved once per scenario).
   std::unique_ptr<Controller> MakeController() const;
 
  private:
   ScenarioConfig config_;
   VehicleParams plant_, model_;
   FlownReference reference_;
+  ControllerMaker controller_;
 };
 
 /// Load, compose (vehicle/controller files relative to the scenario), override, validate and

@@ -99,12 +99,19 @@ TEST(Simulator, ResetStartsTheSameRunAgain) {
   ExpectSameLogs(a, b);
 }
 
+// The scenario's PID gains, integrating at its control period.
+PidParams PidGains(const Scenario& s) {
+  PidParams p = s.config().controller.Params<PidParams>();
+  p.ts = s.config().sim.ts;
+  return p;
+}
+
 // A controller at another level on top of the built-in PID's pieces (the user's outer loop).
 class LevelController final : public Controller {
  public:
   LevelController(CommandLevel level, const Scenario& s)
-      : level_(level), pid_(s.config().controller.pid, s.model()), model_(s.model()), allocator_(s.model(), s.model()),
-        gains_(s.config().controller.pid),
+      : level_(level), pid_(PidGains(s), s.model()), model_(s.model()), allocator_(s.model(), s.model()),
+        gains_(PidGains(s)),
         thrust_limit_(4.0 * gains_.thrust_limit_fraction * MaxRotorThrust(s.model())) {}
   CommandLevel level() const override { return level_; }
   Command StepCommand(double t, const State& x, const FlatReference& ref) override {

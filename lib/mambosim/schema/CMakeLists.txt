@@ -1,0 +1,1 @@
+mambosim_add_library(schema SOURCES archive.cpp DEPS mambosim::math)

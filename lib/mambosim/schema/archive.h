@@ -1,0 +1,101 @@
+#pragma once
+/// How a parameter struct declares its keys once. A struct's visit function names each key with
+/// its kind, bounds, unit and doc line, and reads or writes the member through one `Archive`:
+/// the scenario reader (values from YAML, every error a ConfigError naming file, line and key
+/// path), the resolved.yaml writer and the configuration-reference writer are Archives, so the
+/// one function reads, validates, writes and documents the struct.
+///
+///   void Visit(Archive& a, MyGains& g) {
+///     a.Number("kp", g.kp, kPositive, true, {"1/s", "position gain"});
+///     a.Vec3("kr", g.kr, kPositive, true, {"1/s²", "attitude gains (roll, pitch, yaw)"});
+///     a.Enum("mode", g.mode, {{"fast", Mode::kFast}, {"slow", Mode::kSlow}}, false);
+///     a.Section("limits", [&](Archive& s) { s.Number("tilt", g.tilt, Range(0, 1)); });
+///     a.Check(g.kp < 100 * g.kd, "kp", "must be below 100 kd");   // an invariant, beside its keys
+///   }
+///
+/// Keys are relative to the section being visited. `required = false`: an absent key keeps the
+/// member's value (its default). A value read from a file is checked against its bounds before
+/// it is stored; Check is the place for relations between keys (only a reader acts on it).
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <functional>
+
+#include <mambosim/math/so3.h>
+
+namespace mambosim {
+
+/// An allowed interval for a number, open or closed at each end; always finite values.
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  bool Contains(double v) const;
+};
+inline const Bounds kAnyNumber{};
+inline const Bounds kPositive{0.0, std::numeric_limits<double>::infinity(), true, false};
+inline const Bounds kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
+/// [lo, hi], both ends included.
+inline Bounds Range(double lo, double hi) { return Bounds{lo, hi, false, false}; }
+
+/// What a key means, for the configuration reference: its unit ("" if none) and one line.
+struct Doc {
+  const char* unit = "";
+  const char* text = "";
+};
+
+/// One archive: a reader (fills members from a file), a writer or a documentation writer (reads
+/// members). A visit function calls these once per key, in the order the writer writes them.
+class Archive {
+ public:
+  virtual ~Archive() = default;
+  /// true while reading a file: members are set from it. Writers read members.
+  virtual bool reading() const = 0;
+
+  virtual void Number(const char* key, double& v, const Bounds& b = kAnyNumber, bool required = true,
+                      const Doc& doc = {}) = 0;
+  virtual void Integer(const char* key, int& v, int lo, int hi, bool required = true, const Doc& doc = {}) = 0;
+  virtual void Bool(const char* key, bool& v, bool required = true, const Doc& doc = {}) = 0;
+  /// Three numbers, each within `b`: [x, y, z].
+  virtual void Vec3(const char* key, Vector3d& v, const Bounds& b = kAnyNumber, bool required = true,
+                    const Doc& doc = {}) = 0;
+  /// A non-empty string.
+  virtual void String(const char* key, std::string& v, bool required = true, const Doc& doc = {}) = 0;
+  /// One of `names` (unquoted in YAML); `index` is its position in `names`.
+  virtual void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names,
+                      bool required = true, const Doc& doc = {}) = 0;
+  /// A file path, resolved relative to the folder of the file that names it (the current
+  /// directory for --set); read as an absolute, normalised path to an existing regular file, so
+  /// resolved.yaml names the same file from wherever it is loaded.
+  virtual void Path(const char* key, std::string& v, bool required = true, const Doc& doc = {}) = 0;
+  /// An open mapping of names (letters, digits, _) to numbers within `b`, e.g. a plugin's own
+  /// `params:`; every key is accepted.
+  virtual void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds& b = kAnyNumber,
+                         bool required = false, const Doc& doc = {}) = 0;
+  /// A nested mapping whose keys `visit` declares (an unknown key in it is an error).
+  virtual void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
+                       const Doc& doc = {}) = 0;
+  /// An invariant: when reading and !ok, an error at `key` of this section saying `message`.
+  virtual void Check(bool ok, const char* key, const std::string& message) = 0;
+
+  /// Choice for an enumeration: `names` pairs each YAML name with its value.
+  template <class E>
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool required = true,
+            const Doc& doc = {}) {
+    std::vector<const char*> keys;
+    std::size_t index = names.size();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      keys.push_back(names[i].first);
+      if (names[i].second == v) index = i;
+    }
+    Choice(key, index, keys, required, doc);
+    if (index < names.size()) v = names[index].second;
+  }
+};
+
+}  // namespace mambosim
