@@ -81,9 +81,9 @@ BENCHMARK(BM_TgElqrReferenceLinearisationStep)->Unit(benchmark::kMicrosecond);
 
 // A whole paper_lemniscate run divided by its 5000 control periods.
 void BM_EngineRun(benchmark::State& st, const std::string& controller) {
-  const ScenarioConfig c = Load("paper_lemniscate", controller);
+  const Scenario scenario(Load("paper_lemniscate", controller));
   for (auto _ : st) {
-    RunResult r = RunScenario(c);
+    RunResult r = RunScenario(scenario);
     benchmark::DoNotOptimize(r);
   }
   st.counters["period_us"] = benchmark::Counter(5000.0, benchmark::Counter::kIsIterationInvariantRate |

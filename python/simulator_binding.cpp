@@ -68,10 +68,10 @@ class PySimulator {
 
  private:
   State InitialState() const {
-    return BuildInitialState(scenario_->config(), scenario_->plant(), scenario_->reference());
+    return scenario_->initial_state();
   }
   void Build(std::optional<std::uint64_t> seed) {
-    const SimOptions& o = scenario_->config().sim;
+    const SimOptions& o = scenario_->sim();
     sim_ = std::make_unique<Simulator>(scenario_->plant(), scenario_->model(), scenario_->reference(),
                                        seed ? Reseeded(o, *seed) : o, SampleOutput{false, {}});
   }
@@ -104,10 +104,10 @@ class PyVecSimulator {
       : scenario_(std::move(scenario)) {
     const Scenario& s = *scenario_;
     auto make = [&](std::size_t i) {
-      return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.config().sim, seed + i),
+      return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.sim(), seed + i),
                                          SampleOutput{false, {}});
     };
-    const State x0 = BuildInitialState(s.config(), s.plant(), s.reference());
+    const State x0 = s.initial_state();
     vec_ = std::make_unique<VecSimulator>(n, make, x0, Level(level), threads);
   }
 

@@ -190,3 +190,5 @@ add_test(NAME benchmark_suite
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_check.py $<TARGET_FILE:mambosim>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmark_suite)
 set_tests_properties(benchmark_suite PROPERTIES LABELS sweep)
+mambosim_add_test(test_scenario_edits SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_scenario_edits.cpp
+                  DEPS mambosim::scenario LABELS config)

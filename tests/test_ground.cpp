@@ -32,7 +32,7 @@ GroundCase Case(std::vector<std::string> sets = {}) {
   GroundCase g;
   g.config = LoadShipped("hover", "pid", sets);
   g.plant = BuildPlant(g.config);
-  g.ground = *g.config.sim.ground;
+  g.ground = BuildGround(g.config);
   return g;
 }
 
@@ -156,7 +156,7 @@ TEST(Ground, ALandedStartTakesOffAndTracks) {
     const RunResult r = RunScenario(c);
     // THEN it starts on the ground, lifts off, and completes the flight airborne ...
     ASSERT_EQ(r.report.status, RunStatus::kCompleted) << controller << ": " << r.report.message;
-    EXPECT_NE(CalcGroundContact(*c.sim.ground, r.sim.log.front().x).normal_force, 0.0);
+    EXPECT_NE(CalcGroundContact(BuildGround(c), r.sim.log.front().x).normal_force, 0.0);
     // ... tracking the lemniscate after the take-off about as it does from an airborne start:
     // TG-ELQR meets the lemniscate's full state at the joint (within 10 % + 1 mm); the PID, which
     // lags the moving reference by ~0.45 m, starts it from rest instead of on it (within 20 %;
@@ -177,7 +177,7 @@ TEST(Ground, ALandedStartOnTheSimulinkEstimateTakesOffAndTracks) {
     const RunResult r = RunScenario(c);
     ASSERT_EQ(r.report.status, RunStatus::kCompleted) << controller << ": " << r.report.message;
     const Sample& first = r.sim.log.front();
-    EXPECT_NE(CalcGroundContact(*c.sim.ground, first.x).normal_force, 0.0);
+    EXPECT_NE(CalcGroundContact(BuildGround(c), first.x).normal_force, 0.0);
     EXPECT_FALSE(first.sensors.sonar_valid);
     EXPECT_FALSE(first.sensors.flow_valid);
     // THEN below 0.4 m the estimated horizontal velocity holds (MathWorks: no acceleration input

@@ -1094,6 +1094,13 @@ void ApplyOverride(yaml::Node& root, const std::string& spec, Provenance& prov) 
 
 }  // namespace
 
+/// Makes a Scenario of the parts ResolveScenario validated and built.
+struct ScenarioBuilder {
+  static Scenario Make(ScenarioConfig config, FlownReference reference, ControllerMaker controller) {
+    return Scenario(std::move(config), std::move(reference), std::move(controller));
+  }
+};
+
 namespace {
 
 /// The scenario tree with its vehicle and controller files inlined (before --set overrides).
@@ -1150,7 +1157,7 @@ FlownReference AssembleFlownReference(const ScenarioConfig& c, const Share& shar
   std::shared_ptr<const Reference> flight =
       share(key, [&c] { return std::shared_ptr<const Reference>(BuildReference(c.reference)); });
   if (!c.takeoff) return {std::move(flight), std::move(key)};
-  const Vector3d start = GroundStartPosition(c, *flight);
+  const Vector3d start = GroundStartPosition(c, BuildPlant(c), *flight);
   key += TakeoffKey(c, start);
   std::shared_ptr<const Reference> takeoff = share(key, [&] {
     return std::shared_ptr<const Reference>(std::make_shared<const TakeoffReference>(flight, start, c.takeoff->duration));
@@ -1185,7 +1192,8 @@ ReferenceSource BuildAfresh() {
 
 /// Overrides, reading, validation: everything after composition.
 Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance prov, const yaml::Node& nominal_vehicle,
-                               const LoadOptions& options, const ReferenceSource& source) {
+                         const LoadOptions& options, const ReferenceSource& source,
+                         std::optional<std::string> source_file = std::nullopt) {
   const fs::path base = fs::path(path).parent_path();
   for (const auto& spec : options.overrides) {
     ApplyOverride(tree, spec, prov);
@@ -1196,7 +1204,7 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   const yaml::Node& root = tree;
 
   ScenarioConfig c;
-  c.source_file = path;
+  c.source_file = source_file ? *source_file : path;
   Reader reader(root, "", prov);
   VisitScenario(reader, c);
   reader.Finish();
@@ -1263,20 +1271,6 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   if (c.ground) {
     if (!c.sim.bounds.ground_z)
       reader.Fail("ground", root["ground"], "ground contact needs the plane: termination.ground_z is null");
-    const GroundConfig& g = *c.ground;
-    GroundParams p;
-    p.z = *c.sim.bounds.ground_z;
-    const double xy = c.vehicle.arm_length * std::sqrt(0.5);
-    p.feet_B = {Vector3d(xy, -xy, g.foot_height), Vector3d(xy, xy, g.foot_height), Vector3d(-xy, xy, g.foot_height),
-                Vector3d(-xy, -xy, g.foot_height)};
-    p.stiffness = g.stiffness;
-    p.damping = g.damping;
-    p.friction = g.friction;
-    p.slip_speed = g.slip_speed;
-    p.crash_speed = g.crash_speed;
-    p.ground_effect = g.ground_effect;
-    p.rotor_radius = c.vehicle.rotor_radius;
-    c.sim.ground = p;
   }
   if (c.initial_state.mode == InitialMode::kOnGround && !c.ground)
     reader.Fail("initial_state.mode", root["initial_state"]["mode"], "on_ground needs the `ground` section (contact)");
@@ -1300,7 +1294,6 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
                   "and length_scale" + prov.OverridesBelow("wind.dryden"));
     if (w.mean_I != Vector3d::Zero() && c.sim.disturbance.wind_I != Vector3d::Zero())
       reader.Fail("wind.mean", root["wind"]["mean"], "disturbance.wind is set too: give the constant wind once");
-    c.sim.wind = BuildWind(w);
   }
   // Wind acts only through the air-relative velocity; a wind nothing feels is a mistake.
   const bool has_wind = c.wind || c.sim.disturbance.wind_I != Vector3d::Zero();
@@ -1350,7 +1343,7 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   if (!check.ok)
     reader.Fail("reference", root["reference"],
                 "the vehicle cannot fly this reference: " + check.message + prov.OverridesBelow("reference"));
-  return Scenario(std::move(c), std::move(flown), std::move(controller));
+  return ScenarioBuilder::Make(std::move(c), std::move(flown), std::move(controller));
 }
 
 }  // namespace
@@ -1544,9 +1537,34 @@ std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
   throw std::invalid_argument("unknown reference type");
 }
 
-Vector3d GroundStartPosition(const ScenarioConfig& c, const Reference& flight) {
-  const VehicleParams plant = BuildPlant(c);
-  const GroundParams& g = *c.sim.ground;
+GroundParams BuildGround(const ScenarioConfig& c) {
+  if (!c.ground) throw std::invalid_argument("BuildGround: no ground section");
+  if (!c.sim.bounds.ground_z) throw std::invalid_argument("ground contact needs the plane: termination.ground_z is null");
+  const GroundConfig& g = *c.ground;
+  GroundParams p;
+  p.z = *c.sim.bounds.ground_z;
+  const double xy = c.vehicle.arm_length * std::sqrt(0.5);
+  p.feet_B = {Vector3d(xy, -xy, g.foot_height), Vector3d(xy, xy, g.foot_height), Vector3d(-xy, xy, g.foot_height),
+              Vector3d(-xy, -xy, g.foot_height)};
+  p.stiffness = g.stiffness;
+  p.damping = g.damping;
+  p.friction = g.friction;
+  p.slip_speed = g.slip_speed;
+  p.crash_speed = g.crash_speed;
+  p.ground_effect = g.ground_effect;
+  p.rotor_radius = c.vehicle.rotor_radius;
+  return p;
+}
+
+SimOptions BuildSimOptions(const ScenarioConfig& c) {
+  SimOptions o = c.sim;
+  if (c.wind) o.wind = BuildWind(*c.wind);
+  if (c.ground) o.ground = BuildGround(c);
+  return o;
+}
+
+Vector3d GroundStartPosition(const ScenarioConfig& c, const VehicleParams& plant, const Reference& flight) {
+  const GroundParams g = BuildGround(c);
   const Vector3d p0 = flight.Evaluate(0.0).p_I;
   const double foot_height = g.feet_B[0].z();
   return Vector3d(p0.x(), p0.y(), g.z - foot_height + RestingPenetration(g, plant.mass * plant.gravity));
@@ -1575,7 +1593,7 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
     x = InitialStateOnReference(plant, ref, 0.0, c.sim.reference_attitude);
   } else if (ic.mode == InitialMode::kOnGround) {
     const FlatOutput f = ref.Evaluate(0.0);
-    x.p_I = c.takeoff ? f.p_I : GroundStartPosition(c, ref);
+    x.p_I = c.takeoff ? f.p_I : GroundStartPosition(c, plant, ref);
     x.q_IB = QuaternionFromEulerZyx(0.0, 0.0, f.yaw);
     x.rotor_speed = RotorSpeedFromCommand(plant, Vector4d::Constant(plant.command_min));
   } else {
@@ -1591,19 +1609,51 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
   return x;
 }
 
-Scenario::Scenario(ScenarioConfig config) : Scenario(config, BuildFlownReference(config)) {}
+namespace {
 
-Scenario::Scenario(ScenarioConfig config, FlownReference reference)
-    : Scenario(std::move(config), std::move(reference), nullptr) {}
+/// `text` without the "FILE:LINE: KEY: " that ConfigError put before the message.
+std::string ErrorMessage(const ConfigError& e) {
+  std::string prefix = e.file() + (e.line() > 0 ? ":" + std::to_string(e.line()) : "") + ": ";
+  if (!e.key().empty()) prefix += e.key() + ": ";
+  const std::string what = e.what();
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+
+/// LoadScenario's validation and build for a configuration made in code: the configuration as
+/// resolved.yaml writes it (all of it: loading resolved.yaml reproduces a run bit for bit), read
+/// back through the one reader, validated and built like a file. Errors name the key path.
+Scenario ResolveInCode(const ScenarioConfig& config) {
+  const std::string origin = "configuration '" + Printable(config.name) + "' (built in code)";
+  if (config.sim.wind || config.sim.ground)
+    throw ConfigError(origin, 0, config.sim.wind ? "sim.wind" : "sim.ground",
+                      config.sim.wind ? "is built from the wind section: set config.wind instead"
+                                      : "is built from the ground section: set config.ground instead");
+  try {
+    Provenance prov;
+    prov.files[""] = origin;
+    Scenario scenario = ResolveScenario(origin, yaml::ParseDocument(ResolvedYaml(config), origin), std::move(prov),
+                                        yaml::Node(), LoadOptions{}, BuildAfresh(), config.source_file);
+    return scenario;
+  } catch (const ConfigError& e) {
+    if (e.file() != origin) throw;
+    throw ConfigError(origin, 0, e.key(), ErrorMessage(e));
+  }
+}
+
+}  // namespace
+
+Scenario::Scenario(const ScenarioConfig& config) : Scenario(ResolveInCode(config)) {}
 
 Scenario::Scenario(ScenarioConfig config, FlownReference reference, ControllerMaker controller)
     : config_(std::move(config)),
+      sim_(BuildSimOptions(config_)),
       plant_(BuildPlant(config_)),
       model_(BuildControllerModel(BuildVehicle(config_.vehicle), config_.controller.model)),
       reference_(std::move(reference)),
       controller_(std::move(controller)) {
   if (!reference_.reference) throw std::invalid_argument("Scenario: no reference");
-  if (!controller_) controller_ = DesignController(config_.controller, ControllerContext{model_, config_.sim.ts});
+  if (!controller_) throw std::invalid_argument("Scenario: no controller design");
+  initial_state_ = BuildInitialState(config_, plant_, *reference_.reference);
 }
 
 std::unique_ptr<Controller> Scenario::MakeController() const {

@@ -152,6 +152,9 @@ struct OutputConfig {
   TimeseriesFormat format = TimeseriesFormat::kCsv;  // timeseries.csv, or timeseries.npy
 };
 
+/// A scenario's configuration: data only, what its files and overrides say (resolved.yaml holds
+/// all of it). Nothing built from it is stored in it: Scenario builds the plant, the controller's
+/// design, the reference, the initial state and the engine's options (BuildSimOptions).
 struct ScenarioConfig {
   std::string name;
   std::string source_file;   // where it was loaded from
@@ -160,9 +163,11 @@ struct ScenarioConfig {
   ReferenceConfig reference;
   InitialStateConfig initial_state;
   PlantMismatch plant_mismatch;  // the flown plant relative to `vehicle` (what the controller believes)
-  std::optional<WindConfig> wind;  // sim.wind is built from it
-  std::optional<GroundConfig> ground;    // sim.ground is built from it
+  std::optional<WindConfig> wind;
+  std::optional<GroundConfig> ground;
   std::optional<TakeoffConfig> takeoff;
+  /// The engine's options as configured. sim.wind and sim.ground stay empty: they are built from
+  /// `wind` and `ground` (BuildSimOptions), and a Scenario refuses a configuration that sets them.
   SimOptions sim;
   MetricsWindow metrics;
   OutputConfig output;
@@ -207,9 +212,17 @@ FlownReference BuildFlownReference(const ScenarioConfig& c);
 /// BuildFlownReference's reference alone.
 std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c);
 
+/// The engine's ground contact for the `ground` section (which must be present): the plane
+/// termination.ground_z, the feet under the rotors at foot_height.
+GroundParams BuildGround(const ScenarioConfig& c);
+
+/// The engine's options: `sim` with the wind field and the ground contact built from `wind` and
+/// `ground`.
+SimOptions BuildSimOptions(const ScenarioConfig& c);
+
 /// Where a scenario starting on the ground rests: below the reference's start, feet on the ground
 /// holding the plant's weight.
-Vector3d GroundStartPosition(const ScenarioConfig& c, const Reference& flight);
+Vector3d GroundStartPosition(const ScenarioConfig& c, const VehicleParams& plant, const Reference& flight);
 
 /// The controller's design for the config (its registered type's, once per scenario): the maker of
 /// each run's controller. std::invalid_argument if it cannot be designed.
@@ -228,16 +241,15 @@ State BuildInitialState(const ScenarioConfig& c, const VehicleParams& plant, con
 /// fresh for each run (MakeController). Copies share the reference.
 class Scenario {
  public:
-  /// Builds the objects of `config` and designs its controller. std::invalid_argument if a builder
-  /// rejects its data:
-  /// LoadScenario reports such data as a ConfigError naming file, key and line, so build from a
-  /// configuration edited in code only.
-  explicit Scenario(ScenarioConfig config);
-  /// With the reference built already (BuildFlownReference(config)'s, e.g. a ScenarioLoader's
-  /// shared one).
-  Scenario(ScenarioConfig config, FlownReference reference);
+  /// Validates and builds `config` (e.g. LoadScenarioConfig's, edited in code) exactly as
+  /// LoadScenario validates and builds the same configuration given by files and --set: a
+  /// configuration that LoadScenario would refuse is a ConfigError naming the key path (its file
+  /// "configuration 'NAME' (built in code)", no line), nothing is built from it.
+  explicit Scenario(const ScenarioConfig& config);
 
   const ScenarioConfig& config() const { return config_; }
+  /// The engine's options (BuildSimOptions).
+  const SimOptions& sim() const { return sim_; }
   /// The vehicle flown: `vehicle` with plant_mismatch applied (BuildPlant).
   const VehicleParams& plant() const { return plant_; }
   /// The controller's model of the vehicle (BuildControllerModel).
@@ -245,17 +257,22 @@ class Scenario {
   /// The reference flown, the take-off segment included, and its key.
   const Reference& reference() const { return *reference_.reference; }
   const std::string& reference_key() const { return reference_.key; }
-  /// With the controller designed already (DesignController for this configuration).
-  Scenario(ScenarioConfig config, FlownReference reference, ControllerMaker controller);
+  /// The state every run starts from (BuildInitialState).
+  const State& initial_state() const { return initial_state_; }
   /// A new controller for one run, from the design made when the scenario was built (TG-ELQR's
   /// hover CARE is solved once per scenario).
   std::unique_ptr<Controller> MakeController() const;
 
  private:
+  friend struct ScenarioBuilder;  // LoadScenario's, which validated `config` and built the parts
+  Scenario(ScenarioConfig config, FlownReference reference, ControllerMaker controller);
+
   ScenarioConfig config_;
+  SimOptions sim_;
   VehicleParams plant_, model_;
   FlownReference reference_;
   ControllerMaker controller_;
+  State initial_state_;
 };
 
 /// Load, compose (vehicle/controller files relative to the scenario), override, validate and

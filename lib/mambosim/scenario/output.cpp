@@ -58,8 +58,8 @@ RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutp
     if (output.sink) output.sink(s);
   };
   const auto start = std::chrono::steady_clock::now();
-  const State x0 = BuildInitialState(config, scenario.plant(), scenario.reference());
-  r.sim = Simulate(scenario.plant(), controller, scenario.reference(), x0, config.sim, measured, samples);
+  r.sim = Simulate(scenario.plant(), controller, scenario.reference(), scenario.initial_state(), scenario.sim(),
+                   measured, samples);
   r.report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.report.scenario = config.name;
   r.report.controller = config.controller.name;

@@ -48,7 +48,8 @@ struct RunResult {
 /// `samples`: the reference's samples, shared by a sweep's runs (ScenarioLoader::ReferenceSamplesFor).
 RunResult RunScenario(const Scenario& scenario, const SampleOutput& output = {},
                       const ReferenceSamples* samples = nullptr);
-/// Builds the configuration (Scenario), then flies it: for a configuration edited in code.
+/// Validates and builds the configuration (Scenario: as LoadScenario would; ConfigError if it is
+/// invalid), then flies it: for a configuration edited in code.
 RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {},
                       const ReferenceSamples* samples = nullptr);
 

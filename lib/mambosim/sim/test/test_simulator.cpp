@@ -27,9 +27,9 @@ Scenario LoadShipped(const std::string& name, const std::string& controller = ""
   return LoadScenario(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/" + name + ".yaml", o);
 }
 
-State InitialState(const Scenario& s) { return BuildInitialState(s.config(), s.plant(), s.reference()); }
+State InitialState(const Scenario& s) { return s.initial_state(); }
 
-SimResult Fly(const Scenario& s, Controller& c) { return Simulate(s.plant(), c, s.reference(), InitialState(s), s.config().sim); }
+SimResult Fly(const Scenario& s, Controller& c) { return Simulate(s.plant(), c, s.reference(), InitialState(s), s.sim()); }
 
 // Bitwise equality of two doubles (−0 ≠ 0; the same NaN is equal).
 bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -54,7 +54,7 @@ void ExpectSameLogs(const SimResult& a, const SimResult& b) {
 
 // Steps a Simulator with a controller through the public API, as a stepping caller would.
 SimResult Stepped(const Scenario& s, Controller& c) {
-  Simulator sim(s.plant(), c.model(), s.reference(), s.config().sim);
+  Simulator sim(s.plant(), c.model(), s.reference(), s.sim());
   c.Reset();
   if (sim.Reset(InitialState(s))) {
     while (sim.Observe()) {
@@ -82,7 +82,7 @@ TEST(Simulator, ASteppedRunIsSimulatesBitForBit) {
 TEST(Simulator, ResetStartsTheSameRunAgain) {
   const Scenario s = LoadShipped("hardware_like", "pid", {"duration=1"});
   auto c = s.MakeController();
-  Simulator sim(s.plant(), c->model(), s.reference(), s.config().sim);
+  Simulator sim(s.plant(), c->model(), s.reference(), s.sim());
   std::vector<std::vector<Sample>> logs;
   for (int run = 0; run < 2; ++run) {
     c->Reset();
@@ -102,7 +102,7 @@ TEST(Simulator, ResetStartsTheSameRunAgain) {
 // The scenario's PID gains, integrating at its control period.
 PidParams PidGains(const Scenario& s) {
   PidParams p = s.config().controller.Params<PidParams>();
-  p.ts = s.config().sim.ts;
+  p.ts = s.sim().ts;
   return p;
 }
 
@@ -227,7 +227,7 @@ TEST(VecSimulator, EachVehicleIsALoneSimulator) {
   const Scenario s = LoadShipped("hardware_like", "pid", {"duration=0.5"});
   const std::size_t n = 20;
   auto make = [&](std::size_t i) {
-    return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.config().sim, 100 + i));
+    return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.sim(), 100 + i));
   };
   VecSimulator vec(n, make, InitialState(s), CommandLevel::kPosition, 2);
   std::vector<double> obs(n * kObservationSize), reward(n), actions(n * 4);
