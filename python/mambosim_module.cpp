@@ -3,6 +3,7 @@
 // `run`, `validate` and `sweep`, so every number is the CLI's.
 #include <charconv>
 #include <cstddef>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -25,9 +26,9 @@ namespace py = pybind11;
 namespace mambosim {
 namespace {
 
-// Where `controller="NAME"` is looked for after the scenario's own directories: the source tree,
-// as for the CLI (apps/mambosim: MAMBOSIM_DATA_DIR).
-std::vector<std::string> SearchDirs() { return {MAMBOSIM_DATA_DIR}; }
+// Where `controller="NAME"` is looked for after the scenario's folder and its parent: the current
+// directory, then the source tree, as for the CLI (apps/mambosim: SearchDirs).
+std::vector<std::string> SearchDirs() { return {std::filesystem::current_path().string(), MAMBOSIM_DATA_DIR}; }
 
 Scenario Load(const std::string& path, const std::string& controller, const std::vector<std::string>& overrides) {
   LoadOptions o;

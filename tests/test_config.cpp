@@ -144,6 +144,36 @@ TEST_F(ConfigErrors, ControllerSelectionByName) {
   EXPECT_EQ(LoadScenarioConfig(Write(kGood), o).controller.name, "pid");
 }
 
+// --controller NAME is looked for in the scenario's folder, its parent and the search directories
+// given, nowhere else: not in a grandparent, not in the current directory unless it is given.
+TEST_F(ConfigErrors, ControllerNamesAreLookedForInExplicitDirectoriesOnly) {
+  fs::create_directories(dir_ / "project" / "scenarios" / "deep");
+  fs::create_directories(dir_ / "other" / "configs" / "controllers");
+  fs::create_directories(dir_ / "configs" / "controllers");
+  fs::copy_file(SourcePath("configs/controllers/tgelqr.yaml"), dir_ / "configs" / "controllers" / "mine.yaml");
+  fs::copy_file(SourcePath("configs/controllers/tgelqr.yaml"), dir_ / "other" / "configs" / "controllers" / "theirs.yaml");
+  const std::string deep = Write(kGood, "project/scenarios/deep/s.yaml");
+  LoadOptions o;
+  o.controller = "mine";
+  // GIVEN mine.yaml three folders above the scenario THEN it is not found, and the error lists
+  // the folders searched
+  const std::string what = ScenarioLoadError(deep, o).what();
+  EXPECT_NE(what.find((dir_ / "project" / "scenarios" / "deep").string()), std::string::npos) << what;
+  EXPECT_NE(what.find((dir_ / "project" / "scenarios").string() + " "), std::string::npos) << what;
+  EXPECT_EQ(what.find((dir_ / "project").string() + ","), std::string::npos) << what;
+  // WHEN its folder is given as a search directory THEN it is
+  o.search_dirs = {dir_.string()};
+  EXPECT_EQ(LoadScenarioConfig(deep, o).controller.name, "mine");
+  // AND the scenario's parent folder is searched without being given
+  fs::create_directories(dir_ / "project" / "configs" / "controllers");
+  fs::copy_file(SourcePath("configs/controllers/pid.yaml"), dir_ / "project" / "configs" / "controllers" / "near.yaml");
+  o.controller = "near";
+  o.search_dirs = {};
+  EXPECT_EQ(LoadScenarioConfig(Write(kGood, "project/scenarios/s.yaml"), o).controller.name, "near");
+  o.controller = "theirs";
+  EXPECT_THROW(LoadScenarioConfig(Write(kGood, "project/scenarios/s.yaml"), o), ConfigError);
+}
+
 TEST_F(ConfigErrors, WaypointErrorsAndInfeasibleTrajectoriesAreConfigErrors) {
   const std::string head = "duration: 5\nreference:\n  type: waypoints\n";
   const ConfigError one = ScenarioLoadError(Write(head + "  waypoints: [[0, 0, -1]]\n"));

@@ -171,13 +171,13 @@ void AddSweepCommands(CLI::App& app) {
       "2 bad sweep file, bad option or DIR holds another sweep; 4 I/O error (a run's outputs could\n"
       "not be written: status io_error, flown again by --resume; or DIR is in use); 130/143 interrupted.");
   sweep->callback([sa] {
-    const SweepSpec spec = LoadSweep(sa->file, {MAMBOSIM_DATA_DIR});
+    const SweepSpec spec = LoadSweep(sa->file, SearchDirs());
     SweepOptions o;
     o.jobs = sa->jobs;
     o.resume = sa->resume;
     o.save_runs = sa->save_runs;
     o.progress = !sa->quiet;
-    o.search_dirs = {MAMBOSIM_DATA_DIR};
+    o.search_dirs = SearchDirs();
     if (!sa->shard.empty()) o.shard = ParseShard(sa->shard);
     if (sa->dry_run) {
       CheckSweepParameters(spec, o.search_dirs);
@@ -298,7 +298,7 @@ void AddSweepCommands(CLI::App& app) {
   regress->callback([ra] {
     std::vector<BaselineCase> cases;
     for (const auto& f : FindBaselineFiles(ra->paths)) cases.push_back(LoadBaseline(f));
-    const std::vector<std::string> search_dirs{MAMBOSIM_DATA_DIR};
+    const std::vector<std::string> search_dirs = SearchDirs();
     // A bad baseline is bad input (exit 2) found before anything runs, not a regression.
     for (const auto& c : cases) CheckBaselineCase(c, search_dirs);
     std::vector<RunOutcome> outcomes(cases.size());

@@ -39,12 +39,12 @@ void AddTuneCommands(CLI::App& app) {
       "are worse there (the tune over-fitted its samples); 2 bad tune file, bad option or DIR holds another\n"
       "tune; 4 I/O error; 130/143 interrupted (--resume continues).");
   tune->callback([ta] {
-    const TuneSpec spec = LoadTune(ta->file, {MAMBOSIM_DATA_DIR});
+    const TuneSpec spec = LoadTune(ta->file, SearchDirs());
     TuneOptions o;
     o.jobs = ta->jobs;
     o.resume = ta->resume;
     o.progress = !ta->quiet;
-    o.search_dirs = {MAMBOSIM_DATA_DIR};
+    o.search_dirs = SearchDirs();
     o.out_dir = !ta->out.empty() ? ta->out : (fs::path("tunes") / spec.name).string();
     const TuneOutcome r = RunTune(spec, o);
     const TuneEvaluation& best = r.history[r.best];

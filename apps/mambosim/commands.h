@@ -27,6 +27,10 @@ struct CommonOptions {
 };
 void AddCommonOptions(CLI::App* cmd, CommonOptions& o);
 LoadOptions MakeLoadOptions(const CommonOptions& o);
+/// Where a controller name (--controller NAME, a sweep's, tune's or baseline's) is looked for after
+/// the scenario's folder and its parent: the current directory, then the installed data
+/// (MAMBOSIM_DATA_DIR), each as DIR/configs/controllers/NAME.yaml.
+std::vector<std::string> SearchDirs();
 
 /// Set by a subcommand's callback: main() returns it.
 int& ExitCode();

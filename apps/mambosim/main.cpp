@@ -1,5 +1,7 @@
 // mambosim: thin command line — parse → load config → build → run → write. No physics here.
 
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
@@ -22,11 +24,13 @@ void AddCommonOptions(CLI::App* cmd, CommonOptions& o) {
       ->allow_extra_args(false);
 }
 
+std::vector<std::string> SearchDirs() { return {std::filesystem::current_path().string(), MAMBOSIM_DATA_DIR}; }
+
 LoadOptions MakeLoadOptions(const CommonOptions& o) {
   LoadOptions lo;
   lo.controller = o.controller;
   lo.overrides = o.overrides;
-  lo.search_dirs = {MAMBOSIM_DATA_DIR};
+  lo.search_dirs = SearchDirs();
   return lo;
 }
 

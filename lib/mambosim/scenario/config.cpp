@@ -1022,16 +1022,12 @@ void ApplyNominalModel(ScenarioConfig& c, const yaml::Node& nominal_tree, const 
   c.controller.model.thrust_scale.reset();
 }
 
+/// LoadOptions::search_dirs: the scenario's folder and its parent, then `dirs`.
 std::string FindControllerFile(const std::string& name, const fs::path& scenario_dir, const std::vector<std::string>& dirs) {
   if (name.find('/') != std::string::npos || (name.size() > 5 && name.substr(name.size() - 5) == ".yaml")) return name;
-  std::vector<fs::path> roots;
-  // A scenario given by a bare file name has an empty directory: the current one.
-  for (fs::path p = scenario_dir.empty() ? fs::current_path() : fs::absolute(scenario_dir); !p.empty();
-       p = p.parent_path()) {
-    roots.push_back(p);
-    if (p == p.root_path()) break;
-  }
-  roots.push_back(fs::current_path());
+  // A scenario given by a bare file name has an empty folder: the current one.
+  const fs::path folder = (scenario_dir.empty() ? fs::current_path() : fs::absolute(scenario_dir)).lexically_normal();
+  std::vector<fs::path> roots = {folder, folder.parent_path()};
   for (const auto& d : dirs) roots.push_back(d);
   std::set<std::string> available;
   for (const auto& r : roots) {
@@ -1041,11 +1037,13 @@ std::string FindControllerFile(const std::string& name, const fs::path& scenario
     for (const auto& e : fs::directory_iterator(r / "configs" / "controllers", ec))
       if (e.path().extension() == ".yaml") available.insert(e.path().stem().string());
   }
-  std::string names;
+  std::string names, searched;
   for (const auto& a : available) names += (names.empty() ? "" : ", ") + a;
+  for (const auto& r : roots) searched += (searched.empty() ? "" : ", ") + Printable(r.string());
   throw ConfigError("--controller " + Printable(name), 0, "",
-                    fmt::format("no configs/controllers/{}.yaml near the scenario, in the current directory or in the "
-                                "installed data; available: {}", Printable(name), names.empty() ? "none" : names));
+                    fmt::format("no configs/controllers/{}.yaml in {} (the scenario's folder and its parent, then the "
+                                "search directories); available: {}",
+                                Printable(name), searched, names.empty() ? "none" : names));
 }
 
 /// Apply one --set KEY=VALUE. Every error names the override as given, "--set KEY=VALUE", with

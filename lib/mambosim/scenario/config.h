@@ -177,7 +177,11 @@ struct ScenarioConfig {
 struct LoadOptions {
   std::string controller;                     // empty: the scenario's own
   std::vector<std::string> overrides;         // "dotted.key=value"
-  std::vector<std::string> search_dirs;       // where configs/controllers/NAME.yaml is looked for
+  /// Where --controller NAME (a name, not a path) is looked for, after the scenario's own project:
+  /// DIR/configs/controllers/NAME.yaml for the scenario file's folder, its parent (a project's
+  /// scenarios/ beside its configs/), then each of these in order. Nothing else is searched (not
+  /// the current directory unless it is given: the CLI gives it, then the installed data).
+  std::vector<std::string> search_dirs;
 };
 
 /// The fully resolved configuration as YAML; loading it reproduces the run bit for bit.
