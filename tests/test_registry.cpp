@@ -10,7 +10,7 @@
 #include "../examples/custom_controller/geometric_controller.h"
 #include <mambosim/control/pid.h>
 #include <mambosim/control/registry.h>
-#include <mambosim/io/timeseries.h>
+#include <mambosim/sim/timeseries.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
 #include <mambosim/sweep/baseline.h>

@@ -10,7 +10,7 @@
 #include <mambosim/control/pid.h>
 #include <mambosim/control/tgelqr.h>
 #include <mambosim/io/config_error.h>
-#include <mambosim/io/timeseries.h>
+#include <mambosim/sim/timeseries.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
 
