@@ -50,7 +50,7 @@ TEST(Ground, AtRestTheNormalForceHoldsTheWeight) {
   const HoverReference ref(x0.p_I, 0.0);
   // WHEN 2 s pass
   const SimResult r = Simulate(g.plant, idle, ref, x0, [&] {
-    SimOptions o = g.config.sim;
+    SimOptions o = BuildSimOptions(g.config);
     o.duration = 2.0;
     return o;
   }());
@@ -74,7 +74,7 @@ TEST(Ground, ASlideDeceleratesAtMuG) {
   x0.rotor_speed.setConstant(std::sqrt(g.plant.command_to_speed_sq * g.plant.command_min));
   ConstantCommand idle(g.plant, Vector4d::Constant(g.plant.command_min));
   const HoverReference ref(x0.p_I, 0.0);
-  SimOptions o = g.config.sim;
+  SimOptions o = BuildSimOptions(g.config);
   o.duration = 0.5;
   const SimResult r = Simulate(g.plant, idle, ref, x0, o);
   // THEN Coulomb friction decelerates it at μ N / m while it slides fast (|v| ≫ slip_speed the
@@ -113,7 +113,7 @@ TEST(Ground, AGentleTouchDownLands) {
   x0.rotor_speed.setConstant(std::sqrt(g.plant.command_to_speed_sq * 0.95 * hover_cmd));
   ConstantCommand descend(g.plant, Vector4d::Constant(0.95 * hover_cmd));
   const HoverReference ref(x0.p_I, 0.0);
-  SimOptions o = g.config.sim;
+  SimOptions o = BuildSimOptions(g.config);
   o.duration = 2.0;
   const SimResult r = Simulate(g.plant, descend, ref, x0, o);
   // THEN it touches down at √(2 · 0.05 g · 0.03) ≈ 0.17 m/s and the run ends "landed"
