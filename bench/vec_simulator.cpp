@@ -22,10 +22,10 @@ void BM_VecSimulatorStep(benchmark::State& st) {
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
   const Scenario s = LoadScenario(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
   auto make = [&](std::size_t i) {
-    return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.config().sim, i),
+    return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.sim(), i),
                                        SampleOutput{false, {}});
   };
-  VecSimulator vec(n, make, BuildInitialState(s.config(), s.plant(), s.reference()), CommandLevel::kPosition, threads);
+  VecSimulator vec(n, make, s.initial_state(), CommandLevel::kPosition, threads);
   std::vector<double> obs(n * kObservationSize), reward(n), actions(n * 4);
   std::vector<char> terminated(n), truncated(n);
   vec.Reset(obs.data());

@@ -230,7 +230,7 @@ void FlyLog(const FlyArgs& a) {
   const Eigen::MatrixXd& cmd_log = log.Channel("commands.motors", "fly-log");
   const Eigen::MatrixXd& p_ref = log.Channel("reference.position", "fly-log");
   const Eigen::MatrixXd& yaw_ref = log.Channel("reference.yaw", "fly-log");
-  SimOptions o = scenario.config().sim;
+  SimOptions o = scenario.sim();
   o.duration = static_cast<double>(log.size() - 1 - k0) * o.ts;
   // Hovering at rest where the log's estimate is at the start, with the logged heading.
   const HoverReference start_point(p_log.row(k0).transpose(), e_log(k0, 2));
