@@ -24,6 +24,8 @@
 namespace mambosim {
 namespace {
 
+namespace fs = std::filesystem;
+
 std::string PluginPath(const std::string& name) { return std::string(MAMBOSIM_TEST_PLUGIN_DIR) + "/lib" + name + ".so"; }
 
 // The message of the PluginError that loading `name`'s controller `controller` throws.
@@ -209,6 +211,128 @@ TEST(Plugin, MisbehavingStepsEndTheRunWithAStatusAndTheirMessage) {
   // AND a well-behaved plugin of the same source flies to the end
   const auto ok = PluginControllerType::Load(PluginPath("hostile_ok"), "hostile")->Make({1.0}, s.model(), 0.005);
   EXPECT_NE(Fly(s, *ok).status, RunStatus::kControllerFailed);
+}
+
+// ---- `controller: {type: plugin, ...}` through the scenario loader ----
+
+class PluginYaml : public testing::TempDirTest {
+ protected:
+  // A controller file naming `library` and `controller`, with `extra` lines.
+  std::string ControllerFile(const std::string& library, const std::string& controller, const std::string& extra = "") {
+    const std::string path = (dir_ / "plugin.yaml").string();
+    std::ofstream(path) << "type: plugin\nlibrary: " << library << "\nname: " << controller << "\n" << extra;
+    return path;
+  }
+  ConfigError Error(const std::string& controller_file, const std::vector<std::string>& overrides = {}) {
+    LoadOptions o;
+    o.controller = controller_file;
+    o.overrides = overrides;
+    return testing::ScenarioLoadError(testing::SourcePath("scenarios/step_x.yaml"), o);
+  }
+};
+
+TEST_F(PluginYaml, APluginFileFliesTheBuiltInControllersRunAndRoundTripsThroughResolvedYaml) {
+  // GIVEN the C plugin named by a controller file with one gain changed
+  const std::string file = ControllerFile(PluginPath("geometric_c"), "geometric_c", "params: {position_omega: 1.5}\n");
+  LoadOptions o;
+  o.controller = file;
+  o.overrides = {"duration=3"};
+  const Scenario s = LoadScenario(testing::SourcePath("scenarios/step_x.yaml"), o);
+  EXPECT_EQ(s.config().controller.type, "plugin");
+  EXPECT_EQ(s.config().controller.name, "geometric_c");
+  // WHEN it flies THEN it is the built-in class with that gain, bit for bit
+  const auto made = s.MakeController();
+  const auto builtin = MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8});
+  ExpectSameLog(Fly(s, *made), Fly(s, *builtin), "the plugin from YAML");
+  // AND resolved.yaml names the library by its absolute path and every parameter, and reloads
+  const std::string resolved = ResolvedYaml(s.config());
+  EXPECT_NE(resolved.find("library: \"" + PluginPath("geometric_c") + "\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("position_omega: 1.5"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("attitude_zeta: 0.8"), std::string::npos) << resolved;
+  const std::string again = (dir_ / "resolved.yaml").string();
+  std::ofstream(again) << resolved;
+  EXPECT_EQ(ResolvedYaml(LoadScenarioConfig(again)), resolved);
+}
+
+TEST_F(PluginYaml, OverridesReachTheParametersAsForABuiltIn) {
+  // GIVEN the plugin with its defaults and a --set of one gain
+  const std::string file = ControllerFile(PluginPath("geometric_c"), "geometric_c");
+  LoadOptions o;
+  o.controller = file;
+  o.overrides = {"duration=3", "controller.params.position_omega=1.5"};
+  const Scenario s = LoadScenario(testing::SourcePath("scenarios/step_x.yaml"), o);
+  // THEN the run is the built-in class's with that gain, and the others at their declared defaults
+  const auto made = s.MakeController();
+  ExpectSameLog(Fly(s, *made), Fly(s, *MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8})), "--set a plugin gain");
+}
+
+TEST_F(PluginYaml, TheLibraryIsFoundRelativeToTheFileThatNamesIt) {
+  // GIVEN a controller file in ctl/ naming build/libmine.so, read from another directory
+  fs::create_directories(dir_ / "ctl" / "build");
+  fs::copy_file(PluginPath("geometric_c"), dir_ / "ctl" / "build" / "libmine.so");
+  const std::string file = (dir_ / "ctl" / "mine.yaml").string();
+  std::ofstream(file) << "type: plugin\nlibrary: build/libmine.so\nname: geometric_c\n";
+  LoadOptions o;
+  o.controller = file;
+  // THEN the library is ctl/build/libmine.so
+  const ScenarioConfig c = LoadScenarioConfig(testing::SourcePath("scenarios/step_x.yaml"), o);
+  EXPECT_EQ(c.controller.name, "geometric_c");
+  EXPECT_EQ(std::any_cast<const PluginControllerParams&>(c.controller.params).library,
+            (dir_ / "ctl" / "build" / "libmine.so").string());
+}
+
+TEST_F(PluginYaml, EveryLoadFailureIsAConfigErrorAtTheKeyWithTheLoadersMessage) {
+  {  // a missing file: the line of library:
+    const ConfigError e = Error(ControllerFile((dir_ / "libnothing.so").string(), "x"));
+    EXPECT_EQ(e.key(), "controller.library") << e.what();
+    EXPECT_EQ(e.line(), 2) << e.what();
+    EXPECT_NE(std::string(e.file()).find("plugin.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("libnothing.so"), std::string::npos) << e.what();
+  }
+  {  // not a shared library: dlopen's message
+    const ConfigError e = Error(ControllerFile(testing::SourcePath("examples/plugins/geometric.c"), "x"));
+    EXPECT_EQ(e.key(), "controller.library") << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot load the plugin library"), std::string::npos) << e.what();
+  }
+  {  // no entry point: dlsym's message
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_no_symbol"), "hostile"));
+    EXPECT_EQ(e.key(), "controller.library") << e.what();
+    EXPECT_EQ(e.line(), 2) << e.what();
+    EXPECT_NE(std::string(e.what()).find("undefined symbol"), std::string::npos) << e.what();
+  }
+  {  // another ABI
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_abi"), "hostile"));
+    EXPECT_NE(std::string(e.what()).find("ABI version 999"), std::string::npos) << e.what();
+  }
+  {  // a controller the library does not have
+    const ConfigError e = Error(ControllerFile(PluginPath("geometric_c"), "geometric"));
+    EXPECT_NE(std::string(e.what()).find("it has: geometric_c"), std::string::npos) << e.what();
+  }
+  {  // no name
+    std::ofstream((dir_ / "noname.yaml").string()) << "type: plugin\nlibrary: " << PluginPath("hostile_ok") << "\n";
+    const ConfigError e = Error((dir_ / "noname.yaml").string());
+    EXPECT_EQ(e.key(), "controller.name") << e.what();
+  }
+  {  // an unknown parameter: its own line and key
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_ok"), "hostile", "params:\n  gian: 2\n"));
+    EXPECT_EQ(e.key(), "controller.params.gian") << e.what();
+    EXPECT_EQ(e.line(), 5) << e.what();
+  }
+  {  // out of the declared range
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_ok"), "hostile", "params: {gain: 1000}\n"));
+    EXPECT_EQ(e.key(), "controller.params.gain") << e.what();
+    EXPECT_EQ(e.line(), 4) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0, 100]"), std::string::npos) << e.what();
+  }
+  {  // an override out of range names the --set
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_ok"), "hostile"), {"controller.params.gain=-1"});
+    EXPECT_NE(std::string(e.file()).find("--set controller.params.gain=-1"), std::string::npos) << e.what();
+  }
+  {  // create() refusing: its message, before anything flies
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_create"), "hostile", "params: {gain: 20}\n"));
+    EXPECT_NE(std::string(e.what()).find("gain 20 is above 10"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("controller.lqr"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

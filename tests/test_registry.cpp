@@ -223,7 +223,7 @@ TEST_F(RegistryTest, ParametersAreStrictKeysWithRangesAndOverrides) {
     ADD_FAILURE() << "an unregistered type was accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.line(), 1);
-    EXPECT_NE(std::string(e.what()).find("pid, tgelqr, se3, mellinger, indi, geometric"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pid, tgelqr, se3, mellinger, indi, plugin, geometric"), std::string::npos) << e.what();
   }
 }
 

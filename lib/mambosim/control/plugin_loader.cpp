@@ -240,4 +240,63 @@ std::unique_ptr<Controller> PluginControllerType::Make(const std::vector<double>
   return std::make_unique<PluginController>(std::make_shared<const PluginControllerType>(*this), c_, self, model);
 }
 
+namespace {
+
+void VisitPlugin(Archive& a, PluginControllerParams& p) {
+  a.Path("library", p.library, true, {"", "the plugin's shared library, relative to the file naming it"});
+  // `name` is the controller section's common key too (the run directory's name): the common part
+  // reads and writes it; here it is required and names the controller in the library.
+  if (a.reading()) {
+    a.String("name", p.name, true, {"", "the controller in the library"});
+    try {
+      p.type = PluginControllerType::Load(p.library, p.name);
+    } catch (const PluginError& e) {
+      a.Check(false, "library", fmt::format("{} ({}, controller '{}')", e.what(), p.library, p.name));
+      return;
+    }
+  } else if (!p.type && !p.library.empty()) {
+    // A configuration built in code: its declared parameters, if the library loads.
+    try {
+      p.type = PluginControllerType::Load(p.library, p.name);
+    } catch (const PluginError&) {
+    }
+  }
+  if (!p.type) return;
+  const std::vector<PluginParameter>& declared = p.type->parameters();
+  if (p.values.size() != declared.size()) {
+    p.values.clear();
+    for (const PluginParameter& d : declared) p.values.push_back(d.default_value);
+  }
+  a.Section("params", [&](Archive& s) {
+    for (std::size_t i = 0; i < declared.size(); ++i)
+      s.Number(declared[i].name.c_str(), p.values[i], Range(declared[i].min, declared[i].max), false);
+  }, false);
+}
+
+}  // namespace
+
+ControllerRegistration PluginControllerRegistration() {
+  ControllerRegistration r;
+  r.type = "plugin";
+  r.doc = "a controller from a shared library (<mambosim/plugin.h>, docs/plugins.md)";
+  r.defaults = PluginControllerParams{};
+  r.visit = [](Archive& a, std::any& p) { VisitPlugin(a, std::any_cast<PluginControllerParams&>(p)); };
+  r.design = [](const std::any& any, const ControllerContext& context) -> ControllerMaker {
+    const auto& p = std::any_cast<const PluginControllerParams&>(any);
+    try {
+      const std::shared_ptr<const PluginControllerType> type = p.type ? p.type : PluginControllerType::Load(p.library, p.name);
+      std::vector<double> values = p.values;
+      if (values.size() != type->parameters().size()) {  // a configuration built in code without them
+        values.clear();
+        for (const PluginParameter& d : type->parameters()) values.push_back(d.default_value);
+      }
+      type->Make(values, context.model, context.control_period);  // create() refusing is a configuration error
+      return [type, values, context] { return type->Make(values, context.model, context.control_period); };
+    } catch (const PluginError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  };
+  return r;
+}
+
 }  // namespace mambosim

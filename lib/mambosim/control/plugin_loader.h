@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <mambosim/control/controller.h>
+#include <mambosim/control/registry.h>
 #include <mambosim/plugin.h>
 
 namespace mambosim {
@@ -59,5 +60,21 @@ class PluginControllerType {
 
 /// The C ABI's vehicle for `v`.
 mambosim_vehicle ToPluginVehicle(const VehicleParams& v);
+
+/// `controller: {type: plugin, library: FILE, name: NAME, params: {...}}` as read: the parameters
+/// of the registered type `plugin` (ControllerConfig::params holds one).
+struct PluginControllerParams {
+  std::string library;         // absolute (Archive::Path resolves it relative to the file naming it)
+  std::string name;            // the controller in the library (also the run's controller name)
+  std::vector<double> values;  // one per declared parameter, in declaration order
+  std::shared_ptr<const PluginControllerType> type;  // loaded when the section was read
+};
+
+/// The registration of `type: plugin` (the registry's built-ins include it): reading the section
+/// loads the library and checks it (a failure is a ConfigError at controller.library with the
+/// loader's message), then reads `params:` against the controller's declared parameters (names
+/// and ranges: an unknown or out-of-range key is an error at its own line); the design makes one
+/// instance (create() refusing is a configuration error) and each run its own.
+ControllerRegistration PluginControllerRegistration();
 
 }  // namespace mambosim

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <mambosim/control/pid.h>
+#include <mambosim/control/plugin_loader.h>
 #include <mambosim/control/tgelqr.h>
 
 namespace mambosim {
@@ -70,6 +71,7 @@ struct Registry {
   Registry() {
     for (ControllerRegistration r : {PidRegistration(), TgElqrRegistration()}) entries.push_back(std::move(r));
     for (ControllerFactory& f : BaselineControllerFactories()) entries.push_back(FromFactory(std::move(f)));
+    entries.push_back(PluginControllerRegistration());  // `type: plugin`: a shared library's controller
   }
   std::mutex mutex;
   std::deque<ControllerRegistration> entries;  // a deque: pointers to entries survive later additions
@@ -152,8 +154,9 @@ std::string UnknownControllerMessage(const std::string& type) {
   std::string all;
   for (const std::string& t : RegisteredControllerTypes()) all += (all.empty() ? "" : ", ") + t;
   return "unknown controller type '" + type + "'; the registered types are " + all +
-         " (a library user's controller is registered with RegisterController, mambosim/control/registry.h, "
-         "before the scenario is loaded)";
+         " (a controller in a shared library is type: plugin with its library: and name:, docs/plugins.md; a "
+         "library user's is registered with RegisterController, mambosim/control/registry.h, before the scenario "
+         "is loaded)";
 }
 
 }  // namespace mambosim

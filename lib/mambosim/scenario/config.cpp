@@ -1330,10 +1330,14 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
     if (suspects.size() == 1)
       throw ConfigError(prov.overrides.at(suspects.front()), 0, suspects.front(),
                         fmt::format("the controller cannot be designed with this override: {}", what));
+    // A plugin's create() said why in its own words; a built-in design depends on these keys.
+    const std::string depends = c.controller.type == "plugin" ? std::string()
+                                                              : " (it depends on controller.lqr, controller.integral, "
+                                                                "controller.model and the vehicle's mass, inertia and "
+                                                                "gravity)";
     reader.Fail("controller", root["controller"],
-                fmt::format("the controller cannot be designed from this configuration: {} (it depends on "
-                            "controller.lqr, controller.integral, controller.model and the vehicle's mass, inertia "
-                            "and gravity){}", what, prov.OverridesBelow("controller") + prov.OverridesBelow("vehicle")));
+                fmt::format("the controller cannot be designed from this configuration: {}{}{}", what, depends,
+                            prov.OverridesBelow("controller") + prov.OverridesBelow("vehicle")));
   }
   const double thrust_per_cmd = 4.0 * plant.thrust_coefficient * plant.command_to_speed_sq;
   const ThrustCheck check = CheckThrustLimits(*source.thrust(c, flown, plant), *flown.reference, plant.mass,

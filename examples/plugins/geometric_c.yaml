@@ -1,0 +1,11 @@
+# The geometric controller as a C plugin (geometric.c), built by this folder's CMakeLists.txt into
+# build/ (the library path is relative to this file):
+#   mambosim run scenarios/paper_lemniscate.yaml --controller examples/plugins/geometric_c.yaml
+type: plugin
+library: build/libgeometric_c.so
+name: geometric_c
+params:
+  position_omega: 2.0   # rad/s
+  position_zeta: 0.9
+  attitude_omega: 20.0  # rad/s
+  attitude_zeta: 0.8
