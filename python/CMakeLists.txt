@@ -17,8 +17,9 @@ set(MAMBOSIM_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the interpre
 
 # NO_EXTRAS: no link-time optimisation (a slower CI link for nothing: the time is spent in the
 # library, compiled as for the executable) and no stripping; symbols stay hidden.
-pybind11_add_module(mambosim_python MODULE NO_EXTRAS mambosim_module.cpp simulator_binding.cpp)
-target_link_libraries(mambosim_python PRIVATE mambosim::sweep mambosim::scenario)
+pybind11_add_module(mambosim_python MODULE NO_EXTRAS mambosim_module.cpp simulator_binding.cpp
+                    bindings_controllers.cpp py_controller.cpp)
+target_link_libraries(mambosim_python PRIVATE mambosim::tune mambosim::sweep mambosim::scenario)
 target_compile_definitions(mambosim_python PRIVATE MAMBOSIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(mambosim_python PRIVATE -Wl,--exclude-libs,ALL)  # archives' symbols stay private
 set_target_properties(mambosim_python PROPERTIES
@@ -29,3 +30,4 @@ mambosim_warnings(mambosim_python)
 
 configure_file(mambosim/__init__.py ${MAMBOSIM_PYTHON_DIR}/mambosim/__init__.py COPYONLY)
 configure_file(mambosim/envs.py ${MAMBOSIM_PYTHON_DIR}/mambosim/envs.py COPYONLY)
+configure_file(mambosim/_controllers.py ${MAMBOSIM_PYTHON_DIR}/mambosim/_controllers.py COPYONLY)

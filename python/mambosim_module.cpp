@@ -21,6 +21,8 @@
 #include <mambosim/sweep/runner.h>
 #include <mambosim/sweep/sweep.h>
 
+#include "bindings_controllers.h"
+
 namespace py = pybind11;
 
 namespace mambosim {
@@ -116,8 +118,19 @@ py::dict Run(const Scenario& scenario, const std::string& out) {
 }
 
 py::dict Sweep(const std::string& path, const std::string& out, int jobs, const std::string& shard, bool resume,
-               bool save_runs, bool progress) {
-  const SweepSpec spec = LoadSweep(path);
+               bool save_runs, bool progress, const std::string& controller_section) {
+  SweepSpec spec = LoadSweep(path, SearchDirs());
+  // A controller for every run (a Python controller's section, mambosim.sweep(controller=)): the
+  // first fixed override, so the sweep's own controller.* overrides and grid keys apply on it.
+  if (!controller_section.empty()) {
+    for (const GridBlock& b : spec.grid)
+      for (const GridParameter& p : b.parameters)
+        if (p.key == "controller")
+          throw ConfigError(path, p.line, "grid.controller",
+                            "the sweep varies the controller: a controller= for every run cannot replace it");
+    spec.overrides.insert(spec.overrides.begin(), std::make_pair(std::string("controller"), controller_section));
+    spec.override_lines.insert(spec.override_lines.begin(), 0);
+  }
   SweepOptions o;
   o.jobs = jobs;
   if (!shard.empty()) o.shard = ParseShard(shard);
@@ -183,7 +196,8 @@ PYBIND11_MODULE(_mambosim, m) {
   m.def("load", &Load, py::arg("path"), py::arg("controller"), py::arg("overrides"));
   m.def("run", &Run, py::arg("config"), py::arg("out"));
   m.def("sweep", &Sweep, py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("shard"), py::arg("resume"),
-        py::arg("save_runs"), py::arg("progress"));
+        py::arg("save_runs"), py::arg("progress"), py::arg("controller_section") = "");
+  BindControllers(m, SearchDirs());
   // The base columns; switched-on effects append theirs (wind_x, ...).
   m.def("timeseries_columns", [] { return TimeseriesColumns(); });
   BindSimulator(m);

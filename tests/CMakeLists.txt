@@ -188,6 +188,15 @@ add_test(NAME cli_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugin.sh $<TARGET_FILE:mambosim> ${PROJECT_SOURCE_DIR}
                  ${MAMBOSIM_TEST_PLUGIN_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_plugin)
 set_tests_properties(cli_plugin PROPERTIES LABELS cli TIMEOUT 300)
+# Controllers written in Python (tests/test_python_controller.py) against the C and C++ plugins
+# flown by the CLI: the same runs bit for bit, sweeps in worker processes, hostile controllers.
+if(MAMBOSIM_BUILD_PYTHON)
+  add_test(NAME python_controllers
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${MAMBOSIM_PYTHON_DIR} MAMBOSIM=$<TARGET_FILE:mambosim>
+            MAMBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} MAMBOSIM_PLUGIN_DIR=${MAMBOSIM_TEST_PLUGIN_DIR}
+            PYTHONDONTWRITEBYTECODE=1 ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_controller.py)
+  set_tests_properties(python_controllers PROPERTIES LABELS python TIMEOUT 300)
+endif()
 
 # scripts/benchmark-suite: a re-flown subset equals the committed docs/benchmark/benchmark.csv bit for
 # bit, and the README's comparison table is rendered from it (tests/benchmark_check.py).

@@ -11,18 +11,28 @@ is the CLI's:
 
 Overrides are `--set KEY=VALUE`: dotted keys, values as Python numbers, booleans, strings (YAML
 text), lists or None. Bad input raises `ConfigError`, which names the file, line and key.
+
+Your own controller in Python (docs/plugins.md): an object with step(t, estimate, reference)
+returning (thrust, tau_x, tau_y, tau_z), called at the control rate from the C++ loop:
+
+    r = mambosim.run("scenarios/paper_lemniscate.yaml", controller=MyController)   # a class or factory
+    s = mambosim.sweep("scenarios/sweeps/hardware_like_indoor_seeds.yaml", controller=MyController, jobs=2)
 """
 
 import csv
 import json
 import math
 import os
+import shutil
 
 from . import _mambosim
+from . import _controllers
+from ._controllers import Allocation, Estimate, Reference, VehicleModel, register_controller
 
 __all__ = ["ConfigError", "Scenario", "RunResult", "SweepResult", "load", "validate", "run", "sweep",
            "read_timeseries", "TIMESERIES_COLUMNS", "TIMESERIES_TABLE",
-           "Simulator", "VecSimulator", "COMMAND_LEVELS"]
+           "Simulator", "VecSimulator", "COMMAND_LEVELS", "regress", "tune", "register_controller",
+           "Estimate", "Reference", "Allocation", "VehicleModel"]
 
 
 class ConfigError(ValueError):
@@ -91,14 +101,30 @@ class Scenario:
         return f"Scenario({self.name!r}, controller={self.controller!r}, duration={self.duration})"
 
 
-def load(scenario, controller=None, overrides=None):
-    """Load and validate a scenario file, as `mambosim validate`; raises ConfigError."""
-    return Scenario(_mambosim.load(os.fspath(scenario), controller or "", _override_list(overrides)))
+def _controller_options(controller, overrides, controller_params):
+    """(controller NAME or file, overrides) for load: a Python controller (a class, factory or
+    instance) becomes the section `controller: {type: NAME, params: {...}}` (register_controller),
+    set before the caller's own overrides."""
+    if _controllers.is_python_controller(controller):
+        _, section = _controllers.resolve(controller, controller_params)
+        return None, ["controller=" + section] + _override_list(overrides)
+    if controller_params:
+        raise ValueError("controller_params are for a Python controller (a class or factory)")
+    return controller, _override_list(overrides)
 
 
-def validate(scenario, controller=None, overrides=None):
+def load(scenario, controller=None, overrides=None, controller_params=None):
+    """Load and validate a scenario file, as `mambosim validate`; raises ConfigError. `controller`:
+    a controller NAME or file (`--controller`), or a Python controller (a class or factory called
+    as factory(model, control_period, **controller_params), or an instance)."""
+    controller, overrides = _controller_options(controller, overrides, controller_params)
+    return Scenario(_mambosim.load(os.fspath(scenario), os.fspath(controller) if controller is not None else "",
+                                   overrides))
+
+
+def validate(scenario, controller=None, overrides=None, controller_params=None):
     """Check a scenario without flying it; returns None or raises ConfigError."""
-    load(scenario, controller, overrides)
+    load(scenario, controller, overrides, controller_params)
 
 
 class RunResult:
@@ -123,15 +149,16 @@ class RunResult:
         return f"RunResult(status={self.status!r}, rmse_position_3d_m={rmse})"
 
 
-def run(scenario, controller=None, overrides=None, out=None):
+def run(scenario, controller=None, overrides=None, out=None, controller_params=None):
     """Fly a scenario (a path, or a Scenario from load()). With `out`, write the files
-    `mambosim run --out OUT` writes. A run that ends early is a status, not an exception."""
+    `mambosim run --out OUT` writes. A run that ends early is a status, not an exception: a
+    Python controller that raises ends it `controller_failed`, its traceback in `message`."""
     if isinstance(scenario, Scenario):
-        if controller is not None or overrides:
+        if controller is not None or overrides or controller_params:
             raise ValueError("pass controller and overrides to load(), not to run(Scenario)")
         s = scenario
     else:
-        s = load(scenario, controller, overrides)
+        s = load(scenario, controller, overrides, controller_params)
     raw = _mambosim.run(s._config, os.fspath(out) if out is not None else "")
     return RunResult(raw, os.fspath(out) if out is not None else None)
 
@@ -197,12 +224,85 @@ class SweepResult:
         return f"SweepResult({self.name!r}, total={self.total}, completed={self.completed})"
 
 
-def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, save_runs=False, progress=False):
+def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, save_runs=False, progress=False,
+          controller=None, controller_params=None):
     """Run a sweep file, as `mambosim sweep` (same directory layout and files; default directory
-    sweeps/<name>). jobs=0 uses every core; shard="K/N". Raises ConfigError for a bad sweep file."""
-    raw = _mambosim.sweep(os.fspath(sweep_file), os.fspath(out) if out is not None else "", int(jobs),
-                          shard or "", bool(resume), bool(save_runs), bool(progress))
-    return SweepResult(raw, os.path.dirname(raw["summary_path"]))
+    sweeps/<name>). jobs=0 uses every core; shard="K/N". Raises ConfigError for a bad sweep file.
+
+    `controller`: a Python controller (a class or factory, with `controller_params`, or an
+    instance) flying every run instead of the sweep's controller (whose `controller.*` overrides
+    and grid keys then apply to it). It flies in `jobs` worker processes (forked: the controller
+    need not be importable), shard k of `jobs` each, merged into `out`: summary.csv is
+    byte-identical to the serial run's (jobs=1, in this process)."""
+    section = ""
+    if controller is not None:
+        if not _controllers.is_python_controller(controller):
+            raise ValueError("sweep(controller=): a Python controller (a class, factory or instance); a "
+                             "controller NAME or file goes in the sweep file's controller: key")
+        _, section = _controllers.resolve(controller, controller_params)
+    elif controller_params:
+        raise ValueError("controller_params are for a Python controller (a class or factory)")
+    workers = int(jobs) if int(jobs) > 0 else (os.cpu_count() or 1)
+    if not section or workers == 1 or shard:
+        # A Python controller in this process flies on one thread: its steps take the GIL in turn.
+        raw = _mambosim.sweep(os.fspath(sweep_file), os.fspath(out) if out is not None else "",
+                              1 if section else int(jobs), shard or "", bool(resume), bool(save_runs),
+                              bool(progress), section)
+        return SweepResult(raw, os.path.dirname(raw["summary_path"]))
+    if resume:
+        raise ValueError("resume with a Python controller in several processes: resume with jobs=1")
+    return _sweep_in_processes(os.fspath(sweep_file), out, workers, save_runs, section)
+
+
+def _sweep_worker(args):
+    sweep_file, shard_out, shard, save_runs, section = args
+    try:
+        _mambosim.sweep(sweep_file, shard_out, 1, shard, False, save_runs, False, section)
+        return None
+    except BaseException as e:  # noqa: BLE001 (reported by the parent)
+        return f"{type(e).__name__}: {e}"
+
+
+def _sweep_in_processes(sweep_file, out, workers, save_runs, section):
+    """The sweep in `workers` forked processes (the registered Python controllers are inherited),
+    shard k of `workers` each, then merged into the sweep's directory."""
+    import multiprocessing
+    import tempfile
+    name = _mambosim.sweep_name(sweep_file)
+    out_dir = os.fspath(out) if out is not None else os.path.join("sweeps", name)
+    parent = os.path.dirname(os.path.abspath(out_dir))
+    os.makedirs(parent, exist_ok=True)
+    work = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}-shards-", dir=parent)
+    try:
+        shards = [os.path.join(work, f"shard-{k}-of-{workers}") for k in range(1, workers + 1)]
+        tasks = [(sweep_file, d, f"{k}/{workers}", bool(save_runs), section) for k, d in enumerate(shards, 1)]
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            errors = [e for e in pool.map(_sweep_worker, tasks) if e]
+        if errors:
+            raise RuntimeError("a sweep worker failed: " + "; ".join(errors))
+        raw = _mambosim.merge([d for d in shards if os.path.isdir(d)], out_dir)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return SweepResult(raw, out_dir)
+
+
+def regress(paths, update=False):
+    """Check regression baselines (files, or directories of *.yaml), as `mambosim regress`.
+    Returns [{file, name, pass, status, message, updated, metrics: [{metric, baseline, now,
+    allowed, pass, improved}]}]; a baseline's controller may be a Python one (a controller file
+    `type: NAME`, its factory registered with register_controller). Raises ConfigError for a bad
+    baseline, before anything flies."""
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    return _mambosim.regress([os.fspath(p) for p in paths], bool(update))
+
+
+def tune(tune_file, out=None, jobs=0, resume=False):
+    """Run a tune file, as `mambosim tune` (its directory: history, best.yaml, held-out
+    evaluation); returns its outcome as a dict (history, best, held_out_initial, held_out_best).
+    Python controllers named by its sweep's scenario or controller file (register_controller)
+    fly on the tune's threads, one step at a time under the GIL."""
+    return _mambosim.tune(os.fspath(tune_file), os.fspath(out) if out is not None else "", int(jobs), bool(resume))
 
 
 # The stepping API (docs/stepping.md). Command levels, from the motors up; each takes 4 numbers:
