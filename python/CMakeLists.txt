@@ -31,3 +31,10 @@ mambosim_warnings(mambosim_python)
 configure_file(mambosim/__init__.py ${MAMBOSIM_PYTHON_DIR}/mambosim/__init__.py COPYONLY)
 configure_file(mambosim/envs.py ${MAMBOSIM_PYTHON_DIR}/mambosim/envs.py COPYONLY)
 configure_file(mambosim/_controllers.py ${MAMBOSIM_PYTHON_DIR}/mambosim/_controllers.py COPYONLY)
+
+# `cmake --install` puts the package in <prefix>/lib/python3/dist-packages/mambosim (Debian's
+# layout for packages of the system interpreter): PYTHONPATH=<prefix>/lib/python3/dist-packages.
+include(GNUInstallDirs)
+install(TARGETS mambosim_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/mambosim)
+install(FILES mambosim/__init__.py mambosim/_controllers.py mambosim/envs.py
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/mambosim)

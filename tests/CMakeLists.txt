@@ -197,6 +197,20 @@ if(MAMBOSIM_BUILD_PYTHON)
             PYTHONDONTWRITEBYTECODE=1 ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_controller.py)
   set_tests_properties(python_controllers PROPERTIES LABELS python TIMEOUT 300)
 endif()
+# The example plugins built against the installed package and flown by the installed CLI and
+# Python package (tests/example_plugins.cmake); the static release/CI build only, as
+# example_custom_controller.
+if(MAMBOSIM_STATIC_DEPS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(_python_arg "")
+  if(TARGET mambosim_python)
+    set(_python_arg -DPYTHON=${MAMBOSIM_PYTHON_EXECUTABLE})
+  endif()
+  add_test(NAME example_plugins
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_plugins -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+            ${_python_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/example_plugins.cmake)
+  set_tests_properties(example_plugins PROPERTIES LABELS install TIMEOUT 600)
+endif()
 
 # scripts/benchmark-suite: a re-flown subset equals the committed docs/benchmark/benchmark.csv bit for
 # bit, and the README's comparison table is rendered from it (tests/benchmark_check.py).
