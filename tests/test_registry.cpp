@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "../examples/custom_controller/geometric_controller.h"
+#include <mambosim/control/indi.h>
 #include <mambosim/control/pid.h>
+#include <mambosim/control/se3.h>
 #include <mambosim/control/registry.h>
 #include <mambosim/sim/timeseries.h>
 #include <mambosim/scenario/config.h>
@@ -224,6 +226,48 @@ TEST_F(RegistryTest, ParametersAreStrictKeysWithRangesAndOverrides) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.line(), 1);
     EXPECT_NE(std::string(e.what()).find("pid, tgelqr, se3, mellinger, indi, plugin, geometric"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(RegistryTest, GeometricBaselinesDeclareTypedParametersOnce) {
+  // GIVEN the shipped se3 and indi files THEN their params are their own structs, as the files say
+  const ScenarioConfig se3 = testing::LoadShipped("hover", "se3", {"controller.params.position_damping=0.7"});
+  EXPECT_EQ(se3.controller.Params<Se3Params>().gains.position_damping, 0.7);
+  EXPECT_EQ(se3.controller.Params<Se3Params>().gains.attitude_frequency_yaw, 8.0);
+  const ScenarioConfig indi = testing::LoadShipped("hover", "indi");
+  EXPECT_EQ(indi.controller.Params<IndiParams>().filter_damping, 0.55);
+  // AND a file without params takes the struct's defaults, which are the shipped file's values
+  const fs::path bare = dir_ / "bare_indi.yaml";
+  std::ofstream(bare) << "type: indi\n";
+  const IndiParams d = testing::LoadShipped("hover", bare.string()).controller.Params<IndiParams>();
+  EXPECT_EQ(d.filter_frequency, indi.controller.Params<IndiParams>().filter_frequency);
+  EXPECT_EQ(d.gains.position_frequency_xy, indi.controller.Params<IndiParams>().gains.position_frequency_xy);
+  // AND resolved.yaml writes every key and reads back to the same configuration
+  const std::string resolved = ResolvedYaml(indi);
+  EXPECT_NE(resolved.find("  params:\n    position_frequency_xy: 2.5\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("    filter_damping: 0.55\n"), std::string::npos) << resolved;
+  const fs::path again = dir_ / "resolved.yaml";
+  std::ofstream(again) << resolved;
+  EXPECT_EQ(ResolvedYaml(LoadScenarioConfig(again.string())), resolved);
+  // AND a value out of its bounds is an error naming file, line and key
+  const fs::path bad = dir_ / "bad_se3.yaml";
+  std::ofstream(bad) << "type: se3\nparams:\n  position_frequency_z: 2.5\n  attitude_damping: 11\n";
+  const ConfigError e = testing::ScenarioLoadError(testing::SourcePath("scenarios/hover.yaml"), [&] {
+    LoadOptions o;
+    o.controller = bad.string();
+    return o;
+  }());
+  EXPECT_EQ(e.file(), bad.string());
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.key(), "controller.params.attitude_damping");
+  EXPECT_NE(std::string(e.what()).find("[0.01, 10]"), std::string::npos) << e.what();
+  // AND an undeclared key is refused, listing the declared ones
+  try {
+    testing::LoadShipped("hover", "mellinger", {"controller.params.filter_frequency=20"});
+    ADD_FAILURE() << "mellinger accepted the INDI filter's key";
+  } catch (const ConfigError& u) {
+    EXPECT_EQ(u.key(), "controller.params.filter_frequency");
+    EXPECT_NE(std::string(u.what()).find("position_frequency_xy"), std::string::npos) << u.what();
   }
 }
 

@@ -8,7 +8,8 @@
 
 namespace mambosim {
 
-/// The factories of se3, mellinger and indi, their `params:` keys with defaults and ranges.
-std::vector<ControllerFactory> BaselineControllerFactories();
+/// The registrations of se3, mellinger and indi, their keys declared by VisitSe3Params,
+/// VisitMellingerParams and VisitIndiParams.
+std::vector<ControllerRegistration> BaselineControllerRegistrations();
 
 }  // namespace mambosim

@@ -33,6 +33,20 @@ Unit Normalise(const Vector3d& u, const Vector3d& u_dot, const Vector3d& u_ddot)
 
 }  // namespace
 
+void VisitTrackingGains(Archive& a, TrackingGains& g) {
+  const Bounds frequency = Range(0.01, 1000.0), damping = Range(0.01, 10.0);
+  a.Number("position_frequency_xy", g.position_frequency_xy, frequency, false,
+           {"rad/s", "natural frequency of the north and east position loops"});
+  a.Number("position_frequency_z", g.position_frequency_z, frequency, false,
+           {"rad/s", "natural frequency of the down position loop"});
+  a.Number("position_damping", g.position_damping, damping, false, {"", "damping ratio of the position loops"});
+  a.Number("attitude_frequency_rp", g.attitude_frequency_rp, frequency, false,
+           {"rad/s", "natural frequency of the roll and pitch loops"});
+  a.Number("attitude_frequency_yaw", g.attitude_frequency_yaw, frequency, false,
+           {"rad/s", "natural frequency of the yaw loop"});
+  a.Number("attitude_damping", g.attitude_damping, damping, false, {"", "damping ratio of the attitude loops"});
+}
+
 GeometricGains GainsFor(const TrackingGains& g, const VehicleParams& model) {
   CheckLoop(g.position_frequency_xy, g.position_damping, "position loop (xy)");
   CheckLoop(g.position_frequency_z, g.position_damping, "position loop (z)");

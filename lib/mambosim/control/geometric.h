@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -23,6 +24,9 @@ struct TrackingGains {
   double attitude_frequency_yaw = 8.0;  // rad/s, yaw (small yaw authority, §2.2)
   double attitude_damping = 0.8;
 };
+
+/// Declares the six keys (position_frequency_xy … attitude_damping) in the section being visited.
+void VisitTrackingGains(Archive& a, TrackingGains& g);
 
 /// The gains in the papers' form: k_x = m ω², k_v = 2 ζ ω m (N/m, N·s/m, per axis of I) and
 /// k_R = J ω², k_Ω = 2 ζ ω J (N·m/rad, N·m·s/rad, per axis of B; J diagonal).

@@ -6,6 +6,15 @@
 
 namespace mambosim {
 
+void VisitIndiParams(Archive& a, IndiParams& p) {
+  a.Section("params", [&p](Archive& s) {
+    VisitTrackingGains(s, p.gains);
+    s.Number("filter_frequency", p.filter_frequency, Range(0.1, 10000.0), false,
+             {"rad/s", "natural frequency of the low-pass on the angular acceleration and the torque estimate"});
+    s.Number("filter_damping", p.filter_damping, Range(0.01, 10.0), false, {"", "damping ratio of that low-pass"});
+  }, false, {"", "the loop gains and the filter"});
+}
+
 LowPass2::LowPass2(double frequency, double damping, double ts) {
   if (!(std::isfinite(frequency) && frequency > 0.0 && std::isfinite(damping) && damping > 0.0 && ts > 0.0))
     throw std::invalid_argument("INDI filter: frequency, damping and period must be positive and finite");

@@ -26,6 +26,10 @@ struct IndiParams {
   double filter_damping = 0.55;    // its damping
 };
 
+/// Declares the controller section's keys: `params:` holding the gains (VisitTrackingGains) and
+/// the filter's frequency and damping.
+void VisitIndiParams(Archive& a, IndiParams& p);
+
 /// A second-order low-pass ω²/(s² + 2ζωs + ω²) discretised by Tustin's rule, on 3-vectors.
 class LowPass2 {
  public:

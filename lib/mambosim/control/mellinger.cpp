@@ -4,6 +4,10 @@
 
 namespace mambosim {
 
+void VisitMellingerParams(Archive& a, MellingerParams& p) {
+  a.Section("params", [&p](Archive& s) { VisitTrackingGains(s, p.gains); }, false, {"", "the loop gains"});
+}
+
 MellingerController::MellingerController(const MellingerParams& params, const VehicleParams& model)
     : model_(model), k_(GainsFor(params.gains, model)) {}
 

@@ -14,6 +14,9 @@ struct MellingerParams {
   TrackingGains gains;
 };
 
+/// Declares the controller section's keys: `params:` holding the gains (VisitTrackingGains).
+void VisitMellingerParams(Archive& a, MellingerParams& p);
+
 class MellingerController final : public Controller {
  public:
   MellingerController(const MellingerParams& params, const VehicleParams& model);

@@ -70,7 +70,7 @@ struct Registry {
   // The shipped controllers, then the geometric baselines (docs/design.md §5.3), from the start.
   Registry() {
     for (ControllerRegistration r : {PidRegistration(), TgElqrRegistration()}) entries.push_back(std::move(r));
-    for (ControllerFactory& f : BaselineControllerFactories()) entries.push_back(FromFactory(std::move(f)));
+    for (ControllerRegistration& r : BaselineControllerRegistrations()) entries.push_back(std::move(r));
     entries.push_back(PluginControllerRegistration());  // `type: plugin`: a shared library's controller
   }
   std::mutex mutex;

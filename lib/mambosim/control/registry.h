@@ -72,12 +72,12 @@ struct ControllerRegistration {
 /// digits and _, is registered already (the built-in ones included), or a function is empty.
 void RegisterController(ControllerRegistration r);
 
-/// Registers struct P: `visit` declares its keys; `make` builds a run's controller. The design
-/// at load makes one controller (so that one that cannot be made is a configuration error).
+/// The registration of struct P: `visit` declares its keys; `make` builds a run's controller. The
+/// design at load makes one controller (so that one that cannot be made is a configuration error).
 template <class P>
-void RegisterController(std::string type, std::string doc, std::function<void(Archive&, P&)> visit,
-                        std::function<std::unique_ptr<Controller>(const P&, const ControllerContext&)> make,
-                        P defaults = P{}) {
+ControllerRegistration MakeControllerRegistration(
+    std::string type, std::string doc, std::function<void(Archive&, P&)> visit,
+    std::function<std::unique_ptr<Controller>(const P&, const ControllerContext&)> make, P defaults = P{}) {
   ControllerRegistration r;
   r.type = std::move(type);
   r.doc = std::move(doc);
@@ -90,7 +90,16 @@ void RegisterController(std::string type, std::string doc, std::function<void(Ar
       return [make, params, context] { return make(params, context); };
     };
   }
-  RegisterController(std::move(r));
+  return r;
+}
+
+/// Registers struct P (MakeControllerRegistration).
+template <class P>
+void RegisterController(std::string type, std::string doc, std::function<void(Archive&, P&)> visit,
+                        std::function<std::unique_ptr<Controller>(const P&, const ControllerContext&)> make,
+                        P defaults = P{}) {
+  RegisterController(MakeControllerRegistration<P>(std::move(type), std::move(doc), std::move(visit), std::move(make),
+                                                   std::move(defaults)));
 }
 
 /// The registered controller `type`, or nullptr. The pointer stays valid for the process.

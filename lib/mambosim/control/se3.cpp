@@ -4,6 +4,10 @@
 
 namespace mambosim {
 
+void VisitSe3Params(Archive& a, Se3Params& p) {
+  a.Section("params", [&p](Archive& s) { VisitTrackingGains(s, p.gains); }, false, {"", "the loop gains"});
+}
+
 Se3Controller::Se3Controller(const Se3Params& params, const VehicleParams& model)
     : model_(model), k_(GainsFor(params.gains, model)) {}
 

@@ -14,6 +14,9 @@ struct Se3Params {
   TrackingGains gains;
 };
 
+/// Declares the controller section's keys: `params:` holding the gains (VisitTrackingGains).
+void VisitSe3Params(Archive& a, Se3Params& p);
+
 class Se3Controller final : public Controller {
  public:
   Se3Controller(const Se3Params& params, const VehicleParams& model);

@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <mambosim/control/indi.h>
+#include <mambosim/control/mellinger.h>
 #include <mambosim/control/pid.h>
+#include <mambosim/control/se3.h>
 #include <mambosim/control/tgelqr.h>
 #include <mambosim/io/config_error.h>
 #include <mambosim/sim/timeseries.h>
@@ -84,6 +87,12 @@ TEST(ScenarioEdits, EveryConfigSectionEditedInCodeFliesAsTheSameSet) {
        [](ScenarioConfig& c) { c.controller.Params<PidParams>().xy_p = 0.3; }},
       {"controller (tgelqr)", "paper_lemniscate", "tgelqr", kShort, "controller.lqr.max_error.z=0.5",
        [](ScenarioConfig& c) { c.controller.Params<TgElqrParams>().max_position_error.z() = 0.5; }},
+      {"controller (se3)", "paper_lemniscate", "se3", kShort, "controller.params.position_frequency_xy=3",
+       [](ScenarioConfig& c) { c.controller.Params<Se3Params>().gains.position_frequency_xy = 3.0; }},
+      {"controller (mellinger)", "paper_lemniscate", "mellinger", kShort, "controller.params.attitude_damping=0.7",
+       [](ScenarioConfig& c) { c.controller.Params<MellingerParams>().gains.attitude_damping = 0.7; }},
+      {"controller (indi)", "hardware_like", "indi", kShort, "controller.params.filter_frequency=15",
+       [](ScenarioConfig& c) { c.controller.Params<IndiParams>().filter_frequency = 15.0; }},
       {"controller.model", "paper_lemniscate", "tgelqr", kShort, "controller.model.mass=0.07",
        [](ScenarioConfig& c) { c.controller.model.mass = 0.07; }},
       {"reference", "paper_lemniscate", "pid", kShort, "reference.amplitude=1",
