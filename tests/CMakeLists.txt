@@ -218,5 +218,13 @@ add_test(NAME benchmark_suite
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_check.py $<TARGET_FILE:mambosim>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmark_suite)
 set_tests_properties(benchmark_suite PROPERTIES LABELS sweep)
+# The registry's contract over every registered controller type (lib/mambosim/scenario/test).
+mambosim_add_test(test_controller_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_controller_contract.cpp
+                  DEPS mambosim::scenario LABELS config)
+target_compile_definitions(test_controller_contract PRIVATE MAMBOSIM_TEST_PLUGIN_DIR="${MAMBOSIM_TEST_PLUGIN_DIR}")
+add_dependencies(test_controller_contract geometric_c)
+# The Reference contract over every implementation (lib/mambosim/trajectory/test).
+mambosim_add_test(test_reference_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/trajectory/test/test_reference_contract.cpp
+                  DEPS mambosim::trajectory LABELS physics)
 mambosim_add_test(test_scenario_edits SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_scenario_edits.cpp
                   DEPS mambosim::scenario LABELS config)
