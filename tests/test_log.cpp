@@ -198,9 +198,10 @@ TEST_F(FlightLogErrors, CsvLogs) {
 // mambosim's estimator on the flight's own sensors against the onboard estimate
 // (docs/hardware.md). The attitude is the same complementary filter (gyro integration, the 0.2 %
 // accelerometer gate open on under 1 % of samples) and agrees to < 0.001 rad RMS; the velocity is
-// the flow through both filters (0.027 m/s); x, y are integrated velocity in both (their
-// take-off offsets taken out) and z the sonar through different altitude filters. Bounds are
-// about twice the measured values: a wrong calibration (the gyro bias of 0.035 rad/s left in)
+// the flow through both filters (0.017 m/s; the flow corrects the horizontal velocity only, as the
+// flight software's separate filters do); x, y are integrated velocity in both (their take-off
+// offsets taken out: 0.021 and 0.009 m) and z the sonar through different altitude filters. Bounds
+// are about twice the measured values (x, y: twice the larger): a wrong calibration (the gyro bias of 0.035 rad/s left in)
 // drifts the attitude by 0.5 rad over the flight, a wrong flow conversion gives 0.1 m/s.
 TEST(Replay, MambosimsEstimatorFollowsTheOnboardOne) {
   const FlightLog log = LoadFlightLog(kLog, kMapping);
@@ -212,7 +213,7 @@ TEST(Replay, MambosimsEstimatorFollowsTheOnboardOne) {
   EXPECT_LT(r.Signal("yaw").rmse, 0.0005);
   EXPECT_LT(r.Signal("vx").rmse, 0.05);
   EXPECT_LT(r.Signal("vy").rmse, 0.05);
-  EXPECT_LT(r.Signal("x").rmse, 0.02);
+  EXPECT_LT(r.Signal("x").rmse, 0.04);
   EXPECT_LT(r.Signal("y").rmse, 0.03);
   EXPECT_LT(r.Signal("z").rmse, 0.2);
   EXPECT_LT(r.Signal("vz").rmse, 0.5);

@@ -353,6 +353,36 @@ TEST(SimulinkEstimator, ConvergesFromAnAttitudeErrorWithNoiseFreeSensors) {
   EXPECT_LT(std::abs(est.estimate().p_I.z() - DriftingTruth(static_cast<double>(n) * kTs).p_I.z()), 1e-3);
 }
 
+TEST(SimulinkEstimator, TheFlowCorrectsTheHorizontalVelocityOnly) {
+  // GIVEN the estimator at 1 m, pitched 0.2 rad (at a tilt the camera's v_B,x holds −sin θ v_z),
+  // at rest, with neither sonar nor flow for 3 s: the velocity's variance has grown on every axis
+  SensorSuiteParams s = IdealSensors();
+  s.optical_flow.noise_density = 5.2e-3;
+  EstimatorParams e;
+  e.type = EstimatorType::kSimulink;
+  StateEstimator est(e, s, kTs, kG, 0.0);
+  State start;
+  start.p_I = Vector3d(0.0, 0.0, -1.0);
+  start.q_IB = QuaternionFromEulerZyx(0.0, 0.2, 0.0);
+  est.Reset(start);
+  SensorReadings r;
+  r.gyro_valid = r.gyro_fresh = r.accel_valid = r.accel_fresh = true;
+  r.accel_B = SpecificForce(start.q_IB, Vector3d::Zero(), kG);
+  for (int k = 0; k < 600; ++k) est.Update(r);
+  const Vector3d v_before = est.estimate().v_I;
+  // WHEN the flow comes back reporting 1 m/s forward in B (a reacquisition's large innovation)
+  const double d = 1.0 / std::cos(0.2);
+  r.flow_valid = r.flow_fresh = true;
+  r.flow_B = Vector2d(0.0, -1.0 / d);  // v_B,x = −(ω_y + w_y) d
+  est.Update(r);
+  // THEN the horizontal velocity takes it and the vertical velocity does not move: the flight
+  // software's velocity filter is not its altitude filter. (Moving v_z through the tilt, as a
+  // joint update did, sank it by sin 0.2 · 1 m/s ≈ 0.2 m/s here, and by several m/s after the
+  // sonar outages of hardware_like's low passes, where the vehicles then cut thrust.)
+  EXPECT_GT(est.estimate().v_I.x() - v_before.x(), 0.5);
+  EXPECT_NEAR(est.estimate().v_I.z(), v_before.z(), 1e-3);
+}
+
 // A landed vehicle's inertial readings (level, at rest) with an accelerometer error `bias_B`.
 SensorReadings LandedReadings(const Vector3d& bias_B) {
   SensorReadings r;

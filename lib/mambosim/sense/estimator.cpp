@@ -202,6 +202,12 @@ const State& StateEstimator::Update(const SensorReadings& r_in) {
     Eigen::Matrix<double, 2, 7> H = Eigen::Matrix<double, 2, 7>::Zero();
     H.block<2, 3>(0, 3) = R_IB.transpose().topRows<2>();  // v_B,xy = (R_IBᵀ v_I)_xy
     const Vector2d innovation = v_B_meas - H.block<2, 3>(0, 3) * t_.segment<3>(3);
+    // The flow corrects the horizontal velocity only, as in the flight software, whose velocity
+    // filter (optical flow + accelerometer) is separate from its altitude filter: v_z enters the
+    // prediction as the altitude filter's estimate, not as a state the flow may move. Letting it
+    // move v_z through the tilt (R_IBᵀ's z column) turns a large flow innovation after a sonar
+    // outage, when v_z's variance has grown, into metres per second of climb or sink.
+    H.col(5).setZero();
     const double r_v = std::max(r_flow_ * d * d, kMinMeasurementVariance);
     Correct<2>(innovation, H, r_v * Eigen::Matrix2d::Identity());
   }
