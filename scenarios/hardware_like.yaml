@@ -1,6 +1,7 @@
 # The paper's benchmark lemniscate on a hardware-like Mambo (docs/design.md §11): the controller
 # sees only the Simulink estimator's estimate from the Mambo's sensors (configs/estimators/
-# simulink.yaml, every value with its source), in light turbulence, with rotor drag and blade
+# simulink.yaml, every value with its source; their in-flight vibration and start-up calibration
+# measured on a real Rolling Spider flight, docs/hardware.md §7), in light turbulence, with rotor drag and blade
 # flapping; the plant is 10 % heavier with 10 % weaker rotors than the controller believes, and
 # each motor command reaches the motors one control period late. Compare with
 # scenarios/paper_lemniscate.yaml (the same flight in a perfect world); the 20-seed statistics are

@@ -44,9 +44,9 @@ TEST(BaselinesFlight, EveryControllerHoldsHoverAndTracksThePaperLemniscate) {
   }
 }
 
-// hardware_like_takeoff is left out: all three crash there (docs/design.md §5.3, "Limitation": the
-// Simulink estimator holds the horizontal position and velocity below 0.4 m while the take-off
-// reference moves, and these loops, with the reference's acceleration fed forward, tilt open loop).
+// hardware_like_takeoff is left out: all three crash there (docs/design.md §5.3, "Limitation": their
+// 0.35 m sag under the thrust mismatch takes them below 0.4 m at the first low pass, where that
+// scenario's estimator holds the horizontal velocity, and their position loop runs away on it).
 TEST(BaselinesFlight, GeometricBaselinesFlyEveryShippedScenario) {
   std::vector<std::string> scenarios;
   for (const auto& e : fs::directory_iterator(testing::SourcePath("scenarios")))
@@ -60,6 +60,23 @@ TEST(BaselinesFlight, GeometricBaselinesFlyEveryShippedScenario) {
       EXPECT_TRUE(RanToEnd(r.report.status))
           << s << "/" << c << ": " << r.report.message;
       std::printf("%-10s %-24s RMSE %.4g m\n", c.c_str(), s.c_str(), r.report.metrics.rmse_position_3d);
+    }
+  }
+}
+
+// Outdoors (MIL-F-8785C light turbulence) the sag takes the baselines below the sonar's and the
+// flow's minimum heights at the lemniscate's low passes. When the flow came back its first frame
+// moved the estimated v_z by metres per second through the tilt and these laws cut the thrust:
+// seeds 5, 7 and 10 ended on the ground for all three (se3 failed 13 of the 20 shipped seeds on
+// the old sensors, 16 on the data-derived ones). With the flow correcting the horizontal velocity only
+// (docs/design.md §11.2) each flies them to the end.
+TEST(BaselinesFlight, GeometricBaselinesFlyHardwareLikesLowPassesOutdoors) {
+  for (const std::string c : {"se3", "mellinger", "indi"}) {
+    for (const int seed : {5, 7, 10}) {
+      const RunResult r = RunScenario(LoadShipped("hardware_like", c,
+                                                  {"estimator.seed=" + std::to_string(seed),
+                                                   "wind.dryden.seed=" + std::to_string(seed)}));
+      EXPECT_EQ(r.report.status, RunStatus::kCompleted) << c << " seed " << seed << ": " << r.report.message;
     }
   }
 }

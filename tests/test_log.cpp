@@ -254,6 +254,57 @@ TEST(Vibration, TheFittedModelReproducesTheHoverBand) {
   EXPECT_NEAR(slow.accel[2].sigma / sim.accel[2].sigma, 0.25, 0.03);
 }
 
+// hardware_like's sensors (configs/estimators/simulink.yaml, docs/hardware.md §7) carry the log's
+// hover vibration: simulated in a still hover at the log's rotor speed they give the log's σ in the
+// 40–100 Hz band within 10 % per axis (the 60 s estimate's ~5 % 1σ, as above) and its centre
+// within 5 Hz. A sensor at rest (the shipped values before, 0.018 m/s² and 7e-4 rad/s per sample)
+// is 40–120× below.
+TEST(Vibration, HardwareLikeSensorsCarryTheLogsHoverBand) {
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  const std::vector<TimeWindow> hover = HoverWindows(log);
+  const ScenarioConfig rs = testing::LoadShipped("rolling_spider_flight");
+  const VibrationStats measured = LogVibration(log, hover, rs.vehicle.command_to_speed_sq);
+  for (const char* scenario : {"hardware_like", "hardware_like_indoor", "hardware_like_takeoff"}) {
+    const ScenarioConfig c = testing::LoadShipped(scenario);
+    ASSERT_TRUE(c.sim.sensors.accelerometer.vibration.enabled()) << scenario;
+    const VibrationStats sim =
+        SimulatedHoverVibration(c.sim.sensors, c.sim.ts, c.vehicle.gravity, 60.0, measured.rotor_speed);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(sim.accel[a].sigma / measured.accel[a].sigma, 1.0, 0.1) << scenario << " " << a;
+      EXPECT_NEAR(sim.gyro[a].sigma / measured.gyro[a].sigma, 1.0, 0.1) << scenario << " " << a;
+      EXPECT_NEAR(sim.accel[a].centre, measured.accel[a].centre, 5.0) << scenario << " " << a;
+    }
+  }
+}
+
+// What the log's calibration left: the calibrated hover specific force has a mean of
+// (−0.192, −0.032) m/s² in x, y (its eight 0.5 s blocks scatter by ±0.03 in x), a residual bias
+// and not motion: the onboard velocity changes by 0.22 m/s over the 4 s window (0.055 m/s²), and
+// the onboard pitch sits 0.022 rad nose-down, which a level calibration on a floor pitched 1.1° up
+// predicts (the estimate starts level on it). As a floor tilt at calibration: roll −0.19°, pitch
+// 1.12°; hardware_like's calibration carries that tilt (to its two printed decimals) and the
+// suite's residual bias then is the log's mean.
+TEST(Calibration, TheLogsHoverResidualIsAFloorTiltHardwareLikeCarries) {
+  const FlightLog log = LoadFlightLog(kLog, kMapping);
+  const CalibrationResidual r = HoverCalibrationResidual(log, HoverWindows(log), 9.81);
+  EXPECT_NEAR(r.hover_mean.x(), -0.192, 0.005);
+  EXPECT_NEAR(r.hover_mean.y(), -0.032, 0.005);
+  EXPECT_NEAR(r.floor_tilt.y() * 180.0 / M_PI, 1.12, 0.01);
+  EXPECT_NEAR(r.floor_tilt.x() * 180.0 / M_PI, -0.19, 0.01);
+  for (const char* scenario : {"hardware_like", "hardware_like_indoor", "hardware_like_takeoff"}) {
+    const ScenarioConfig c = testing::LoadShipped(scenario);
+    SensorSuiteParams p = c.sim.sensors;
+    ASSERT_TRUE(p.calibration.enabled) << scenario;
+    EXPECT_NEAR(p.calibration.floor_tilt.x(), r.floor_tilt.x(), 0.005 * M_PI / 180.0) << scenario;
+    EXPECT_NEAR(p.calibration.floor_tilt.y(), r.floor_tilt.y(), 0.005 * M_PI / 180.0) << scenario;
+    // Without the calibration's own noise, the suite's residual accelerometer bias is the log's mean.
+    p.accelerometer.noise_density = 0.0;
+    const SensorSuite suite(p, c.sim.ts, c.vehicle.gravity, 0.0);
+    EXPECT_NEAR(suite.accel_bias().x(), r.hover_mean.x(), 0.002) << scenario;
+    EXPECT_NEAR(suite.accel_bias().y(), r.hover_mean.y(), 0.002) << scenario;
+  }
+}
+
 // The start-up calibration leaves only what it cannot see: the turn-on bias is gone, the floor's
 // tilt stays as an accelerometer bias g·(sin θ, −sin φ cos θ, ...) − level, the mean of its own
 // noise as 1σ N √rate/√n.

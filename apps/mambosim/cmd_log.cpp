@@ -82,6 +82,7 @@ void Vibration(const VibrationArgs& a) {
   sensors.gyro.vibration = FitVibration(measured.gyro, measured.rotor_speed, log.rate);
   const VibrationStats simulated =
       SimulatedHoverVibration(sensors, config.sim.ts, config.vehicle.gravity, a.seconds, measured.rotor_speed);
+  const CalibrationResidual residual = HoverCalibrationResidual(log, windows, config.vehicle.gravity);
   nlohmann::ordered_json j;
   j["log"] = log.file;
   j["hover_windows_s"] = nlohmann::json::array();
@@ -95,6 +96,9 @@ void Vibration(const VibrationArgs& a) {
   j["simulated_seconds"] = a.seconds;
   j["simulated_accelerometer"] = BandsJson(simulated.accel);
   j["simulated_gyro"] = BandsJson(simulated.gyro);
+  j["calibration_residual"] = {{"hover_mean_specific_force", {residual.hover_mean.x(), residual.hover_mean.y(), residual.hover_mean.z()}},
+                               {"floor_roll_deg", residual.floor_tilt.x() * 180.0 / M_PI},
+                               {"floor_pitch_deg", residual.floor_tilt.y() * 180.0 / M_PI}};
   std::string csv = "f,log_acc_x,log_acc_y,log_acc_z,sim_acc_x,sim_acc_y,sim_acc_z,log_gyro_x,log_gyro_y,log_gyro_z,sim_gyro_x,sim_gyro_y,sim_gyro_z\n";
   for (Eigen::Index b = 0; b < measured.accel_psd[0].f.size(); ++b) {
     csv += FormatShortestString(measured.accel_psd[0].f[b]);
@@ -123,6 +127,11 @@ void Vibration(const VibrationArgs& a) {
   };
   fmt::print("fitted, for the estimator's sensors:\n  accelerometer: {}\n  gyro: {}\n", yaml(sensors.accelerometer.vibration),
              yaml(sensors.gyro.vibration));
+  fmt::print("calibration residual: calibrated hover specific force ({:.3f}, {:.3f}, {:.3f}) m/s²,\n"
+             "  the start-up calibration's on a floor of roll {:.2f}°, pitch {:.2f}° "
+             "(estimator calibration: floor_roll_deg, floor_pitch_deg)\n",
+             residual.hover_mean.x(), residual.hover_mean.y(), residual.hover_mean.z(),
+             residual.floor_tilt.x() * 180.0 / M_PI, residual.floor_tilt.y() * 180.0 / M_PI);
   fmt::print("wrote {}/vibration.json, {}/vibration_psd.csv\n", a.out, a.out);
 }
 

@@ -13,25 +13,42 @@ mocap_yaw_time_constant: 0.5        # s (assumption; used only with mocap.enable
 process_noise_density: 0.1          # (m/s²)/√Hz
 baro_bias_sigma: 0.1                # m, prior of the barometer's start-up zeroing error (assumption)
 seed: 1
+# The flight software's start-up calibration (docs/design.md §13.3; the Rolling Spider's
+# rsedu_control.c: 400 loops, 2 s, at rest, motors stopped): the sensors' `bias` below is their
+# turn-on bias, which it removes. What it leaves on the accelerometer is the floor's tilt, taken
+# from the example flight: its calibrated hover specific force has a mean of (−0.192, −0.032) m/s²
+# in x, y, which a floor tilted (roll −0.19°, pitch +1.12°) at calibration leaves
+# (−g sin θ, g sin φ cos θ). Printed by `mambosim vibration` (docs/hardware.md §3).
+calibration: {enabled: true, samples: 400, floor_roll_deg: -0.19, floor_pitch_deg: 1.12}
 gyro:
   rate: 200.0                       # Hz, the flight software's IMU rate (MathWorks: 200 Hz)
   # MathWorks: measured 1σ per 200 Hz sample 6.5e-4 … 7.2e-4 rad/s → 7e-4/√200 (MPU-6050 datasheet:
   # 0.005 °/s/√Hz = 8.7e-5 rad/s/√Hz).
   noise_density: 5.0e-5             # (rad/s)/√Hz
-  bias: [0.001, -0.001, 0.0005]     # rad/s, residual after start-up calibration (assumption, ~0.05 °/s)
+  # Turn-on bias, removed by the start-up calibration below: the Rolling Spider's (its example
+  # flight's sensorCal, docs/hardware.md §3; the same MPU-6050 family). What is left is the
+  # calibration's own noise (5e-5 √200/√400 = 3.5e-5 rad/s) and the walk.
+  bias: [-0.0345, -0.00075, -0.0074]  # rad/s
   bias_random_walk: 2.0e-5          # (rad/s)/√s (assumption, consumer MEMS gyro)
   range: 10.0                       # rad/s (MathWorks gyroLimits)
   resolution: 5.32e-4               # rad/s, 16 bit over ±1000 °/s (MPU-6050 datasheet, 32.8 LSB/(°/s))
   delay_steps: 1                    # MathWorks sensorDelay: one 200 Hz sample for all sensor data
+  # In flight the rotors shake the IMU: a band around 65 Hz fitted by `mambosim vibration` to the
+  # Rolling Spider example flight's hover (docs/hardware.md §4; the Mambo's rotors and motors are
+  # its predecessor's), growing with ω²: σ at the hover speed 1896 rad/s of that 68 g vehicle.
+  vibration: {sigma: [0.005303, 0.004918, 0.01795], frequency: 64.77, bandwidth: 19.84, reference_speed: 1896.3}
 accelerometer:
   rate: 200.0                       # Hz
   # MathWorks: measured 1σ per 200 Hz sample 0.0153 … 0.0216 m/s² → 0.018/√200.
   noise_density: 1.3e-3             # (m/s²)/√Hz
-  bias: [0.02, -0.02, 0.03]         # m/s², residual after start-up calibration (assumption, 2–3 mg)
+  # Turn-on bias, removed by the calibration: the Rolling Spider's (sensorCal − (0, 0, −g)).
+  bias: [0.398, -0.008, 0.265]      # m/s²
   bias_random_walk: 1.0e-4          # (m/s²)/√s (assumption)
   range: 50.0                       # m/s² (MathWorks accLimits)
   resolution: 2.4e-3                # m/s², 16 bit over ±8 g (MPU-6050 datasheet, 4096 LSB/g)
   delay_steps: 1                    # MathWorks sensorDelay
+  # The in-flight vibration (a band around 72 Hz, σ 0.6–2.3 m/s² in the log's hover), as the gyro's.
+  vibration: {sigma: [0.7883, 0.5825, 2.255], frequency: 71.65, bandwidth: 4.867, reference_speed: 1896.3}
 sonar:
   rate: 25.0                        # Hz (assumption: a 4 m echo takes 23 ms, so ≤ ~40 Hz)
   noise_density: 2.0e-3             # m/√Hz → 1 cm 1σ per sample (assumption)

@@ -1,10 +1,12 @@
 #include <mambosim/log/vibration.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
 
 #include <mambosim/io/config_error.h>
+#include <mambosim/log/replay.h>
 
 namespace mambosim {
 
@@ -117,6 +119,23 @@ VibrationStats LogVibration(const FlightLog& log, const std::vector<TimeWindow>&
   v.rotor_speed = speed / static_cast<double>(samples);
   v.seconds = static_cast<double>(samples) / log.rate;
   return v;
+}
+
+CalibrationResidual HoverCalibrationResidual(const FlightLog& log, const std::vector<TimeWindow>& windows, double gravity) {
+  if (windows.empty()) throw ConfigError(log.file, 0, "reference", "no hover window (a constant reference held for long enough)");
+  const CalibratedImu imu = CalibrateImu(log, gravity);
+  CalibrationResidual r;
+  long samples = 0;
+  for (const TimeWindow& w : windows) {
+    const Eigen::Index a = log.IndexAt(w.start), b = log.IndexAt(w.end);
+    r.hover_mean += imu.accel_B.middleRows(a, b - a).colwise().sum().transpose();
+    samples += b - a;
+  }
+  r.hover_mean /= static_cast<double>(samples);
+  const double pitch = std::asin(std::clamp(-r.hover_mean.x() / gravity, -1.0, 1.0));
+  const double roll = std::asin(std::clamp(r.hover_mean.y() / (gravity * std::cos(pitch)), -1.0, 1.0));
+  r.floor_tilt = Eigen::Vector2d(roll, pitch);
+  return r;
 }
 
 VibrationStats SimulatedHoverVibration(const SensorSuiteParams& sensors, double ts, double gravity, double seconds,

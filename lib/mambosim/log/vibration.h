@@ -58,6 +58,18 @@ void AxisBands(const Eigen::MatrixXd& readings, double rate, BandStats out[3], P
 VibrationStats SimulatedHoverVibration(const SensorSuiteParams& sensors, double ts, double gravity, double seconds,
                                        double rotor_speed);
 
+/// What a log's start-up calibration left on the accelerometer (docs/design.md §13.3): the mean
+/// calibrated specific force over the hover windows and the floor tilt that leaves it. Hovering, a
+/// quadrotor's accelerometer reads the thrust along −z_B and nothing along x_B, y_B (rotor drag
+/// aside, ~0.01 m/s² at the log's 0.1 m/s), so a mean there is a residual bias; calibrated on a
+/// floor of roll φ and pitch θ it is (−g sin θ, g sin φ cos θ) (StartupCalibration, sense/sensors.h),
+/// whose inverse gives floor_tilt = (φ, θ).
+struct CalibrationResidual {
+  Eigen::Vector3d hover_mean = Eigen::Vector3d::Zero();  // m/s², calibrated f_B averaged over the windows
+  Eigen::Vector2d floor_tilt = Eigen::Vector2d::Zero();  // rad, (roll, pitch)
+};
+CalibrationResidual HoverCalibrationResidual(const FlightLog& log, const std::vector<TimeWindow>& windows, double gravity);
+
 /// VibrationParams whose resonance, sampled at fs, has in the band above kVibrationBandLow the
 /// stats' σ on each axis and their variance-weighted centre and width (one shape per sensor), at
 /// reference_speed = the stats' rotor speed.

@@ -142,8 +142,10 @@ TEST(ScenarioEdits, EveryConfigSectionEditedInCodeFliesAsTheSameSet) {
   for (const Edit& e : edits) ExpectSameFlight(e);
 }
 
-// The issue's probe: a 3 m/s headwind on hardware_like (the --set RMSE 0.626527 m, the base
-// 0.584014 m), and sim.ts = 0.01 reaching the PID's integrators.
+// The issue's probe: a 3 m/s headwind on hardware_like (the --set RMSE 0.629305 m, the base
+// 0.579361 m; the issue quoted 0.626527 and 0.584014 m, flown before hardware_like's sensors took
+// the flight log's vibration and calibration and the estimator's flow stopped correcting v_z,
+// docs/hardware.md §7), and sim.ts = 0.01 reaching the PID's integrators.
 TEST(ScenarioEdits, TheIssuesProbe) {
   constexpr double kPrintedTol = 5e-7;  // m: the issue quotes six decimals
   const std::string path = SourcePath("scenarios/hardware_like.yaml");
@@ -152,8 +154,8 @@ TEST(ScenarioEdits, TheIssuesProbe) {
   c.wind->mean_I = Vector3d(3.0, 0.0, 0.0);
   const RunResult in_code = RunScenario(c);
   const RunResult by_set = RunScenario(LoadScenario(path, Options("", {"wind.mean=[3, 0, 0]"})));
-  EXPECT_NEAR(base, 0.584014, kPrintedTol);
-  EXPECT_NEAR(by_set.report.metrics.rmse_position_3d, 0.626527, kPrintedTol);
+  EXPECT_NEAR(base, 0.579361, kPrintedTol);
+  EXPECT_NEAR(by_set.report.metrics.rmse_position_3d, 0.629305, kPrintedTol);
   EXPECT_EQ(in_code.report.metrics.rmse_position_3d, by_set.report.metrics.rmse_position_3d);
 
   ScenarioConfig hover = LoadScenarioConfig(SourcePath("scenarios/hover.yaml"), Options("pid", {}));
