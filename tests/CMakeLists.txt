@@ -228,3 +228,9 @@ mambosim_add_test(test_reference_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mamb
                   DEPS mambosim::trajectory LABELS physics)
 mambosim_add_test(test_scenario_edits SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_scenario_edits.cpp
                   DEPS mambosim::scenario LABELS config)
+# scripts/drift-test: its per-period RMSE recomputed from the run's timeseries, and the drift it shows
+# (none with the data-derived sensors, > 2× per lap with the old assumed residuals; tests/drift_test_check.py).
+add_test(NAME drift_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/drift_test_check.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/drift_test)
+set_tests_properties(drift_test PROPERTIES LABELS physics)
