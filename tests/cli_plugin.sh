@@ -3,7 +3,8 @@
 # geometric controller as a C plugin and as a C++ plugin, each named by a controller file that
 # gives its library relative to itself, flies run, sweep, stats, compare, regress, tune and bench;
 # the two write byte-identical time series and summaries; a baseline over the plugin fails when a
-# gain is changed; every broken plugin is exit 2 naming file:line:key before anything is written.
+# gain is changed; every broken plugin is exit 2 naming file:line:key before anything is written;
+# a step past --controller-timeout ends its run controller_failed.
 #   tests/cli_plugin.sh MAMBOSIM SOURCE_DIR PLUGIN_DIR WORK_DIR
 set -u
 MAMBOSIM=$1 SRC=$2 PLUGINS=$3 WORK=$4
@@ -29,7 +30,8 @@ same_file() { cmp -s "$1" "$2" || fail "$1 and $2 differ"; }
 
 # The plugins beside their controller files: library paths relative to the file naming them.
 cp "$PLUGINS/libgeometric_c.so" "$PLUGINS/libgeometric_cpp.so" "$PLUGINS/libhostile_abi.so" \
-  "$PLUGINS/libhostile_no_symbol.so" "$PLUGINS/libhostile_create.so" "$PLUGINS/libhostile_nan.so" ctl/build/
+  "$PLUGINS/libhostile_no_symbol.so" "$PLUGINS/libhostile_create.so" "$PLUGINS/libhostile_nan.so" \
+  "$PLUGINS/libhostile_sleep.so" ctl/build/
 for which in c cpp; do
   cat >"ctl/geometric_$which.yaml" <<EOF
 type: plugin
@@ -200,6 +202,25 @@ run_expect 1 "" "$MAMBOSIM" sweep nan_sweep.yaml --out sweeps/nan --jobs 2
 grep -q '^0,ctl/geometric_c.yaml,completed,' sweeps/nan/summary.csv || fail "the good run of the NaN sweep did not complete"
 grep -q '^1,ctl/nan.yaml,controller_failed,.*non-finite controller output' sweeps/nan/summary.csv ||
   fail "the NaN run is not controller_failed with its message: $(cat sweeps/nan/summary.csv)"
+
+# --controller-timeout: a step of 0.3 s ends its run controller_failed; in a sweep the rest fly
+broken sleep build/libhostile_sleep.so hostile
+run_expect 1 "controller_failed .*over the timeout of 0.1 s" "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" \
+  --controller ctl/sleep.yaml --set duration=1 --controller-timeout 0.1 --out runs/sleep
+grep -q '"status": "controller_failed"' runs/sleep/metrics.json || fail "the timed-out run's metrics.json: $(cat runs/sleep/metrics.json)"
+run_expect 0 "completed" "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller ctl/sleep.yaml --set duration=1 \
+  --out runs/slept
+run_expect 2 "controller-timeout" "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller-timeout -1
+cat >sleep_sweep.yaml <<EOF
+name: sleep
+scenario: $SRC/scenarios/hover.yaml
+overrides: {duration: 1}
+grid:
+  controller: [ctl/geometric_c.yaml, ctl/sleep.yaml]
+EOF
+run_expect 1 "1 completed, 1 controller_failed" "$MAMBOSIM" sweep sleep_sweep.yaml --out sweeps/sleep --controller-timeout 0.1
+grep -q '^1,ctl/sleep.yaml,controller_failed,.*over the timeout of 0.1 s' sweeps/sleep/summary.csv ||
+  fail "the sleeping plugin's row: $(cat sweeps/sleep/summary.csv)"
 
 [ "$failures" -eq 0 ] && echo "cli_plugin: all passed"
 exit $((failures > 0))

@@ -335,5 +335,31 @@ TEST_F(PluginYaml, EveryLoadFailureIsAConfigErrorAtTheKeyWithTheLoadersMessage) 
   }
 }
 
+TEST_F(PluginYaml, AStepOverTheControllerTimeoutEndsTheRun) {
+  // GIVEN a plugin whose step at t = 0.5 s takes 0.3 s of wall time
+  const std::string file = ControllerFile(PluginPath("hostile_sleep"), "hostile");
+  LoadOptions o;
+  o.controller = file;
+  o.overrides = {"duration=1"};
+  {  // WHEN flown without a timeout THEN it completes, and resolved.yaml has no timeout key
+    const Scenario s = LoadScenario(testing::SourcePath("scenarios/hover.yaml"), o);
+    EXPECT_EQ(Fly(s, *s.MakeController()).status, RunStatus::kCompleted);
+    EXPECT_EQ(ResolvedYaml(s.config()).find("timeout"), std::string::npos);
+  }
+  // WHEN flown with controller.timeout 0.1 s
+  o.overrides.push_back("controller.timeout=0.1");
+  const Scenario s = LoadScenario(testing::SourcePath("scenarios/hover.yaml"), o);
+  const SimResult r = Fly(s, *s.MakeController());
+  // THEN the run ends controller_failed at that step, saying why, the log up to it kept
+  EXPECT_EQ(r.status, RunStatus::kControllerFailed);
+  EXPECT_NE(r.message.find("t = 0.5000 s"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("over the timeout of 0.1 s"), std::string::npos) << r.message;
+  EXPECT_EQ(r.log.size(), 100u);
+  EXPECT_NE(ResolvedYaml(s.config()).find("  timeout: 0.1\n"), std::string::npos);
+  // AND a timeout is a positive number
+  o.overrides.back() = "controller.timeout=0";
+  EXPECT_EQ(testing::ScenarioLoadError(testing::SourcePath("scenarios/hover.yaml"), o).key(), "controller.timeout");
+}
+
 }  // namespace
 }  // namespace mambosim

@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 import numpy as np
@@ -254,6 +255,25 @@ class PythonControllerTest(unittest.TestCase):
         with self.assertRaises(mambosim.ConfigError) as e:
             mambosim.run(scenario("hover"), controller=BadLevel)
         self.assertIn("command_level", str(e.exception))
+
+    def test_a_step_past_the_controller_timeout_ends_the_run(self):
+        class Sleeper:
+            def __init__(self, model, control_period):
+                self.weight, self.slept = model.mass * model.gravity, False
+
+            def reset(self):
+                self.slept = False
+
+            def step(self, t, estimate, reference):
+                if t >= 0.5 and not self.slept:
+                    time.sleep(0.3)
+                    self.slept = True
+                return (self.weight, 0.0, 0.0, 0.0)
+        r = mambosim.run(scenario("hover"), controller=Sleeper, overrides={"duration": 1, "controller.timeout": 0.1})
+        self.assertEqual(r.status, "controller_failed")
+        self.assertIn("over the timeout of 0.1 s", r.message)
+        self.assertEqual(mambosim.run(scenario("hover"), controller=Sleeper, overrides={"duration": 1}).status,
+                         "completed")
 
     def test_a_factory_that_fails_is_a_configuration_error(self):
         def broken(model, control_period):

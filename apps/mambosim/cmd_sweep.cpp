@@ -149,6 +149,7 @@ void AddSweepCommands(CLI::App& app) {
     std::string file, out, shard;
     int jobs = 0;
     bool resume = false, save_runs = false, quiet = false, dry_run = false;
+    double controller_timeout = 0.0;  // s; 0: none
   };
   auto sa = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a parameter sweep (grid and/or seeded random samples) in parallel");
@@ -164,6 +165,7 @@ void AddSweepCommands(CLI::App& app) {
   sweep->add_flag("--quiet", sa->quiet, "No progress on stderr, no summary on stdout");
   sweep->add_flag("--dry-run", sa->dry_run,
                   "Check the sweep file and the parameter keys, list the runs (of the shard); run nothing");
+  AddControllerTimeoutOption(sweep, sa->controller_timeout);
   sweep->footer(
       "Writes DIR/summary.csv (one row per run, sorted by run id), DIR/timing.csv (wall times),\n"
       "DIR/journal.csv (crash-safe, one fsync'ed line per finished run) and DIR/sweep.json.\n"
@@ -171,7 +173,12 @@ void AddSweepCommands(CLI::App& app) {
       "2 bad sweep file, bad option or DIR holds another sweep; 4 I/O error (a run's outputs could\n"
       "not be written: status io_error, flown again by --resume; or DIR is in use); 130/143 interrupted.");
   sweep->callback([sa] {
-    const SweepSpec spec = LoadSweep(sa->file, SearchDirs());
+    SweepSpec spec = LoadSweep(sa->file, SearchDirs());
+    // As a fixed override of every run (the sweep's fingerprint includes it).
+    if (sa->controller_timeout > 0.0) {
+      spec.overrides.emplace_back("controller.timeout", fmt::format("{}", sa->controller_timeout));
+      spec.override_lines.push_back(0);
+    }
     SweepOptions o;
     o.jobs = sa->jobs;
     o.resume = sa->resume;

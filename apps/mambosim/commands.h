@@ -24,7 +24,10 @@ inline const CLI::Validator kNonEmpty(
 struct CommonOptions {
   std::string controller;
   std::vector<std::string> overrides;
+  double controller_timeout = 0.0;  // s; 0: none (--controller-timeout, i.e. --set controller.timeout=)
 };
+/// --controller-timeout SECONDS on `cmd`, into `seconds`.
+void AddControllerTimeoutOption(CLI::App* cmd, double& seconds);
 void AddCommonOptions(CLI::App* cmd, CommonOptions& o);
 LoadOptions MakeLoadOptions(const CommonOptions& o);
 /// Where a controller name (--controller NAME, a sweep's, tune's or baseline's) is looked for after

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "commands.h"
 #include <mambosim/io/io_error.h>
@@ -22,6 +23,14 @@ void AddCommonOptions(CLI::App* cmd, CommonOptions& o) {
           "NAME"));
   cmd->add_option("--set", o.overrides, "Override a config key: dotted.key=value (repeatable)")
       ->allow_extra_args(false);
+  AddControllerTimeoutOption(cmd, o.controller_timeout);
+}
+
+void AddControllerTimeoutOption(CLI::App* cmd, double& seconds) {
+  cmd->add_option("--controller-timeout", seconds,
+                  "End a run controller_failed when one control step takes longer than SECONDS of wall time "
+                  "(--set controller.timeout=SECONDS)")
+      ->check(CLI::PositiveNumber);
 }
 
 std::vector<std::string> SearchDirs() { return {std::filesystem::current_path().string(), MAMBOSIM_DATA_DIR}; }
@@ -30,6 +39,7 @@ LoadOptions MakeLoadOptions(const CommonOptions& o) {
   LoadOptions lo;
   lo.controller = o.controller;
   lo.overrides = o.overrides;
+  if (o.controller_timeout > 0.0) lo.overrides.push_back(fmt::format("controller.timeout={}", o.controller_timeout));
   lo.search_dirs = SearchDirs();
   return lo;
 }

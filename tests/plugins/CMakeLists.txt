@@ -13,7 +13,7 @@ mambosim_test_plugin(geometric_c SOURCES ${PROJECT_SOURCE_DIR}/examples/plugins/
 target_link_libraries(geometric_c PRIVATE m)
 mambosim_test_plugin(geometric_cpp SOURCES ${PROJECT_SOURCE_DIR}/examples/plugins/geometric.cpp)
 mambosim_test_plugin(hostile_ok SOURCES hostile.c)
-foreach(kind ABI NO_SYMBOL NAN ERROR LEVEL ATTITUDE CREATE)
+foreach(kind ABI NO_SYMBOL NAN ERROR LEVEL ATTITUDE CREATE SLEEP)
   string(TOLOWER ${kind} lower)
   mambosim_test_plugin(hostile_${lower} SOURCES hostile.c DEFINES HOSTILE_${kind})
 endforeach()

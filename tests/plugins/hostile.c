@@ -2,6 +2,10 @@
  * for test_plugin: each must end in a clear error before anything flies, or in a run status with
  * its message, never a crash. The controller itself holds a hover: thrust m g, no torque (or, at
  * the attitude level, HOSTILE_ATTITUDE, thrust m g and a level attitude). */
+#ifdef HOSTILE_SLEEP
+#define _POSIX_C_SOURCE 199309L /* nanosleep */
+#include <time.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +15,7 @@
 typedef struct hover {
   double weight; /* N */
   double gain;
+  int slept;
 } hover;
 
 static const mambosim_param kParams[] = {{"gain", 1.0, 0.0, 100.0}};
@@ -33,15 +38,22 @@ static void* create(const mambosim_create_args* a, char* error, size_t error_siz
   return h;
 }
 
-static void reset(void* self) { (void)self; }
+static void reset(void* self) { ((hover*)self)->slept = 0; }
 
 static int step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, size_t error_size) {
-  const hover* h = (const hover*)self;
+  hover* h = (hover*)self;
   (void)error;
   (void)error_size;
   out->u[0] = h->weight;
 #ifdef HOSTILE_NAN
   if (in->t >= 0.5) out->u[0] = NAN;
+#endif
+#ifdef HOSTILE_SLEEP
+  if (in->t >= 0.5 && !h->slept) { /* one step of 0.3 s wall time: past a 0.1 s --controller-timeout */
+    const struct timespec nap = {0, 300000000L};
+    nanosleep(&nap, NULL);
+    h->slept = 1;
+  }
 #endif
 #ifdef HOSTILE_ERROR
   if (in->t >= 0.5) {

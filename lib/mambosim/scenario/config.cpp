@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include <mambosim/control/pid.h>
+#include <mambosim/control/step_timeout.h>
 #include <mambosim/io/io_error.h>
 #include <mambosim/io/number_format.h>
 #include <mambosim/math/so3.h>
@@ -623,6 +624,9 @@ void VisitController(A& a, ControllerConfig& c) {
   } else {
     a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false);
   }
+  // A bound on a step's wall time: written only when given, so resolved.yaml is as before.
+  if constexpr (A::kReading) a.OptNum("timeout", c.timeout, kPositive);
+  else if (c.timeout) a.Num("timeout", *c.timeout);
   // The type's own keys, declared once with its registration (control/registry.h).
   const ControllerRegistration* r = FindRegisteredController(c.type);
   if (!r) throw std::invalid_argument("controller type '" + c.type + "' is not registered");
@@ -1661,6 +1665,7 @@ Scenario::Scenario(ScenarioConfig config, FlownReference reference, ControllerMa
 std::unique_ptr<Controller> Scenario::MakeController() const {
   std::unique_ptr<Controller> controller = controller_();
   if (!controller) throw std::invalid_argument("controller type '" + config_.controller.type + "': its factory made none");
+  if (config_.controller.timeout) return WithStepTimeout(std::move(controller), *config_.controller.timeout);
   return controller;
 }
 

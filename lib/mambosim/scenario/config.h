@@ -103,6 +103,7 @@ struct ControllerConfig {
   std::string type = "pid";
   std::string name;          // file stem or type name, for output directories
   ModelOverride model;
+  std::optional<double> timeout;  // s of wall time one step may take (control/step_timeout.h); none: no bound
   std::any params = PidParams{};
   template <class P>
   P& Params() { return std::any_cast<P&>(params); }
