@@ -218,6 +218,9 @@ add_test(NAME benchmark_suite
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_check.py $<TARGET_FILE:mambosim>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmark_suite)
 set_tests_properties(benchmark_suite PROPERTIES LABELS sweep)
+# docs/configuration.md's generated part against the schema (lib/mambosim/scenario/test).
+mambosim_add_test(test_configuration_docs SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_configuration_docs.cpp
+                  DEPS mambosim::scenario LABELS config)
 # The registry's contract over every registered controller type (lib/mambosim/scenario/test).
 mambosim_add_test(test_controller_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_controller_contract.cpp
                   DEPS mambosim::scenario LABELS config)

@@ -99,6 +99,7 @@ std::string Join(const std::string& path, const std::string& key) {
 class Reader final : public Archive {
  public:
   static constexpr bool kReading = true;
+  static constexpr bool kDocumenting = false;
 
   Reader(const yaml::Node& node, std::string path, const Provenance& prov)
       : node_(node), path_(std::move(path)), prov_(prov) {
@@ -203,13 +204,13 @@ class Reader final : public Archive {
   }
   const yaml::Node& Node(const char* key) const { return node_[key]; }
 
-  void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true) {
+  void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
     v = ParseNumber(n, At(key), b);
   }
-  void Int(const char* key, int& v, int lo, int hi, bool required = true) {
+  void Int(const char* key, int& v, int lo, int hi, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -217,7 +218,7 @@ class Reader final : public Archive {
     if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
     v = static_cast<int>(d);
   }
-  void Long(const char* key, long& v, long lo, long hi, bool required = true) {
+  void Long(const char* key, long& v, long lo, long hi, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -225,7 +226,7 @@ class Reader final : public Archive {
     if (d != std::floor(d)) Fail(Join(path_, key), n, fmt::format("expected an integer, got '{}'", n.Scalar()));
     v = static_cast<long>(d);
   }
-  void U64(const char* key, std::uint64_t& v, bool required = true) {
+  void U64(const char* key, std::uint64_t& v, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -234,7 +235,7 @@ class Reader final : public Archive {
            fmt::format("expected a non-negative integer (decimal digits, at most 2^64 - 1), got {}", yaml::Show(n)));
   }
   /// An angle stored in rad, configured in degrees under `key` (which ends in _deg).
-  void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true) {
+  void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     v_rad = ParseNumber(*found, At(key), b_deg) * kDeg;
@@ -245,7 +246,7 @@ class Reader final : public Archive {
     const yaml::Node& n = *found;
     if (!yaml::ParseBool(n, v)) Fail(Join(path_, key), n, fmt::format("expected true or false, got {}", yaml::Show(n)));
   }
-  void Str(const char* key, std::string& v, bool required = true) {
+  void Str(const char* key, std::string& v, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -254,7 +255,8 @@ class Reader final : public Archive {
     v = n.Scalar();
   }
   template <class E>
-  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool required = true) {
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool required = true,
+            const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -274,13 +276,13 @@ class Reader final : public Archive {
     const yaml::Node& n = *found;
     v = ParseVec3(n, At(key), b, 1.0);
   }
-  void Vec3Deg(const char* key, Vector3d& v_rad, const Bounds& b = kAny, bool required = true) {
+  void Vec3Deg(const char* key, Vector3d& v_rad, const Bounds& b = kAny, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
     v_rad = ParseVec3(n, At(key), b, kDeg);
   }
-  void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true) {
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -288,13 +290,14 @@ class Reader final : public Archive {
     if (list.size() != 4) Fail(Join(path_, key), n, fmt::format("expected a list of 4 numbers, got {}", list.size()));
     std::copy(list.begin(), list.end(), v.begin());
   }
-  void List(const char* key, std::vector<double>& v, const Bounds& b = kAny, bool required = true, double scale = 1.0) {
+  void List(const char* key, std::vector<double>& v, const Bounds& b = kAny, bool required = true, double scale = 1.0,
+            const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
     v = ParseList(n, At(key), b, scale);
   }
-  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true) {
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -304,7 +307,7 @@ class Reader final : public Archive {
     for (std::size_t i = 0; i < n.size(); ++i) v.push_back(ParseVec3(n[i], Item(p, i), kAny, 1.0));
   }
   /// A number or null (absent = keep the default).
-  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny) {
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& = {}) {
     known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined()) return;
@@ -314,7 +317,7 @@ class Reader final : public Archive {
     }
     v = ParseNumber(n, At(key), b);
   }
-  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny) {
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny, const Doc& = {}) {
     known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined()) return;
@@ -325,7 +328,7 @@ class Reader final : public Archive {
     v = ParseVec3(n, At(key), b, 1.0);
   }
   template <class T, class F>
-  void Section(const char* key, T& value, F&& visit, bool required = true) {
+  void Section(const char* key, T& value, F&& visit, bool required = true, const Doc& = {}) {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -411,6 +414,8 @@ class Reader final : public Archive {
   std::vector<std::string_view> known_;  // keys asked for (string literals, registry names)
 };
 
+class Documenter;
+
 /// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form. Block
 /// mappings indented by two spaces, number lists in flow style, strings double-quoted: the layout
 /// yaml-cpp's Emitter produced, written directly (the Emitter checks every scalar with regular
@@ -418,6 +423,7 @@ class Reader final : public Archive {
 class Writer final : public Archive {
  public:
   static constexpr bool kReading = false;
+  static constexpr bool kDocumenting = false;
   explicit Writer(std::string& out) : out_(out) {}
 
   // ---- The Archive (mambosim/schema/archive.h) ----
@@ -452,32 +458,35 @@ class Writer final : public Archive {
   void Check(bool, const char*, const std::string&) override {}
 
   bool Has(const char*) const { return true; }
-  void Num(const char* key, double& v, const Bounds& = kAny, bool = true) { Put(key, Fmt(v)); }
-  void Int(const char* key, int& v, int, int, bool = true) { Put(key, fmt::format("{}", v)); }
-  void Long(const char* key, long& v, long, long, bool = true) { Put(key, fmt::format("{}", v)); }
-  void U64(const char* key, std::uint64_t& v, bool = true) { Put(key, fmt::format("{}", v)); }
-  void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true) { Put(key, Fmt(ToDegrees(v_rad))); }
+  void Num(const char* key, double& v, const Bounds& = kAny, bool = true, const Doc& = {}) { Put(key, Fmt(v)); }
+  void Int(const char* key, int& v, int, int, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
+  void Long(const char* key, long& v, long, long, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
+  void U64(const char* key, std::uint64_t& v, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
+  void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true, const Doc& = {}) {
+    Put(key, Fmt(ToDegrees(v_rad)));
+  }
   void Bool(const char* key, bool& v, bool = true) { Put(key, v ? "true" : "false"); }
-  void Str(const char* key, std::string& v, bool = true) { Put(key, DoubleQuoted(v)); }
+  void Str(const char* key, std::string& v, bool = true, const Doc& = {}) { Put(key, DoubleQuoted(v)); }
   template <class E>
-  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true) {
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true, const Doc& = {}) {
     for (const auto& [name, value] : names)
       if (value == v) Put(key, name);
   }
   /// A name of letters, digits and _ (a registered controller type), unquoted like an Enum's.
   void Name(const char* key, const std::string& v) { Put(key, v); }
   void Vec3(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) { PutList(key, {v.x(), v.y(), v.z()}, 1.0); }
-  void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) {
+  void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true, const Doc& = {}) {
     PutDegList(key, {v.x(), v.y(), v.z()});
   }
-  void Array4(const char* key, std::array<double, 4>& v, const Bounds& = kAny, bool = true) {
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& = kAny, bool = true, const Doc& = {}) {
     PutList(key, std::vector<double>(v.begin(), v.end()), 1.0);
   }
-  void List(const char* key, std::vector<double>& v, const Bounds& = kAny, bool = true, double scale = 1.0) {
+  void List(const char* key, std::vector<double>& v, const Bounds& = kAny, bool = true, double scale = 1.0,
+            const Doc& = {}) {
     if (scale == kDeg) PutDegList(key, v);
     else PutList(key, v, 1.0 / scale);
   }
-  void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true) {
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true, const Doc& = {}) {
     if (v.empty()) {
       Put(key, "[]");
       return;
@@ -485,15 +494,15 @@ class Writer final : public Archive {
     Line(std::string(key) + ":");
     for (const auto& p : v) Line("  - " + FlowList({p.x(), p.y(), p.z()}));
   }
-  void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny) {
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny, const Doc& = {}) {
     Put(key, v ? Fmt(*v) : std::string("~"));
   }
-  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny) {
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny, const Doc& = {}) {
     if (v) Vec3(key, *v);
     else Put(key, "~");
   }
   template <class T, class F>
-  void Section(const char* key, T& value, F&& visit, bool = true) {
+  void Section(const char* key, T& value, F&& visit, bool = true, const Doc& = {}) {
     Line(std::string(key) + ":");
     const std::size_t header_end = out_.size();
     indent_ += 2;
@@ -505,6 +514,7 @@ class Writer final : public Archive {
   }
 
  private:
+  friend class Documenter;  // writes defaults as resolved.yaml does
   static std::string Fmt(double v) { return FormatShortestString(v); }
   /// The degree value whose conversion (deg · π/180) gives back exactly v_rad, so resolved.yaml
   /// reproduces runs bit for bit: v/kDeg can be 1 ulp off the value read from the file.
@@ -565,30 +575,176 @@ class Writer final : public Archive {
   int indent_ = 0;
 };
 
-// ---- The schema: one visitor per struct serves both reading and writing. ----
+/// The configuration reference: visits a struct as a reader would (every key a file may hold,
+/// whatever the values: kReading, kDocumenting) without a file, recording each key's dotted path,
+/// kind, default (the member's value before reading), what is allowed, unit and doc line.
+class Documenter final : public Archive {
+ public:
+  static constexpr bool kReading = true;  // every key a file may hold
+  static constexpr bool kDocumenting = true;
+  struct Row {
+    std::string key, kind, default_value, allowed, unit, doc;
+    bool section = false;
+  };
+  Documenter(std::vector<Row>& rows, std::string path) : rows_(rows), path_(std::move(path)) {}
+
+  // ---- The Archive: a registered type's keys. reading() is false: nothing is loaded or checked. ----
+  bool reading() const override { return false; }
+  void Number(const char* key, double& v, const Bounds& b, bool required, const Doc& doc) override {
+    Num(key, v, b, required, doc);
+  }
+  void Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) override {
+    Int(key, v, lo, hi, required, doc);
+  }
+  void Bool(const char* key, bool& v, bool required, const Doc& doc) override {
+    Add(key, "bool", required ? "required" : (v ? "true" : "false"), "true, false", doc);
+  }
+  void Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc& doc) override {
+    Add(key, "[x, y, z]", required ? "required" : Writer::FlowList({v.x(), v.y(), v.z()}), Allowed(b), doc);
+  }
+  void String(const char* key, std::string& v, bool required, const Doc& doc) override { Str(key, v, required, doc); }
+  void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool required,
+              const Doc& doc) override {
+    std::string all;
+    for (const char* n : names) all += (all.empty() ? "" : ", ") + std::string(n);
+    Add(key, "choice", required || index >= names.size() ? "required" : names[index], all, doc);
+  }
+  void Path(const char* key, std::string& v, bool required, const Doc& doc) override {
+    Add(key, "file", required ? "required" : Writer::DoubleQuoted(v), "an existing file", doc);
+  }
+  void NumberMap(const char* key, std::map<std::string, double>&, const Bounds& b, bool required,
+                 const Doc& doc) override {
+    Add(key, "name: number, …", required ? "required" : "{}", Allowed(b), doc);
+  }
+  void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc& doc) override {
+    AddSection(key, required, doc);
+    Documenter sub(rows_, Join(path_, key));
+    visit(sub);
+  }
+  void Check(bool, const char*, const std::string&) override {}
+
+  // ---- The scenario schema's kinds ----
+  bool Has(const char*) const { return true; }
+  void Fail(const std::string&, const yaml::Node&, const std::string&) const {}
+  const yaml::Node& Node(const char*) const { return none_; }
+  void MarkKnown(const char*) {}
+  void RegisteredType(const char* key, std::string& v) {
+    Add(key, "choice", "required", "a registered controller type (below)", {"", "the controller"});
+    (void)v;
+  }
+  void RejectAllBut(const char*, const std::string&) const {}
+  void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true, const Doc& doc = {}) {
+    Add(key, "number", required ? "required" : Writer::Fmt(v), Allowed(b), doc);
+  }
+  void Int(const char* key, int& v, int lo, int hi, bool required = true, const Doc& doc = {}) {
+    Add(key, "integer", required ? "required" : fmt::format("{}", v), fmt::format("[{}, {}]", lo, hi), doc);
+  }
+  void Long(const char* key, long& v, long lo, long hi, bool required = true, const Doc& doc = {}) {
+    Add(key, "integer", required ? "required" : fmt::format("{}", v), fmt::format("[{}, {}]", lo, hi), doc);
+  }
+  void U64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) {
+    Add(key, "integer", required ? "required" : fmt::format("{}", v), "[0, 2⁶⁴ − 1]", doc);
+  }
+  void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true, const Doc& doc = {}) {
+    Add(key, "number", required ? "required" : Writer::Fmt(Writer::ToDegrees(v_rad)), Allowed(b_deg), doc);
+  }
+  void Bool(const char* key, bool& v, bool required = true) { Bool(key, v, required, Doc{}); }
+  void Str(const char* key, std::string& v, bool required = true, const Doc& doc = {}) {
+    Add(key, "string", required ? "required" : Writer::DoubleQuoted(v), "non-empty", doc);
+  }
+  template <class E>
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool required = true,
+            const Doc& doc = {}) {
+    std::size_t index = names.size();
+    std::vector<const char*> keys;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      keys.push_back(names[i].first);
+      if (names[i].second == v) index = i;
+    }
+    Choice(key, index, keys, required, doc);
+  }
+  void Vec3(const char* key, Vector3d& v, const Bounds& b = kAny, bool required = true) { Vec3(key, v, b, required, Doc{}); }
+  void Vec3Deg(const char* key, Vector3d& v, const Bounds& b = kAny, bool required = true, const Doc& doc = {}) {
+    Add(key, "[x, y, z]", required ? "required" : DegList({v.x(), v.y(), v.z()}), Allowed(b), doc);
+  }
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true,
+              const Doc& doc = {}) {
+    Add(key, "4 numbers", required ? "required" : Writer::FlowList(std::vector<double>(v.begin(), v.end())), Allowed(b),
+        doc);
+  }
+  void List(const char* key, std::vector<double>& v, const Bounds& b = kAny, bool required = true, double scale = 1.0,
+            const Doc& doc = {}) {
+    std::vector<double> shown;
+    for (double x : v) shown.push_back(x / scale);
+    Add(key, "list of numbers", required ? "required" : (scale == kDeg ? DegList(v) : Writer::FlowList(shown)),
+        Allowed(b), doc);
+  }
+  void Vec3List(const char* key, std::vector<Vector3d>&, bool required = true, const Doc& doc = {}) {
+    Add(key, "list of [x, y, z]", required ? "required" : "[]", "any numbers", doc);
+  }
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& doc = {}) {
+    Add(key, "number or ~", v ? Writer::Fmt(*v) : "~", Allowed(b), doc);
+  }
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny, const Doc& doc = {}) {
+    Add(key, "[x, y, z] or ~", v ? Writer::FlowList({v->x(), v->y(), v->z()}) : "~", Allowed(b), doc);
+  }
+  template <class T, class F>
+  void Section(const char* key, T& value, F&& visit, bool required = true, const Doc& doc = {}) {
+    AddSection(key, required, doc);
+    Documenter sub(rows_, Join(path_, key));
+    visit(sub, value);
+  }
+
+ private:
+  static std::string Allowed(const Bounds& b) {
+    if (b.lo == -kInf && b.hi == kInf) return "any";
+    if (b.hi == kInf) return fmt::format("{} {}", b.lo_open ? ">" : "≥", b.lo);
+    if (b.lo == -kInf) return fmt::format("{} {}", b.hi_open ? "<" : "≤", b.hi);
+    return fmt::format("{}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
+  }
+  static std::string DegList(const std::vector<double>& rad) {
+    std::vector<double> deg;
+    for (double x : rad) deg.push_back(Writer::ToDegrees(x));
+    return Writer::FlowList(deg);
+  }
+  void Add(const char* key, std::string kind, std::string default_value, std::string allowed, const Doc& doc) {
+    rows_.push_back({Join(path_, key), std::move(kind), std::move(default_value), std::move(allowed), doc.unit, doc.text});
+  }
+  void AddSection(const char* key, bool required, const Doc& doc) {
+    rows_.push_back({Join(path_, key), "section", required ? "required" : "", "", doc.unit, doc.text, true});
+  }
+
+  std::vector<Row>& rows_;
+  std::string path_;
+  const yaml::Node none_;
+};
+
+// ---- The schema: one visitor per struct serves reading, writing and documenting. ----
 
 template <class A>
 void VisitVehicle(A& a, VehicleConfig& c) {
-  a.Str("name", c.name, false);
-  a.Num("mass", c.mass, kPositive);
-  a.Vec3("inertia", c.inertia_diag, kPositive);
-  a.Num("arm_length", c.arm_length, kPositive);
-  a.Num("rotor_height", c.rotor_height);
-  a.Num("rotor_radius", c.rotor_radius, kPositive);
-  a.Num("air_density", c.air_density, kPositive);
-  a.Num("thrust_coefficient", c.thrust_coefficient, kPositive);
-  a.Num("torque_coefficient", c.torque_coefficient, kPositive);
-  a.Array4("spin", c.spin, Range(-1, 1));
+  a.Str("name", c.name, false, {"", "the vehicle's name"});
+  a.Num("mass", c.mass, kPositive, true, {"kg", "mass m"});
+  a.Vec3("inertia", c.inertia_diag, kPositive, true, {"kg·m²", "diagonal of the inertia J (about x_B, y_B, z_B)"});
+  a.Num("arm_length", c.arm_length, kPositive, true, {"m", "hub to rotor; rotors at ±45° (X layout)"});
+  a.Num("rotor_height", c.rotor_height, kAny, true, {"m", "z_B of the rotor plane (negative: above the CoM)"});
+  a.Num("rotor_radius", c.rotor_radius, kPositive, true, {"m", "rotor radius r"});
+  a.Num("air_density", c.air_density, kPositive, true, {"kg/m³", "air density ρ"});
+  a.Num("thrust_coefficient", c.thrust_coefficient, kPositive, true, {"", "Ct: b = Ct ρ A r² (A = π r²)"});
+  a.Num("torque_coefficient", c.torque_coefficient, kPositive, true, {"", "Cq: k = Cq ρ A r³"});
+  a.Array4("spin", c.spin, Range(-1, 1), true, {"", "each rotor's spin, +1 clockwise seen from above, −1 counter-clockwise"});
   if constexpr (A::kReading) {
     for (int i = 0; i < 4; ++i)
       if (c.spin[i] != 1.0 && c.spin[i] != -1.0)
         a.Fail(fmt::format("vehicle.spin[{}]", i), a.Node("spin"), "expected +1 (clockwise from above) or -1");
   }
-  a.Num("command_to_speed_sq", c.command_to_speed_sq, kPositive);
-  a.Num("command_min", c.command_min, kNonNegative);
-  a.Num("command_max", c.command_max, kPositive);
-  a.Num("motor_time_constant", c.motor_time_constant, Range(0.0, 1.0));
-  a.Num("gravity", c.gravity, kPositive);
+  a.Num("command_to_speed_sq", c.command_to_speed_sq, kPositive, true,
+        {"(rad/s)²", "rotor speed squared per motor command unit (ω² = c·cmd)"});
+  a.Num("command_min", c.command_min, kNonNegative, true, {"", "least motor command"});
+  a.Num("command_max", c.command_max, kPositive, true, {"", "greatest motor command (above command_min)"});
+  a.Num("motor_time_constant", c.motor_time_constant, Range(0.0, 1.0), true,
+        {"s", "first-order motor lag τ_m; 0 = Simulink's static map (rotor speeds leave the ODE state)"});
+  a.Num("gravity", c.gravity, kPositive, true, {"m/s²", "gravity g"});
 }
 
 const std::vector<std::pair<const char*, TimeseriesFormat>> kTimeseriesFormats = TimeseriesFormatNames();
@@ -596,9 +752,9 @@ const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"head
 
 template <class A>
 void VisitModelOverride(A& a, ModelOverride& m) {
-  a.OptNum("mass", m.mass, kPositive);
-  a.OptVec3("inertia", m.inertia_diag, kPositive);
-  a.OptNum("thrust_scale", m.thrust_scale, kPositive);
+  a.OptNum("mass", m.mass, kPositive, {"kg", "the controller's mass; ~ = the plant's"});
+  a.OptVec3("inertia", m.inertia_diag, kPositive, {"kg·m²", "the controller's inertia diagonal; ~ = the plant's"});
+  a.OptNum("thrust_scale", m.thrust_scale, kPositive, {"", "multiplies the plant's b and k in the controller's model"});
 }
 
 template <class A>
@@ -609,7 +765,8 @@ void VisitController(A& a, ControllerConfig& c) {
   } else {
     a.Name("type", c.type);
   }
-  a.Str("name", c.name, false);
+  a.Str("name", c.name, false, {"", "names the output directory runs/<scenario>-<name>/; default: the file stem or the type"});
+  const Doc model_doc{"", "the controller's own model of the vehicle (default: the plant's), or `nominal`"};
   if constexpr (A::kReading) {
     const yaml::Node& m = a.Node("model");
     if (m.IsDefined() && m.IsScalar() && !m.IsNull()) {
@@ -619,10 +776,10 @@ void VisitController(A& a, ControllerConfig& c) {
       a.MarkKnown("model");
       c.model.nominal = true;
     } else {
-      a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false);
+      a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
     }
   } else {
-    a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false);
+    a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
   }
   // A bound on a step's wall time: written only when given, so resolved.yaml is as before.
   if constexpr (A::kReading) a.OptNum("timeout", c.timeout, kPositive);
@@ -640,49 +797,51 @@ const std::vector<std::pair<const char*, ReferenceType>> kReferenceTypes = {
 
 template <class A>
 void VisitReference(A& a, ReferenceConfig& c) {
-  a.Enum("type", c.type, kReferenceTypes);
+  a.Enum("type", c.type, kReferenceTypes, true, {"", "the reference trajectory"});
   switch (c.type) {
     case ReferenceType::kHover:
-      a.Vec3("position", c.position_I);
-      a.Deg("yaw_deg", c.yaw, kAny, false);
+      a.Vec3("position", c.position_I, kAny, true, {"m", "the point held, in I (NED)"});
+      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading"});
       break;
     case ReferenceType::kStep:
-      a.Vec3("position", c.position_I);
-      a.Deg("yaw_deg", c.yaw, kAny, false);
-      a.Vec3("step", c.step_I, kAny, false);
-      a.Deg("step_yaw_deg", c.step_yaw, kAny, false);
-      a.Num("step_time", c.step_time, kNonNegative);
+      a.Vec3("position", c.position_I, kAny, true, {"m", "the start, in I (NED)"});
+      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading at the start"});
+      a.Vec3("step", c.step_I, kAny, false, {"m", "added to the position at step_time"});
+      a.Deg("step_yaw_deg", c.step_yaw, kAny, false, {"deg", "added to the heading at step_time"});
+      a.Num("step_time", c.step_time, kNonNegative, true, {"s", "when the step is taken"});
       break;
     case ReferenceType::kLemniscate: {
       auto& l = c.lemniscate;
-      a.Vec3("center", l.center_I);
-      a.Num("amplitude", l.amplitude, kNonNegative);
-      a.Num("frequency", l.frequency, kNonNegative);
-      a.Num("z_amplitude", l.z_amplitude, kNonNegative);
-      a.Num("z_frequency", l.z_frequency, kNonNegative);
-      a.Deg("yaw_deg", l.yaw, kAny, false);
+      a.Vec3("center", l.center_I, kAny, true, {"m", "[cx, cy, z0]: x = cx + A sin ωt, y = cy + A sin ωt cos ωt, z = z0 + Az sin ωz t"});
+      a.Num("amplitude", l.amplitude, kNonNegative, true, {"m", "A"});
+      a.Num("frequency", l.frequency, kNonNegative, true, {"rad/s", "ω"});
+      a.Num("z_amplitude", l.z_amplitude, kNonNegative, true, {"m", "Az"});
+      a.Num("z_frequency", l.z_frequency, kNonNegative, true, {"rad/s", "ωz"});
+      a.Deg("yaw_deg", l.yaw, kAny, false, {"deg", "constant heading"});
       break;
     }
     case ReferenceType::kCircle: {
       auto& ci = c.circle;
-      a.Vec3("center", ci.center_I);
-      a.Num("radius", ci.radius, kNonNegative);
-      a.Num("frequency", ci.frequency);
-      a.Deg("phase_deg", ci.phase, kAny, false);
-      a.Deg("yaw_deg", ci.yaw, kAny, false);
-      a.Deg("yaw_rate_deg", ci.yaw_rate, kAny, false);
+      a.Vec3("center", ci.center_I, kAny, true, {"m", "centre: x = cx + R cos(ωt + φ), y = cy + R sin(ωt + φ)"});
+      a.Num("radius", ci.radius, kNonNegative, true, {"m", "R"});
+      a.Num("frequency", ci.frequency, kAny, true, {"rad/s", "ω (positive: clockwise seen from above)"});
+      a.Deg("phase_deg", ci.phase, kAny, false, {"deg", "φ"});
+      a.Deg("yaw_deg", ci.yaw, kAny, false, {"deg", "initial heading"});
+      a.Deg("yaw_rate_deg", ci.yaw_rate, kAny, false, {"deg/s", "constant yaw rate"});
       break;
     }
     case ReferenceType::kWaypoints: {
       auto& w = c.waypoints;
-      a.Vec3List("waypoints", w.waypoints_I);
-      a.List("yaw_deg", w.yaw, kAny, false, kDeg);
-      a.List("times", w.times, kNonNegative, false);
-      a.Num("max_speed", w.max_speed, kPositive, false);
-      a.Num("max_acceleration", w.max_acceleration, kPositive, false);
-      a.OptNum("time_factor", w.time_factor, kPositive);
-      a.Num("min_segment_time", w.min_segment_time, kPositive, false);
-      a.Bool("free_end_snap", w.free_end_snap, false);
+      a.Vec3List("waypoints", w.waypoints_I, true, {"m", "at least 2 points [x, y, z] in I, no two consecutive equal"});
+      a.List("yaw_deg", w.yaw, kAny, false, kDeg, {"deg", "one heading per waypoint; [] = 0 throughout"});
+      a.List("times", w.times, kNonNegative, false, 1.0,
+             {"s", "arrival times, the first 0, increasing; [] = allocated from max_speed and max_acceleration"});
+      a.Num("max_speed", w.max_speed, kPositive, false, {"m/s", "v_max of the time allocation"});
+      a.Num("max_acceleration", w.max_acceleration, kPositive, false, {"m/s²", "a_max of the time allocation"});
+      a.OptNum("time_factor", w.time_factor, kPositive,
+               {"", "~: stretch the times to meet the binding limit exactly; else a fixed factor on the trapezoid times"});
+      a.Num("min_segment_time", w.min_segment_time, kPositive, false, {"s", "floor on an allocated segment time"});
+      a.Bool("free_end_snap", w.free_end_snap, false, {"", "false: snap 0 at both ends"});
       break;
     }
   }
@@ -694,73 +853,77 @@ void VisitInitialState(A& a, InitialStateConfig& c) {
          std::vector<std::pair<const char*, InitialMode>>{{"on_reference", InitialMode::kOnReference},
                                                           {"level_hover", InitialMode::kLevelHover},
                                                           {"on_ground", InitialMode::kOnGround}},
-         false);
-  a.Vec3("position_offset", c.position_offset, kAny, false);
-  a.Vec3("velocity_offset", c.velocity_offset, kAny, false);
-  a.Vec3Deg("attitude_offset_deg", c.attitude_offset, kAny, false);
-  a.Vec3("rate_offset", c.rate_offset, kAny, false);
+         false,
+         {"", "on_reference: the reference's full flat state; level_hover: level at its start, rotors at hover "
+              "speed; on_ground: at rest on the feet below it (needs ground)"});
+  a.Vec3("position_offset", c.position_offset, kAny, false, {"m", "added to the position"});
+  a.Vec3("velocity_offset", c.velocity_offset, kAny, false, {"m/s", "added to the velocity"});
+  a.Vec3Deg("attitude_offset_deg", c.attitude_offset, kAny, false,
+            {"deg", "roll, pitch, yaw, applied on the right (body frame)"});
+  a.Vec3("rate_offset", c.rate_offset, kAny, false, {"rad/s", "added to the body rates"});
 }
 
 const std::vector<std::pair<const char*, CvodeMethod>> kMethods = {{"adams", CvodeMethod::kAdams}, {"bdf", CvodeMethod::kBdf}};
 const std::vector<std::pair<const char*, CvodeRestart>> kRestarts = {{"reinit", CvodeRestart::kReinit}, {"continue", CvodeRestart::kContinue}};
 template <class A>
 void VisitIntegrator(A& a, CvodeOptions& c) {
-  a.Enum("method", c.method, kMethods, false);
-  a.Enum("restart", c.restart, kRestarts, false);
-  a.Num("rtol", c.rtol, Range(1e-14, 1e-1), false);
-  a.Num("atol", c.atol, Bounds{0.0, 1.0, true, false}, false);
-  a.Num("max_step", c.max_step, kNonNegative, false);
-  a.Long("max_steps", c.max_steps, 1, 100000000, false);
-  a.Int("max_order", c.max_order, 0, 12, false);
-  a.Bool("initial_step_hint", c.initial_step_hint, false);
-  a.Bool("fast_vector_ops", c.fast_vector_ops, false);
+  a.Enum("method", c.method, kMethods, false, {"", "adams (fixed-point iteration) or bdf (Newton, dense direct solver)"});
+  a.Enum("restart", c.restart, kRestarts, false,
+         {"", "continue: CVODE's history kept across the control instants (stop time); reinit: restarted each period"});
+  a.Num("rtol", c.rtol, Range(1e-14, 1e-1), false, {"", "relative tolerance"});
+  a.Num("atol", c.atol, Bounds{0.0, 1.0, true, false}, false, {"", "absolute tolerance (state units)"});
+  a.Num("max_step", c.max_step, kNonNegative, false, {"s", "largest step; 0 = none"});
+  a.Long("max_steps", c.max_steps, 1, 100000000, false, {"", "steps per control period before the run fails"});
+  a.Int("max_order", c.max_order, 0, 12, false, {"", "0 = CVODE's default (Adams 12, BDF 5)"});
+  a.Bool("initial_step_hint", c.initial_step_hint, false, {"", "reinit: start each period with the last step size"});
+  a.Bool("fast_vector_ops", c.fast_vector_ops, false, {"", "the optimised N_Vector kernels; false = SUNDIALS' own"});
 }
 
 template <class A>
 void VisitTermination(A& a, TerminationBounds& c) {
-  a.Num("max_position", c.max_position, kPositive, false);
-  a.Num("max_speed", c.max_speed, kPositive, false);
-  a.Num("max_rate", c.max_rate, kPositive, false);
-  a.OptNum("ground_z", c.ground_z);
+  a.Num("max_position", c.max_position, kPositive, false, {"m", "|p_I| beyond it: diverged"});
+  a.Num("max_speed", c.max_speed, kPositive, false, {"m/s", "|v_I| beyond it: diverged"});
+  a.Num("max_rate", c.max_rate, kPositive, false, {"rad/s", "|w_B| beyond it: diverged"});
+  a.OptNum("ground_z", c.ground_z, kAny, {"m", "the ground plane (NED: z > ground_z is a ground strike); ~ = none"});
 }
 
 template <class A>
 void VisitSensor(A& a, SensorOptions& c) {
-  a.Int("delay_steps", c.delay_steps, 0, 1000, false);
-  a.Num("position_noise", c.position_noise, kNonNegative, false);
-  a.Num("velocity_noise", c.velocity_noise, kNonNegative, false);
-  a.Num("attitude_noise", c.attitude_noise, kNonNegative, false);
-  a.Num("rate_noise", c.rate_noise, kNonNegative, false);
-  a.U64("seed", c.seed, false);
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods the true state reaches the controller late"});
+  a.Num("position_noise", c.position_noise, kNonNegative, false, {"m", "1σ white noise on the position"});
+  a.Num("velocity_noise", c.velocity_noise, kNonNegative, false, {"m/s", "1σ white noise on the velocity"});
+  a.Num("attitude_noise", c.attitude_noise, kNonNegative, false, {"rad", "1σ white noise on the attitude"});
+  a.Num("rate_noise", c.rate_noise, kNonNegative, false, {"rad/s", "1σ white noise on the body rates"});
+  a.U64("seed", c.seed, false, {"", "seed of the noise"});
 }
 
 // A bound that is absent by default: null (or no key) in YAML is +∞ in the model, and +∞ is
 // written back as null, so resolved.yaml round-trips.
 template <class A>
-void NumOrInfinity(A& a, const char* key, double& v, const Bounds& b) {
+void NumOrInfinity(A& a, const char* key, double& v, const Bounds& b, const Doc& doc) {
   std::optional<double> o;
   if (std::isfinite(v)) o = v;
-  a.OptNum(key, o, b);
+  a.OptNum(key, o, b, doc);
   v = o ? *o : kInf;
 }
 
 template <class A>
 void VisitInertialSensor(A& a, InertialSensorParams& c) {
-  a.Num("rate", c.rate, kPositive, false);
-  a.Num("noise_density", c.noise_density, kNonNegative, false);
-  a.Vec3("bias", c.bias, kAny, false);
-  a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false);
-  NumOrInfinity(a, "range", c.range, kPositive);
-  a.Num("resolution", c.resolution, kNonNegative, false);
-  a.Int("delay_steps", c.delay_steps, 0, 1000, false);
+  a.Num("rate", c.rate, kPositive, false, {"Hz", "sample rate (at most the control rate)"});
+  a.Num("noise_density", c.noise_density, kNonNegative, false, {"unit/√Hz", "white noise; 1σ per sample = density·√rate"});
+  a.Vec3("bias", c.bias, kAny, false, {"unit", "constant bias (the residual after start-up calibration)"});
+  a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false, {"unit/√s", "bias random walk"});
+  NumOrInfinity(a, "range", c.range, kPositive, {"unit", "each axis saturates at ±range; ~ = none"});
+  a.Num("resolution", c.resolution, kNonNegative, false, {"unit", "quantisation step; 0 = none"});
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods of delay"});
   // In-flight vibration (docs/design.md §13.4), written only when on.
   if (A::kReading || c.vibration.enabled())
     a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
-      g.Vec3("sigma", v.sigma, kNonNegative, true);
-      g.Num("frequency", v.frequency, kPositive, true);
-      g.Num("bandwidth", v.bandwidth, kPositive, true);
-      g.Num("reference_speed", v.reference_speed, kPositive, true);
-    }, false);
+      g.Vec3("sigma", v.sigma, kNonNegative, true, {"unit", "1σ per axis at reference_speed"});
+      g.Num("frequency", v.frequency, kPositive, true, {"Hz", "centre of the sampled band (below rate/2)"});
+      g.Num("bandwidth", v.bandwidth, kPositive, true, {"Hz", "the resonance's width"});
+      g.Num("reference_speed", v.reference_speed, kPositive, true, {"rad/s", "mean rotor speed at which sigma holds"});
+    }, false, {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none"});
 }
 
 template <class A>
@@ -768,174 +931,212 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
   a.Enum("type", e.type,
          std::vector<std::pair<const char*, EstimatorType>>{
              {"truth", EstimatorType::kTruth}, {"simulink", EstimatorType::kSimulink}, {"mocap", EstimatorType::kMocap}},
-         false);
-  if (e.type == EstimatorType::kTruth) {
+         false,
+         {"", "truth: the controller sees the true state (through sensor:); simulink: the Simulink flight software's "
+              "estimator on the sensors below; mocap: motion capture. The keys below need simulink or mocap"});
+  if (e.type == EstimatorType::kTruth && !A::kDocumenting) {
     if constexpr (A::kReading)
       a.RejectAllBut("type", "has no effect with estimator.type: truth (the controller sees the true state, "
                              "through the sensor: section)");
     return;
   }
-  a.Num("attitude_time_constant", e.attitude_time_constant, kPositive, false);
-  a.Num("accelerometer_gate", e.accelerometer_gate, kPositive, false);
-  a.Num("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false);
-  a.Num("process_noise_density", e.process_noise_density, kNonNegative, false);
-  a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false);
+  a.Num("attitude_time_constant", e.attitude_time_constant, kPositive, false,
+        {"s", "complementary filter: roll and pitch pulled towards the accelerometer's gravity direction"});
+  a.Num("accelerometer_gate", e.accelerometer_gate, kPositive, false,
+        {"", "the accelerometer corrects the attitude only while | |f_B|/g − 1 | is below it"});
+  a.Num("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false,
+        {"s", "yaw pulled towards a fused motion-capture yaw (simulink)"});
+  a.Num("process_noise_density", e.process_noise_density, kNonNegative, false,
+        {"(m/s²)/√Hz", "extra white acceleration noise the Kalman filter allows"});
+  a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false, {"m", "prior 1σ of the barometer bias"});
   // The near-ground keys are written only when set, so resolved.yaml of a run without them is as before.
-  if (A::kReading || e.ground_z) a.OptNum("ground_z", e.ground_z);
-  if (A::kReading || e.floor_reset_height) a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative);
+  if (A::kReading || e.ground_z)
+    a.OptNum("ground_z", e.ground_z, kAny, {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z"});
+  if (A::kReading || e.floor_reset_height)
+    a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative,
+             {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset"});
   if (A::kReading || e.min_height_for_acceleration)
-    a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative);
-  if (A::kReading || e.accelerometer_prefilter) a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false);
-  a.U64("seed", s.seed, false);
+    a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
+             {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); ~ = always"});
+  if (A::kReading || e.accelerometer_prefilter)
+    a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
+           {"", "the flight software's 6-tap FIR on every accelerometer sample"});
+  a.U64("seed", s.seed, false, {"", "seed of the sensors' noise"});
   // The start-up calibration (docs/design.md §13.3), written only when on.
   if (A::kReading || s.calibration.enabled)
     a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
-      g.Bool("enabled", c.enabled, false);
-      g.Int("samples", c.samples, 1, 1000000, false);
-      g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false);
-      g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false);
-    }, false);
-  a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
-  a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false);
+      g.Bool("enabled", c.enabled, false, {"", "average the sensors at rest before flight"});
+      g.Int("samples", c.samples, 1, 1000000, false, {"", "readings averaged"});
+      g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false, {"deg", "roll of the floor it rests on"});
+      g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false, {"deg", "pitch of the floor it rests on"});
+    }, false, {"", "the start-up calibration (docs/design.md §13.3)"});
+  a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
+            {"", "the gyroscope (unit: rad/s)"});
+  a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
+            {"", "the accelerometer (unit: m/s²)"});
   a.Section("sonar", s.sonar, [](auto& g, RangeSensorParams& p) {
-    g.Bool("enabled", p.enabled, false);
-    g.Num("rate", p.rate, kPositive, false);
-    g.Num("noise_density", p.noise_density, kNonNegative, false);
-    g.Num("min_range", p.min_range, kNonNegative, false);
-    NumOrInfinity(g, "max_range", p.max_range, kPositive);
-    g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false);
-    g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false);
-    g.Num("resolution", p.resolution, kNonNegative, false);
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
-    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero()) g.Vec3("position", p.position_B, kAny, false);
-  }, false);
+    g.Bool("enabled", p.enabled, false, {"", "the downward range sensor"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+    g.Num("min_range", p.min_range, kNonNegative, false, {"m", "closer is invalid"});
+    NumOrInfinity(g, "max_range", p.max_range, kPositive, {"m", "farther is invalid; ~ = none"});
+    g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false, {"deg", "beyond it the echo is lost"});
+    g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false, {"", "per sample"});
+    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
+      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+  }, false, {"", "the sonar"});
   a.Section("optical_flow", s.optical_flow, [](auto& g, FlowSensorParams& p) {
-    g.Bool("enabled", p.enabled, false);
-    g.Num("rate", p.rate, kPositive, false);
-    g.Num("noise_density", p.noise_density, kNonNegative, false);
-    g.Num("min_height", p.min_height, kNonNegative, false);
-    NumOrInfinity(g, "max_flow", p.max_flow, kPositive);
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
-    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero()) g.Vec3("position", p.position_B, kAny, false);
-  }, false);
+    g.Bool("enabled", p.enabled, false, {"", "the downward camera's optical flow"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"(rad/s)/√Hz", "white noise"});
+    g.Num("min_height", p.min_height, kNonNegative, false, {"m", "below it the image is out of focus (invalid)"});
+    NumOrInfinity(g, "max_flow", p.max_flow, kPositive, {"rad/s", "per axis, beyond it invalid; ~ = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
+      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+  }, false, {"", "the optical flow"});
   a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
-    g.Bool("enabled", p.enabled, false);
-    g.Num("rate", p.rate, kPositive, false);
-    g.Num("noise_density", p.noise_density, kNonNegative, false);
-    g.Num("bias", p.bias, kAny, false);
-    g.Num("bias_random_walk", p.bias_random_walk, kNonNegative, false);
-    g.Num("resolution", p.resolution, kNonNegative, false);
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
-  }, false);
+    g.Bool("enabled", p.enabled, false, {"", "the barometric altimeter"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+    g.Num("bias", p.bias, kAny, false, {"m", "constant bias"});
+    g.Num("bias_random_walk", p.bias_random_walk, kNonNegative, false, {"m/√s", "bias random walk"});
+    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  }, false, {"", "the barometer"});
   a.Section("mocap", s.mocap, [](auto& g, MocapParams& p) {
-    g.Bool("enabled", p.enabled, false);
-    g.Num("rate", p.rate, kPositive, false);
-    g.Num("position_noise_density", p.position_noise_density, kNonNegative, false);
-    g.Num("attitude_noise_density", p.attitude_noise_density, kNonNegative, false);
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false);
-  }, false);
+    g.Bool("enabled", p.enabled, false, {"", "a motion-capture pose"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("position_noise_density", p.position_noise_density, kNonNegative, false, {"m/√Hz", "white noise on the position"});
+    g.Num("attitude_noise_density", p.attitude_noise_density, kNonNegative, false,
+          {"rad/√Hz", "white noise on the attitude (a body-frame rotation vector)"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  }, false, {"", "motion capture"});
 }
 
 template <class A>
 void VisitDisturbance(A& a, DisturbanceOptions& c) {
-  a.Vec3("force", c.force_I, kAny, false);
-  a.Vec3("torque", c.torque_B, kAny, false);
-  a.Vec3("wind", c.wind_I, kAny, false);
-  a.Num("drag_coefficient", c.drag_coefficient, kNonNegative, false);
+  a.Vec3("force", c.force_I, kAny, false, {"N", "constant force, in I"});
+  a.Vec3("torque", c.torque_B, kAny, false, {"N·m", "constant torque, in B"});
+  a.Vec3("wind", c.wind_I, kAny, false, {"m/s", "constant wind for drag_coefficient, in I"});
+  a.Num("drag_coefficient", c.drag_coefficient, kNonNegative, false, {"N/(m/s)", "f = −c (v − wind)"});
 }
 
 /// A section that may be absent: absent (or null) on reading leaves `v` empty, and the writer
 /// writes it only when `v` holds a value.
 template <class A, class T, class F>
-void OptionalSection(A& a, const char* key, std::optional<T>& v, F&& visit) {
+void OptionalSection(A& a, const char* key, std::optional<T>& v, F&& visit, const Doc& doc) {
   if constexpr (A::kReading) {
     if (a.Has(key)) v.emplace();
   }
   if (A::kReading || v) {
     T none{};
-    a.Section(key, v ? *v : none, visit, false);
+    a.Section(key, v ? *v : none, visit, false, doc);
   }
 }
 
 template <class A>
 void VisitWind(A& a, WindConfig& w) {
-  a.Vec3("mean", w.mean_I, kAny, false);
-  a.Num("airspeed_floor", w.airspeed_floor, kPositive, false);
+  a.Vec3("mean", w.mean_I, kAny, false, {"m/s", "constant wind in I (or disturbance.wind, not both)"});
+  a.Num("airspeed_floor", w.airspeed_floor, kPositive, false,
+        {"m/s", "V of the frozen turbulence field = max(|mean|, airspeed_floor)"});
   OptionalSection(a, "gust", w.gust, [](auto& s, DiscreteGust& g) {
-    s.Num("start_time", g.start_time, kNonNegative);
-    s.Num("length", g.length, kPositive);
-    s.Vec3("amplitude", g.amplitude_I);
-    s.OptNum("hold_time", g.hold_time, kNonNegative);
-  });
+    s.Num("start_time", g.start_time, kNonNegative, true, {"s", "when the gust starts"});
+    s.Num("length", g.length, kPositive, true, {"m", "d_m: it builds up over x = V (t − start_time) ∈ [0, d_m]"});
+    s.Vec3("amplitude", g.amplitude_I, kAny, true, {"m/s", "V_m, in I"});
+    s.OptNum("hold_time", g.hold_time, kNonNegative, {"s", "at V_m, then the mirror-image ramp down; ~ = stays (the standard)"});
+  }, {"", "a MIL-F-8785C discrete (1 − cos) gust; absent = none"});
   OptionalSection(a, "dryden", w.dryden, [](auto& s, DrydenConfig& d) {
-    s.OptNum("wind_speed_20ft", d.wind_speed_20ft, kNonNegative);
-    s.Num("height", d.height, kPositive, false);
-    s.OptVec3("sigma", d.sigma, kNonNegative);
-    s.OptVec3("length_scale", d.length_scale, kPositive);
-    s.U64("seed", d.seed, false);
-  });
+    s.OptNum("wind_speed_20ft", d.wind_speed_20ft, kNonNegative,
+             {"m/s", "W20: MIL-F-8785C low-altitude intensities and scales (or sigma and length_scale)"});
+    s.Num("height", d.height, kPositive, false, {"m", "above ground, for the low-altitude forms (clamped to [10, 1000] ft)"});
+    s.OptVec3("sigma", d.sigma, kNonNegative, {"m/s", "[σu, σv, σw], replaces the W20 values"});
+    s.OptVec3("length_scale", d.length_scale, kPositive, {"m", "[Lu, Lv, Lw], replaces the W20 values"});
+    s.U64("seed", d.seed, false, {"", "seed of the turbulence"});
+  }, {"", "Dryden turbulence; absent = none"});
 }
 
 template <class A>
 void VisitPlantMismatch(A& a, PlantMismatch& m) {
-  a.Num("mass", m.mass, kPositive, false);
-  a.Num("inertia", m.inertia, kPositive, false);
-  a.Num("thrust", m.thrust, kPositive, false);
-  a.Num("torque", m.torque, kPositive, false);
-  a.Num("motor_time_constant", m.motor_time_constant, kPositive, false);
+  a.Num("mass", m.mass, kPositive, false, {"", "× m (1.1: the plant is 10 % heavier than the controller believes)"});
+  a.Num("inertia", m.inertia, kPositive, false, {"", "× J, every axis"});
+  a.Num("thrust", m.thrust, kPositive, false, {"", "× b, thrust per ω² (0.9: rotors 10 % weaker)"});
+  a.Num("torque", m.torque, kPositive, false, {"", "× k, reaction torque per ω² (yaw authority)"});
+  a.Num("motor_time_constant", m.motor_time_constant, kPositive, false, {"", "× τ_m"});
 }
 
 template <class A>
 void VisitScenario(A& a, ScenarioConfig& c) {
-  a.Str("name", c.name, false);
-  a.Num("duration", c.sim.duration, Bounds{0.0, kMaxDuration, true, false});
-  a.Num("control_period", c.sim.ts, Range(1e-5, 1.0), false);
-  a.Section("vehicle", c.vehicle, [](auto& s, VehicleConfig& v) { VisitVehicle(s, v); });
-  a.Section("controller", c.controller, [](auto& s, ControllerConfig& v) { VisitController(s, v); });
-  a.Section("reference", c.reference, [](auto& s, ReferenceConfig& v) { VisitReference(s, v); });
-  a.Enum("reference_attitude", c.sim.reference_attitude, kAttitudeModes, false);
-  a.Section("initial_state", c.initial_state, [](auto& s, InitialStateConfig& v) { VisitInitialState(s, v); }, false);
-  a.Section("integrator", c.sim.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false);
-  a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false);
-  a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false);
-  a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false);
+  a.Str("name", c.name, false, {"", "names the output directory runs/<name>-<controller>/; default: the file stem"});
+  a.Num("duration", c.sim.duration, Bounds{0.0, kMaxDuration, true, false}, true,
+        {"s", "a whole number of control periods, at most 3600 s and 10⁷ periods"});
+  a.Num("control_period", c.sim.ts, Range(1e-5, 1.0), false, {"s", "the controller's period Ts"});
+  a.Section("vehicle", c.vehicle, [](auto& s, VehicleConfig& v) { VisitVehicle(s, v); }, true,
+            {"", "the vehicle (a file name, a mapping, or a mapping with file: and keys that replace the file's)"});
+  a.Section("controller", c.controller, [](auto& s, ControllerConfig& v) { VisitController(s, v); }, true,
+            {"", "the controller: a registered type and its keys (file, mapping or file: as for vehicle)"});
+  a.Section("reference", c.reference, [](auto& s, ReferenceConfig& v) { VisitReference(s, v); }, true,
+            {"", "the reference trajectory"});
+  a.Enum("reference_attitude", c.sim.reference_attitude, kAttitudeModes, false,
+         {"", "the reference attitude the metrics and the initial state use"});
+  a.Section("initial_state", c.initial_state, [](auto& s, InitialStateConfig& v) { VisitInitialState(s, v); }, false,
+            {"", "where the run starts"});
+  a.Section("integrator", c.sim.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false,
+            {"", "CVODE's options"});
+  a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false,
+        {"", "renormalise (and restart CVODE) when |1 − |q|| exceeds it"});
+  a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false,
+            {"", "a run ends diverged or crashed beyond these"});
+  a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false,
+            {"", "what the controller sees with estimator.type: truth"});
   // Written only when an estimator is on, so that resolved.yaml of a truth run is as before.
   if (A::kReading || c.sim.estimator.type != EstimatorType::kTruth)
-    a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false);
-  a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false);
+    a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false,
+              {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)"});
+  a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false,
+            {"", "constant external loads"});
   // Hardware-like effects (docs/design.md §11): written to resolved.yaml only when switched on, so
   // the resolved configuration of a nominal scenario is what it was before they existed.
   if (A::kReading || !c.plant_mismatch.IsNone())
-    a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false);
+    a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false,
+              {"", "the flown plant as factors on the vehicle, which is what the controller believes"});
   if (A::kReading || c.sim.actuator.delay_steps != 0)
-    a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) { s.Int("delay_steps", o.delay_steps, 0, 1000, false); }, false);
-  OptionalSection(a, "wind", c.wind, [](auto& s, WindConfig& w) { VisitWind(s, w); });
+    a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
+      s.Int("delay_steps", o.delay_steps, 0, 1000, false,
+            {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
+    }, false, {"", "the actuators"});
+  OptionalSection(a, "wind", c.wind, [](auto& s, WindConfig& w) { VisitWind(s, w); },
+                  {"", "a wind model (docs/design.md §11.3); absent = none"});
   OptionalSection(a, "ground", c.ground, [](auto& s, GroundConfig& g) {
-    s.Num("foot_height", g.foot_height, kAny, false);
-    s.Num("stiffness", g.stiffness, kPositive, false);
-    s.Num("damping", g.damping, kNonNegative, false);
-    s.Num("friction", g.friction, kNonNegative, false);
-    s.Num("slip_speed", g.slip_speed, kPositive, false);
-    s.Num("crash_speed", g.crash_speed, kPositive, false);
-    s.Bool("ground_effect", g.ground_effect, false);
-  });
-  OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) { s.Num("duration", t.duration, kPositive); });
+    s.Num("foot_height", g.foot_height, kAny, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
+    s.Num("stiffness", g.stiffness, kPositive, false, {"N/m^1.5", "per foot: f_n = k δ^1.5 (1 + d δ̇)"});
+    s.Num("damping", g.damping, kNonNegative, false, {"s/m", "d"});
+    s.Num("friction", g.friction, kNonNegative, false, {"", "μ, Coulomb"});
+    s.Num("slip_speed", g.slip_speed, kPositive, false, {"m/s", "regularisation of the friction's direction"});
+    s.Num("crash_speed", g.crash_speed, kPositive, false, {"m/s", "a foot arriving faster ends the run crashed"});
+    s.Bool("ground_effect", g.ground_effect, false, {"", "the Cheeseman–Bennett thrust gain near the ground"});
+  }, {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
+  OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) {
+    s.Num("duration", t.duration, kPositive, true, {"s", "from rest on the ground to the reference's start"});
+  }, {"", "a vertical take-off segment before the reference (needs initial_state.mode: on_ground); absent = none"});
   OptionalSection(a, "aerodynamics", c.sim.aerodynamics, [](auto& s, AeroParams& p) {
-    s.Num("rotor_drag", p.rotor_drag, kNonNegative);
-    s.Num("inflow_drag", p.inflow_drag, kNonNegative);
-    s.Num("flapping", p.flapping, kNonNegative);
-    s.Num("body_drag", p.body_drag, kNonNegative);
-  });
+    s.Num("rotor_drag", p.rotor_drag, kNonNegative, true, {"kg/rad", "k_d: in-plane H-force −ω_i k_d v_i"});
+    s.Num("inflow_drag", p.inflow_drag, kNonNegative, true, {"kg/rad", "k_z: axial H-force −ω_i k_z v_i,z"});
+    s.Num("flapping", p.flapping, kNonNegative, true, {"kg·m/rad", "k_flap: moment −k_flap ω_i (v_i × e3)"});
+    s.Num("body_drag", p.body_drag, kNonNegative, true, {"kg/m", "c_D: −c_D |v| v"});
+  }, {"", "rotor drag, flapping and body drag (docs/design.md §11.4); absent = none"});
   a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
-    s.Num("start", w.start, kNonNegative, false);
-    NumOrInfinity(s, "end", w.end, kNonNegative);
-  }, false);
+    s.Num("start", w.start, kNonNegative, false, {"s", "the evaluation window's start"});
+    NumOrInfinity(s, "end", w.end, kNonNegative, {"s", "its end; ~ = the end of the run"});
+  }, false, {"", "the window the metrics are computed over"});
   a.Section("output", c.output, [](auto& s, OutputConfig& o) {
-    s.Int("decimation", o.decimation, 1, 1000000, false);
+    s.Int("decimation", o.decimation, 1, 1000000, false, {"", "write every n-th control step to the time series"});
     // Written only when switched on: resolved.yaml of a CSV run stays what it was before the key.
     if (std::decay_t<decltype(s)>::kReading || o.format != TimeseriesFormat::kCsv)
-      s.Enum("format", o.format, kTimeseriesFormats, false);
-  }, false);
+      s.Enum("format", o.format, kTimeseriesFormats, false, {"", "the time series' file format (docs/outputs.md)"});
+  }, false, {"", "the time series written"});
 }
 
 // ---- Composition: files, --controller, --set. ----
@@ -1471,6 +1672,138 @@ std::string PathNameProblem(const std::string& name) {
       return fmt::format("must not contain control characters (byte 0x{:02X}; it names an output directory)", u);
   }
   return "";
+}
+
+namespace {
+
+/// Markdown text, for a table cell: pipes and angle brackets escaped.
+std::string Cell(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    if (ch == '|') out += "\\|";
+    else if (ch == '<') out += "&lt;";  // not an HTML tag (runs/<name>/, <mambosim/plugin.h>)
+    else if (ch == '>') out += "&gt;";
+    else out += ch;
+  }
+  return out;
+}
+
+/// One table of `rows` (keys shown relative to `prefix`, which ends in '.').
+std::string KeyTable(const std::vector<Documenter::Row>& rows, const std::string& prefix) {
+  std::string out = "| key | kind | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+  for (const Documenter::Row& r : rows) {
+    const std::string key = r.key.substr(prefix.size());
+    if (r.section) {
+      out += fmt::format("| `{}` | section | {} | | | {} |\n", key, r.default_value.empty() ? "optional" : "required",
+                         Cell(r.doc));
+      continue;
+    }
+    const std::string shown =
+        r.default_value == "required" ? "required" : (r.default_value.empty() ? "" : "`" + r.default_value + "`");
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", key, Cell(r.kind), Cell(shown), Cell(r.allowed),
+                       Cell(r.unit), Cell(r.doc));
+  }
+  return out;
+}
+
+/// `s` as a sentence: its first letter upper case (ASCII), a full stop after it.
+std::string Sentence(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  return Cell(s) + ".";
+}
+
+bool Below(const std::string& key, const std::string& section) { return key.rfind(section + ".", 0) == 0; }
+
+/// The rows of `rows` below `section` (dotted), in order.
+std::vector<Documenter::Row> RowsBelow(const std::vector<Documenter::Row>& rows, const std::string& section) {
+  std::vector<Documenter::Row> out;
+  for (const auto& r : rows)
+    if (Below(r.key, section)) out.push_back(r);
+  return out;
+}
+
+const std::map<std::string, std::string> kReferenceDocs = {
+    {"hover", "a fixed point and heading"},
+    {"step", "hover at `position`, then the step added at `step_time`"},
+    {"lemniscate", "the paper's benchmark figure eight"},
+    {"circle", "a horizontal circle with a constant yaw rate"},
+    {"waypoints", "minimum-snap polynomials through waypoints, minimum-jerk yaw (below)"}};
+
+}  // namespace
+
+std::string ConfigurationReference() {
+  using Row = Documenter::Row;
+  std::vector<Row> rows;
+  ScenarioConfig defaults;
+  {
+    Documenter d(rows, "");
+    VisitScenario(d, defaults);
+  }
+  std::string out =
+      "<!-- Generated from the schema (ConfigurationReference, lib/mambosim/scenario/config.cpp): every key's\n"
+      "     kind, default, bounds, unit and meaning as the reader declares them. MAMBOSIM_WRITE_DOCS=1\n"
+      "     build/release/tests/test_configuration_docs rewrites this part, and that test fails when it and\n"
+      "     the schema differ. Do not edit it by hand. -->\n\n"
+      "## Every key\n\n"
+      "Each table lists one section's keys in the order `resolved.yaml` writes them: the kind of value, the\n"
+      "default (*required*: none, the key must be given), the values allowed, the unit (`unit`: the\n"
+      "sensor's own, rad/s for the gyroscope, m/s² for the accelerometer) and the meaning. Keys of nested\n"
+      "sections are dotted (`gust.length` is `wind: {gust: {length: ...}}`); `~` is YAML's null.\n\n";
+  // The top level's own keys, then each section.
+  std::vector<Row> top;
+  for (const Row& r : rows)
+    if (r.key.find('.') == std::string::npos && !r.section) top.push_back(r);
+  out += "### Top level\n\n" + KeyTable(top, "") + "\n";
+  for (const Row& section : rows) {
+    if (!section.section || section.key.find('.') != std::string::npos) continue;
+    out += fmt::format("### `{}`\n\n{}{}\n\n", section.key, section.default_value.empty() ? "Optional: " : "Required: ",
+                       Cell(section.doc) + ".");
+    std::vector<Row> below = RowsBelow(rows, section.key);
+    if (section.key == "reference") {
+      // The keys depend on `type`: one table per reference type.
+      std::vector<Row> type;
+      for (const Row& r : below)
+        if (r.key == "reference.type") type.push_back(r);
+      out += KeyTable(type, "reference.") + "\n";
+      for (const auto& [name, value] : kReferenceTypes) {
+        std::vector<Row> typed;
+        ReferenceConfig rc;
+        rc.type = value;
+        Documenter d(typed, "reference");
+        VisitReference(d, rc);
+        typed.erase(typed.begin());  // `type` itself
+        out += fmt::format("#### `type: {}`\n\n{}\n\n", name, Sentence(kReferenceDocs.at(name))) +
+               KeyTable(typed, "reference.") + "\n";
+      }
+      continue;
+    }
+    if (section.key == "controller") {
+      // The common keys, then each registered type's own (control/registry.h).
+      const auto common = [](const std::string& key) {
+        return key == "controller.type" || key == "controller.name" || key == "controller.model" ||
+               Below(key, "controller.model");
+      };
+      std::vector<Row> shared;
+      for (const Row& r : below)
+        if (common(r.key)) shared.push_back(r);
+      out += KeyTable(shared, "controller.") + "\n";
+      for (const std::string& type : RegisteredControllerTypes()) {
+        std::vector<Row> typed;
+        ControllerConfig cc;
+        cc.type = type;
+        Documenter d(typed, "controller");
+        VisitController(d, cc);
+        std::vector<Row> own;
+        for (const Row& r : typed)
+          if (!common(r.key)) own.push_back(r);
+        out += fmt::format("#### `type: {}`\n\n{}\n\n", type, Sentence(FindRegisteredController(type)->doc)) +
+               (own.empty() ? std::string("No keys of its own.\n") : KeyTable(own, "controller.")) + "\n";
+      }
+      continue;
+    }
+    out += KeyTable(below, section.key + ".") + "\n";
+  }
+  return out;
 }
 
 std::string ResolvedYaml(const ScenarioConfig& config) {

@@ -185,6 +185,11 @@ struct LoadOptions {
   std::vector<std::string> search_dirs;
 };
 
+/// The configuration reference in Markdown (docs/configuration.md, "Every key"): every key of a
+/// scenario file, with each reference type's and each registered controller type's, as the
+/// schema declares them: kind, default, allowed values, unit and meaning.
+std::string ConfigurationReference();
+
 /// The fully resolved configuration as YAML; loading it reproduces the run bit for bit.
 std::string ResolvedYaml(const ScenarioConfig& config);
 
