@@ -782,7 +782,9 @@ void VisitController(A& a, ControllerConfig& c) {
     a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
   }
   // A bound on a step's wall time: written only when given, so resolved.yaml is as before.
-  if constexpr (A::kReading) a.OptNum("timeout", c.timeout, kPositive);
+  if constexpr (A::kReading)
+    a.OptNum("timeout", c.timeout, kPositive,
+             {"s", "a control step taking longer (wall time) ends the run controller_failed; ~ = no bound"});
   else if (c.timeout) a.Num("timeout", *c.timeout);
   // The type's own keys, declared once with its registration (control/registry.h).
   const ControllerRegistration* r = FindRegisteredController(c.type);
@@ -1781,7 +1783,7 @@ std::string ConfigurationReference() {
       // The common keys, then each registered type's own (control/registry.h).
       const auto common = [](const std::string& key) {
         return key == "controller.type" || key == "controller.name" || key == "controller.model" ||
-               Below(key, "controller.model");
+               Below(key, "controller.model") || key == "controller.timeout";
       };
       std::vector<Row> shared;
       for (const Row& r : below)
