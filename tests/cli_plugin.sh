@@ -175,8 +175,13 @@ controller: ctl/abi.yaml
 grid:
   duration: [1, 2]
 EOF
-run_expect 2 "abi.yaml:2: controller.library: built for plugin ABI version 999" \
+run_expect 2 "broken_sweep.yaml:3: controller: .*abi.yaml:2: controller.library: built for plugin ABI version 999" \
   "$MAMBOSIM" sweep broken_sweep.yaml --out out/sweep
+# and a baseline naming it, at its controller: line
+mkdir -p broken_baselines
+printf 'scenario: %s\ncontroller: ctl/abi.yaml\nmetrics:\n  rmse_position_3d_m: {value: 0, abs_tol: 1}\n' \
+  "$SRC/scenarios/hover.yaml" >broken_baselines/abi.yaml
+run_expect 2 "abi.yaml:2: controller: .*ctl/abi.yaml:2: controller.library" "$MAMBOSIM" regress broken_baselines
 [ -e out ] && fail "a broken plugin left outputs: $(find out)"
 # a broken one among a sweep's controllers is its runs' config_error, the other runs fly
 cat >mixed_sweep.yaml <<EOF

@@ -126,7 +126,7 @@ void CheckBaselineCase(const BaselineCase& c, const std::vector<std::string>& se
     // Which entry of the baseline caused it: overrides name themselves ("--set key=value").
     int line = c.scenario_line;
     std::string at = "scenario";
-    if (e.file().rfind("--controller", 0) == 0) {
+    if (e.file().rfind("--controller", 0) == 0 || (!c.controller.empty() && e.file() == c.controller)) {
       line = c.controller_line;
       at = "controller";
     }

@@ -485,13 +485,16 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
     }
     for (std::size_t i = 0; i < spec.overrides.size(); ++i)
       lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
+    const LoadOptions lo = RunLoadOptions(spec, cols, probe, search_dirs);
     try {
-      resolved += ResolvedYaml(LoadScenario(spec.scenario, RunLoadOptions(spec, cols, probe, search_dirs)).config());
+      resolved += ResolvedYaml(LoadScenario(spec.scenario, lo).config());
     } catch (const ConfigError& e) {
-      // Which sweep entry caused it: overrides name themselves ("--set key=value").
+      // Which sweep entry caused it: overrides name themselves ("--set key=value"); an error in
+      // the controller file (a plugin that does not load) is the controller entry's.
       std::string key;
       if (e.file().rfind("--set ", 0) == 0) key = e.file().substr(6, e.file().find('=') - 6);
-      if (e.file().rfind("--controller", 0) == 0) key = "controller";
+      if (e.file().rfind("--controller", 0) == 0 || (!lo.controller.empty() && e.file() == lo.controller))
+        key = "controller";
       int line = spec.scenario_line;
       std::string at = "scenario";
       for (const auto& [k, l] : lines)
