@@ -90,33 +90,33 @@ void VisitPidParams(Archive& a, PidParams& p) {
     s.Number("p", p.xy_p, kAnyNumber, true, {"rad/m", "heading-frame position error to attitude command"});
     s.Number("d", p.xy_d, kAnyNumber, true, {"rad/(m/s)", "body-frame velocity to attitude command"});
     s.Number("error_limit", p.xy_error_limit, kPositive, true, {"m", "saturation of each heading-frame position error"});
-  });
+  }, true, {"", "the horizontal position loop (heading frame)"});
   a.Section("pitch", [&p](Archive& s) {
     s.Number("p", p.pitch_p, kAnyNumber, true, {"N·m/rad", "pitch proportional gain"});
     s.Number("i", p.pitch_i, kAnyNumber, true, {"N·m/(rad·s)", "pitch integral gain"});
     s.Number("d", p.pitch_d, kAnyNumber, true, {"N·m/(rad/s)", "pitch rate gain"});
-  });
+  }, true, {"", "the pitch attitude PID"});
   a.Section("roll", [&p](Archive& s) {
     s.Number("p", p.roll_p, kAnyNumber, true, {"N·m/rad", "roll proportional gain"});
     s.Number("i", p.roll_i, kAnyNumber, true, {"N·m/(rad·s)", "roll integral gain"});
     s.Number("d", p.roll_d, kAnyNumber, true, {"N·m/(rad/s)", "roll rate gain"});
-  });
+  }, true, {"", "the roll attitude PID"});
   a.Section("integrator", [&p](Archive& s) {
     s.Number("limit", p.integrator_limit, kPositive, true, {"rad·s", "clamp of both attitude integrators"});
     s.Number("anti_windup_gain", p.anti_windup_gain, kNonNegative, true,
              {"", "feedback of the delayed integrator output"});
-  });
+  }, true, {"", "the attitude integrators"});
   a.Section("yaw", [&p](Archive& s) {
     s.Number("p", p.yaw_p, kAnyNumber, true, {"N·m/rad", "yaw proportional gain"});
     s.Number("d", p.yaw_d, kAnyNumber, true, {"N·m/(rad/s)", "yaw rate gain"});
     s.Bool("wrap_error", p.wrap_yaw_error, true, {"", "wrap the yaw error to (−π, π] (Simulink does not)"});
-  });
+  }, true, {"", "the yaw PD"});
   a.Section("altitude", [&p](Archive& s) {
     s.Number("p", p.z_p, kAnyNumber, true, {"N/m", "altitude proportional gain"});
     s.Number("d", p.z_d, kAnyNumber, true, {"N/(m/s)", "vertical velocity gain"});
     s.Number("thrust_limit_fraction", p.thrust_limit_fraction, Bounds{0.0, 1.0, true, false}, true,
              {"", "|F| ≤ 4 · fraction · the largest rotor thrust"});
-  });
+  }, true, {"", "the altitude PD"});
 }
 
 }  // namespace mambosim

@@ -28,7 +28,8 @@ ControllerRegistration PidRegistration() {
   r.type = "pid";
   r.doc = "the Simulink flight control system's cascaded PID (docs/design.md §5.1)";
   r.defaults = PidParams{};
-  r.visit = [](Archive& a, std::any& p) { a.Section("gains", [&p](Archive& s) { VisitPidParams(s, std::any_cast<PidParams&>(p)); }); };
+  r.visit = [](Archive& a, std::any& p) { a.Section("gains", [&p](Archive& s) { VisitPidParams(s, std::any_cast<PidParams&>(p)); }, true,
+                                                               {"", "the loops' gains"}); };
   r.design = [](const std::any& p, const ControllerContext& context) -> ControllerMaker {
     PidParams params = std::any_cast<const PidParams&>(p);
     params.ts = context.control_period;  // its forward-Euler integrators run at the control period

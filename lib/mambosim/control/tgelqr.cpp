@@ -312,24 +312,24 @@ void VisitTgElqrParams(Archive& a, TgElqrParams& c) {
       m.Number("v", c.max_velocity_error.y(), kBrysonMax, true, {"m/s", "Bryson maximum of δv (in B)"});
       m.Number("w", c.max_velocity_error.z(), kBrysonMax, true, {"m/s", "Bryson maximum of δw (in B)"});
       m.Vec3("angle", c.max_attitude_error, kBrysonMax, true, {"rad", "Bryson maxima of δθ (in B)"});
-    });
+    }, true, {"", "Bryson's rule: Q = diag(1/max²) of the error state"});
     s.Section("max_input", [&c](Archive& m) {
       m.Number("thrust", c.max_thrust, kBrysonMax, true, {"N", "Bryson maximum of δF"});
       m.Vec3("rate", c.max_rate, kBrysonMax, true, {"rad/s", "Bryson maxima of δp, δq, δr"});
-    });
+    }, true, {"", "Bryson's rule: R = diag(1/max²) of the input"});
     s.Enum("linearisation", c.linearisation,
            {{"hover", Linearisation::kHover}, {"reference", Linearisation::kReference}}, true,
            {"", "one gain at hover rotated with the heading, or the CARE re-solved about the reference"});
     s.Integer("relinearise_every", c.relinearise_every, 1, 1000000, false,
               {"", "control steps between CARE re-solves (linearisation: reference)"});
-  });
+  }, true, {"", "the error-state LQR (paper §IV.D)"});
   a.Section("integral", [&c](Archive& s) {
     s.Bool("enabled", c.integral_action, true, {"", "integral action on δp (the LQR augmented with ∫δp)"});
     s.Vec3("max_error", c.max_position_integral, kBrysonMax, false, {"m·s", "Bryson maxima of ∫δp"});
     s.Vec3("limit", c.integral_limit, kPositive, false, {"m·s", "clamp of each |∫δp| component"});
     s.Bool("conditional", c.conditional_integration, false,
            {"", "stop integrating outward while the motors saturate"});
-  }, false);
+  }, false, {"", "integral action on the position error"});
   a.Section("attitude", [&c](Archive& s) {
     s.Enum("reference", c.attitude_mode, {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}},
            true, {"", "reference attitude from the thrust direction: following ψ, or the least tilt (paper)"});
@@ -342,7 +342,7 @@ void VisitTgElqrParams(Archive& a, TgElqrParams& c) {
     s.Vec3("kp", c.attitude.k_p, kPositive, true, {"N·m", "attitude PD gains per body axis, per unit of quaternion vector error"});
     s.Vec3("kd", c.attitude.k_d, kPositive, true, {"N·m/(rad/s)", "attitude PD rate gains per body axis"});
     s.Bool("gyroscopic_feedforward", c.attitude.gyroscopic_feedforward, false, {"", "add w × J w"});
-  });
+  }, true, {"", "the inner attitude PD"});
 }
 
 }  // namespace mambosim
