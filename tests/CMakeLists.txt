@@ -154,8 +154,8 @@ if(MAMBOSIM_STATIC_DEPS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_consumer -DCXX=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/example_consumer.cmake)
   set_tests_properties(example_custom_controller PROPERTIES LABELS install)
-  # The README's five-minute tour, every command as shown, in a fresh directory (its last step
-  # installs this build and builds examples/custom_controller against it, hence here).
+  # The README's five-minute tour, every command as shown, in a fresh directory (it installs this
+  # build and builds examples/plugins against it, hence here).
   add_test(NAME readme_tour
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour.py $<TARGET_FILE:mambosim>
             ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/readme_tour)

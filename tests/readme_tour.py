@@ -5,11 +5,12 @@ Usage: readme_tour.py MAMBOSIM SOURCE_DIR BUILD_DIR WORK_DIR
 
 Between `<!-- tour:begin -->` and `<!-- tour:end -->` every ```sh block is run, in order, by bash
 (-e, -o pipefail) in WORK_DIR, a fresh directory holding links to the source tree's scenarios,
-configs, scripts and examples and to this build (build/release), with `mambosim` on PATH: as a user
-who cloned the repository and ran scripts/demo would type them. Each ```text block that follows a
-command block is what that block printed: every line of it must appear in that output (a line
-ending in " ..." is a prefix; "..." alone and lines with a wall time, which differs on every
-machine, are skipped). And every relative link of the README names a file of the repository.
+configs, scripts and tests, a copy of examples and a link to this build (build/release), with
+`mambosim` on PATH: as a user who cloned the repository and ran scripts/demo would type them. Each
+```text block that follows a command block is what that block printed: every line of it must appear
+in that output (a line ending in " ..." is a prefix; "..." alone and lines with a wall time, which
+differs on every machine, are skipped). And every relative link of the README names a file of the
+repository.
 """
 import os
 import re
@@ -45,8 +46,10 @@ def main():
 
     shutil.rmtree(work, ignore_errors=True)
     (work / "build").mkdir(parents=True)
-    for d in ("scenarios", "configs", "scripts", "examples"):
+    for d in ("scenarios", "configs", "scripts", "tests"):
         (work / d).symlink_to(source / d)
+    # A copy, not a link: the tour builds the example plugins into examples/plugins/build.
+    shutil.copytree(source / "examples", work / "examples", ignore=shutil.ignore_patterns("build", "__pycache__"))
     (work / "build" / "release").symlink_to(build)
     env = dict(os.environ, PATH=f"{mambosim.parent}:{os.environ['PATH']}")
 
