@@ -161,6 +161,34 @@ TEST(MetricTable, SummaryColumnsAreTheTablesSummaryMetrics) {
     EXPECT_EQ(std::stod(row[i]), Expected(r).at(header[i])) << header[i];
 }
 
+TEST(MetricTable, EstimatorSweepsAddTheEstimationMetricsInTableOrder) {
+  // A sweep that flies an estimator: the summary columns plus every estimation metric, in the
+  // table's order, each cell the report's own number; a run of it without an estimator: empty cells.
+  std::vector<std::string> want;
+  for (const MetricDef& m : MetricTable())
+    if (m.summary || m.group == MetricGroup::kEstimation) want.emplace_back(m.name);
+  std::vector<std::string> got;
+  for (const MetricDef* m : SummaryMetrics(true)) got.emplace_back(m->name);
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(SummaryMetrics(true).size(), SummaryMetrics().size() + 6);
+  for (const bool estimated : {true, false}) {
+    RunOutcome o;
+    o.status = "completed";
+    o.has_report = true;
+    o.report = DistinctReport(estimated);
+    std::vector<std::string> header, row;
+    SplitCsvLine(CsvLine(SummaryHeader({"p"}, true)), header);
+    SplitCsvLine(SummaryRow(3, {std::string("v")}, o, true), row);
+    ASSERT_EQ(header.size(), row.size());
+    for (std::size_t i = 3; i + 1 < header.size(); ++i) {
+      if (FindMetric(header[i])->group == MetricGroup::kEstimation && !estimated)
+        EXPECT_EQ(row[i], "") << header[i];
+      else
+        EXPECT_EQ(std::stod(row[i]), Expected(o.report).at(header[i])) << header[i];
+    }
+  }
+}
+
 TEST(MetricTable, TheDocumentationDocumentsEveryMetric) {
   // docs/outputs.md's metrics table is where a user looks a name up: every metric has its row.
   std::ifstream in(std::string(MAMBOSIM_SOURCE_DIR) + "/docs/outputs.md");

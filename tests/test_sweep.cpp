@@ -12,8 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <mambosim/sweep/baseline.h>
+#include <mambosim/sweep/journal.h>
 #include <mambosim/sweep/merge.h>
 #include <mambosim/sweep/runner.h>
+#include <mambosim/sweep/stats.h>
 #include <mambosim/sweep/summary.h>
 #include <mambosim/sweep/sweep.h>
 #include "test_helpers.h"
@@ -523,6 +525,134 @@ TEST_F(SweepTest, MoreSamplesResumeAFinishedMonteCarlo) {
   std::string other = with(6);
   other.replace(other.find("0.01"), 4, "0.02");
   EXPECT_THROW(RunSweep(LoadSweep(WriteSweep(other, "mc3.yaml")), resume), std::runtime_error);
+}
+
+TEST_F(SweepTest, EstimatorSweepsCarryTheEstimationMetrics) {
+  // GIVEN a sweep whose second grid value switches the Simulink estimator on (the probe flies the
+  // first, truth: the other value is probed too), × 2 controller gains
+  const SweepSpec spec = LoadSweep(WriteSweep("grid:\n  estimator.type: [truth, simulink]\n"
+                                              "  controller.gains.xy.p: [0.2, 0.24]\n"));
+  bool estimation = false;
+  CheckSweepParameters(spec, {MAMBOSIM_SOURCE_DIR}, &estimation);
+  EXPECT_TRUE(estimation);
+  // WHEN it is flown
+  const SweepOutcome whole = RunSweep(spec, Options("est"));
+  ASSERT_TRUE(whole.AllCompleted());
+  // THEN every row has the estimation columns: empty for the truth runs, the estimate's error
+  // (metrics.json's numbers) for the estimator's
+  std::istringstream in(ReadFile(whole.summary_path));
+  std::string line;
+  std::vector<std::string> header, f;
+  std::getline(in, line);
+  SplitCsvLine(line, header);
+  EXPECT_EQ(header, SummaryHeader({"estimator.type", "controller.gains.xy.p"}, true));
+  const std::size_t col = static_cast<std::size_t>(
+      std::find(header.begin(), header.end(), "estimation_rmse_position_3d_m") - header.begin());
+  ASSERT_LT(col, header.size());
+  int estimated = 0;
+  while (std::getline(in, line)) {
+    ASSERT_TRUE(SplitCsvLine(line, f));
+    ASSERT_EQ(f.size(), header.size());
+    if (f[1] == "truth") {
+      EXPECT_EQ(f[col], "") << line;
+    } else {
+      const double v = std::stod(f[col]);
+      EXPECT_GT(v, 1e-5) << line;  // the estimate is not the truth …
+      EXPECT_LT(v, 0.5) << line;   // … but near it
+      ++estimated;
+    }
+  }
+  EXPECT_EQ(estimated, 2);
+  // The same numbers as a single run's metrics.json (the metric table's, one vocabulary).
+  LoadOptions lo;
+  lo.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  lo.overrides = {"estimator.type=simulink", "controller.gains.xy.p=0.2"};
+  const RunOutcome one = ExecuteRun((dir_ / "base.yaml").string(), lo);
+  EXPECT_NE(ReadFile(whole.summary_path).find(SummaryRow(2, {std::string("simulink"), std::string("0.2")}, one, true)),
+            std::string::npos);
+
+  // Shards merge into the same summary byte for byte; a crashed sweep resumes to it.
+  std::vector<std::string> shards;
+  for (int k = 1; k <= 2; ++k) {
+    SweepOptions o = Options("est" + std::to_string(k));
+    o.shard = ParseShard(std::to_string(k) + "/2");
+    RunSweep(spec, o);
+    shards.push_back(o.out_dir);
+  }
+  EXPECT_EQ(ReadFile(whole.summary_path), ReadFile(MergeSweeps(shards, (dir_ / "est_merged").string()).summary_path));
+  const fs::path crashed = dir_ / "est_crashed";
+  fs::create_directories(crashed);
+  fs::copy_file(dir_ / "est" / "sweep.json", crashed / "sweep.json");
+  {
+    std::istringstream j(ReadFile(dir_ / "est" / "journal.csv"));
+    std::string h, r1;
+    std::getline(j, h);
+    std::getline(j, r1);
+    std::ofstream(crashed / "journal.csv") << h << "\n" << r1 << "\n";
+  }
+  SweepOptions o = Options("est_crashed");
+  o.resume = true;
+  const SweepOutcome r = RunSweep(spec, o);
+  EXPECT_EQ(r.skipped, 1);
+  EXPECT_EQ(r.ran, 3);
+  EXPECT_EQ(ReadFile(whole.summary_path), ReadFile(r.summary_path));
+
+  // stats aggregates the estimation metric: only the estimator's runs have a value.
+  const SweepStats st = ComputeSweepStats((dir_ / "est").string(), {"estimator.type"}, "estimation_rmse_position_3d_m");
+  ASSERT_EQ(st.groups.size(), 2u);
+  for (const auto& g : st.groups)
+    EXPECT_EQ(g.metrics.at("estimation_rmse_position_3d_m").n, g.values[0] == "truth" ? 0 : 2);
+
+  // A sweep directory written without those columns (a version before them) is refused by
+  // --resume, and by merge with this sweep's shards, naming why.
+  fs::create_directories(dir_ / "old");
+  std::string json = ReadFile(dir_ / "est1" / "sweep.json");
+  for (const MetricDef* m : SummaryMetrics(true))
+    if (m->group == MetricGroup::kEstimation) {
+      const std::string cell = std::string("    \"") + m->name + "\",\n";
+      ASSERT_NE(json.find(cell), std::string::npos);
+      json.erase(json.find(cell), cell.size());
+    }
+  std::ofstream(dir_ / "old" / "sweep.json") << json;
+  std::ofstream(dir_ / "old" / "journal.csv") << JournalHeader({"estimator.type", "controller.gains.xy.p"}) << "\n";
+  try {
+    MergeSweeps({shards[1], (dir_ / "old").string()}, (dir_ / "mixed").string());
+    ADD_FAILURE() << "merged shards with different columns";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "columns");
+    EXPECT_NE(std::string(e.what()).find("estimation metrics"), std::string::npos) << e.what();
+  }
+  SweepOptions old = Options("old");
+  old.resume = true;
+  old.shard = ParseShard("1/2");
+  try {
+    RunSweep(spec, old);
+    ADD_FAILURE() << "resumed a sweep directory with other columns";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("estimation metrics"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SweepTest, NominalSweepsHaveNoEstimationColumns) {
+  // A sweep of the truth state (no `estimator:` section; estimator keys other than the type are
+  // refused with it): the columns of a sweep before the estimation metrics existed.
+  const SweepSpec spec = LoadSweep(WriteSweep("grid:\n  controller.gains.xy.p: [0.2, 0.24]\n"));
+  bool estimation = true;
+  CheckSweepParameters(spec, {MAMBOSIM_SOURCE_DIR}, &estimation);
+  EXPECT_FALSE(estimation);
+  const SweepOutcome o = RunSweep(spec, Options("nominal"));
+  std::istringstream in(ReadFile(o.summary_path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, CsvLine(SummaryHeader({"controller.gains.xy.p"})));
+  EXPECT_EQ(line.find("estimation"), std::string::npos);
+  // stats names why the metric is not there.
+  try {
+    ComputeSweepStats(o.summary_path.substr(0, o.summary_path.rfind('/')), {}, "estimation_rmse_position_3d_m");
+    ADD_FAILURE() << "ranked by a column the sweep does not have";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fly an estimator"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

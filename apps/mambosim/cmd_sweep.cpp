@@ -282,7 +282,7 @@ void AddSweepCommands(CLI::App& app) {
     if (metrics.empty()) metrics = {"rmse_position_3d_m", "max_position_error_m", "saturation_fraction"};
     for (const auto& m : metrics)
       if (std::find(s.metrics.begin(), s.metrics.end(), m) == s.metrics.end())
-        throw ConfigError("--metric", 0, m, UnknownMetricMessage(m, s.metrics));
+        throw ConfigError("--metric", 0, m, MissingSummaryMetricMessage(m, s.metrics));
     if (st->json) fmt::print("{}", StatsJson(s, metrics));
     else PrintStatsTable(s, metrics);
   });

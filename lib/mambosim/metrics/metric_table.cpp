@@ -113,14 +113,15 @@ const MetricDef* FindMetric(std::string_view name) {
   return nullptr;
 }
 
-const std::vector<const MetricDef*>& SummaryMetrics() {
-  static const std::vector<const MetricDef*> kSummary = [] {
+const std::vector<const MetricDef*>& SummaryMetrics(bool estimation) {
+  static const auto kSummary = [](bool with_estimation) {
     std::vector<const MetricDef*> v;
     for (const auto& m : kTable)
-      if (m.summary) v.push_back(&m);
+      if (m.summary || (with_estimation && m.group == MetricGroup::kEstimation)) v.push_back(&m);
     return v;
-  }();
-  return kSummary;
+  };
+  static const std::vector<const MetricDef*> kNominal = kSummary(false), kEstimated = kSummary(true);
+  return estimation ? kEstimated : kNominal;
 }
 
 const char* RenamedMetric(std::string_view old_name) {

@@ -36,7 +36,8 @@ struct MetricDef {
   const char* description;  // one line, for the README and error messages
   MetricGroup group;
   bool integer;             // a count: written without a decimal point
-  bool summary;             // a summary.csv column, so also usable by stats, tune and sweeps
+  bool summary;             // a summary.csv column of every sweep, so also usable by stats, tune and sweeps
+                            // (the kEstimation metrics are columns of the sweeps that fly an estimator)
   bool statistics;          // stats aggregates it over runs (not `samples`, a property of the window)
   bool compare;             // a row of `mambosim compare`
   bool headline;            // printed by `mambosim run`
@@ -50,8 +51,10 @@ const std::vector<MetricDef>& MetricTable();
 /// The metric called `name`, or nullptr.
 const MetricDef* FindMetric(std::string_view name);
 
-/// The summary.csv metric columns, in order (MetricTable() entries with `summary`).
-const std::vector<const MetricDef*>& SummaryMetrics();
+/// The summary.csv metric columns, in table order: the MetricTable() entries with `summary`, and
+/// with `estimation` (a sweep whose runs fly an estimator: SweepFliesEstimator) the kEstimation
+/// metrics too. Without it the columns are exactly those of a sweep before estimation columns existed.
+const std::vector<const MetricDef*>& SummaryMetrics(bool estimation = false);
 
 /// The names metrics had before this version unified metrics.json's and summary.csv's (README
 /// "Renamed in this version"), → today's name; nullptr when `old_name` was never a metric name.

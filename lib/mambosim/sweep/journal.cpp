@@ -29,8 +29,8 @@ constexpr auto kSyncInterval = std::chrono::milliseconds(50);
 
 }  // namespace
 
-std::string JournalHeader(const std::vector<std::string>& parameters) {
-  return CsvLine(SummaryHeader(parameters)) + "," + kWallColumn;
+std::string JournalHeader(const std::vector<std::string>& parameters, bool estimation) {
+  return CsvLine(SummaryHeader(parameters, estimation)) + "," + kWallColumn;
 }
 
 Journal::Journal(std::string path, std::function<void()> prologue) : path_(std::move(path)) {

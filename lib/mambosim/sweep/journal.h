@@ -15,8 +15,9 @@
 
 namespace mambosim {
 
-/// The journal's first line for these parameter columns.
-std::string JournalHeader(const std::vector<std::string>& parameters);
+/// The journal's first line for these parameter columns (and the estimation metrics' columns with
+/// `estimation`: SummaryHeader).
+std::string JournalHeader(const std::vector<std::string>& parameters, bool estimation = false);
 
 /// Append-only journal with group commit: workers queue their finished rows and go on flying; a
 /// writer thread writes whatever is queued with one write() and makes it durable with fdatasync.

@@ -33,10 +33,16 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
       throw ConfigError(meta[i].path, 0, "fingerprint",
                         fmt::format("from a different sweep ({}, fingerprint {}) than {} ({}, fingerprint {})",
                                     meta[i].sweep_file, meta[i].fingerprint, dirs[0], ref.sweep_file, fingerprint));
+    // The same sweep flown by a version before summary.csv carried the estimation metrics.
+    if (meta[i].estimation != ref.estimation)
+      throw ConfigError(meta[i].path, 0, "columns",
+                        fmt::format("{} the estimation metrics and {} {} them: shards of one sweep flown by two "
+                                    "versions; fly the shard again",
+                                    meta[i].estimation ? "has" : "lacks", dirs[0], ref.estimation ? "has" : "lacks"));
   }
   const int total = ref.total_runs;
   const std::vector<std::string>& params = ref.parameters;
-  const std::string header = JournalHeader(params);
+  const std::string header = JournalHeader(params, ref.estimation);
 
   // Like sweep, merge never replaces another sweep's results: DIR may be new, or hold this very
   // sweep merged before (its rows are kept: re-merging after more shards finished, or after
@@ -46,7 +52,7 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   const fs::path out_json = fs::path(out_dir) / "sweep.json";
   if (fs::exists(out_json) || fs::exists(fs::path(out_dir) / "journal.csv")) {
     const SweepManifest was = ReadSweepManifest(out_dir);
-    if (was.fingerprint != fingerprint)
+    if (was.fingerprint != fingerprint || was.estimation != ref.estimation)
       throw ConfigError(out_json.string(), 0, "fingerprint",
                         fmt::format("--out holds a different sweep ({}, fingerprint {}; the shards are {}); merge "
                                     "does not replace it: choose another --out",
@@ -102,7 +108,7 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   std::string text = header + "\n";
   for (const auto& [id, line] : rows) text += line + "\n";
   WriteFileAtomic((fs::path(out_dir) / "journal.csv").string(), text, Durability::kSyncFileAndDirectory);
-  SweepOutcome o = WriteSummaryFiles(out_dir, params, rows);
+  SweepOutcome o = WriteSummaryFiles(out_dir, params, rows, ref.estimation);
   WriteStatsCsv(out_dir);
   o.total = o.selected = total;
   for (int id = 0; id < total; ++id)

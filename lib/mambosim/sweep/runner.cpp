@@ -23,7 +23,8 @@ namespace mambosim {
 namespace fs = std::filesystem;
 
 SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
-  const std::string resolved_probes = CheckSweepParameters(spec, options.search_dirs);
+  bool estimation = false;  // a run flies an estimator: summary.csv has the estimation metrics
+  const std::string resolved_probes = CheckSweepParameters(spec, options.search_dirs, &estimation);
   const std::vector<std::string> params = ParameterColumns(spec);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
   const std::string fingerprint = SweepFingerprint(spec, runs, resolved_probes);
@@ -33,7 +34,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const DirectoryLock lock(out.string());  // one sweep per directory; creates it
   const std::string journal_path = (out / "journal.csv").string();
   const std::string json_path = (out / "sweep.json").string();
-  const std::string header = JournalHeader(params);
+  const std::string header = JournalHeader(params, estimation);
 
   std::map<int, std::string> rows;
   if (fs::exists(journal_path) || fs::exists(json_path)) {
@@ -41,6 +42,12 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
       throw std::runtime_error(fmt::format("{} already holds sweep results; pass --resume to continue that sweep, "
                                            "or choose another --out", out.string()));
     const SweepManifest j = ReadSweepManifest(out.string());
+    if (j.estimation != estimation)
+      throw std::runtime_error(fmt::format(
+          "{} holds a sweep whose summary columns {} the estimation metrics, and this sweep's runs {}: it was flown "
+          "by a version that {} them; choose another --out",
+          out.string(), j.estimation ? "have" : "lack", estimation ? "fly an estimator" : "fly none",
+          j.estimation ? "wrote" : "did not write"));
     const Shard was = j.shard;
     if (was.index != options.shard.index || was.count != options.shard.count)
       throw std::runtime_error(fmt::format("{} holds shard {}/{}, not {}/{}", out.string(), was.index, was.count,
@@ -96,7 +103,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   }
   // The journal's directory sync makes sweep.json's entry durable too. The journal is rewritten
   // with only its complete rows, so appends never continue a cut line.
-  std::string sweep_json = SweepJsonText(spec, params, runs, fingerprint, base_fingerprint, options.shard);
+  std::string sweep_json = SweepJsonText(spec, params, runs, fingerprint, base_fingerprint, options.shard, estimation);
   std::string journal_text = header + "\n";
   for (const auto& [id, line] : rows) journal_text += line + "\n";
   auto write_files = [json_path, journal_path, sweep_json = std::move(sweep_json),
@@ -131,7 +138,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
           const RunOutcome outcome =
               ExecuteRun(spec.scenario, RunLoadOptions(spec, params, run, options.search_dirs), save_dir, &loader);
           const std::string wall = outcome.has_report ? FormatNumber(outcome.report.wall_time) : "";
-          journal.Append(SummaryRow(run.id, run.values, outcome) + "," + wall + "\n");
+          journal.Append(SummaryRow(run.id, run.values, outcome, estimation) + "," + wall + "\n");
           if (!RanToEnd(outcome.status)) ++failed;
           ++done;
         },
@@ -150,7 +157,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   std::map<int, std::string> final_rows;
   for (auto& [id, line] : ReadJournal(journal_path, header, total))
     if (options.shard.Contains(id)) final_rows.emplace(id, std::move(line));
-  const SweepOutcome s = WriteSummaryFiles(out.string(), params, final_rows);
+  const SweepOutcome s = WriteSummaryFiles(out.string(), params, final_rows, estimation);
   o.rows = s.rows;
   o.completed = s.completed;
   o.statuses = s.statuses;

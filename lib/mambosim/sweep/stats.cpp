@@ -213,7 +213,8 @@ SummaryTable ReadSummaryTable(const std::string& dir) {
       throw ConfigError(t.path, 1, h,
                         fmt::format("written before this version's metric renames ({} is now {}): fly the sweep again",
                                     h, now));
-  for (const MetricDef* m : SummaryMetrics())
+  // The estimation metrics are columns of the sweeps that fly an estimator.
+  for (const MetricDef* m : SummaryMetrics(true))
     if (m->statistics && t.Column(m->name) < header.size()) t.metrics.emplace_back(m->name);
   std::vector<std::string> f;
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -223,6 +224,14 @@ SummaryTable ReadSummaryTable(const std::string& dir) {
     t.rows.push_back(f);
   }
   return t;
+}
+
+std::string MissingSummaryMetricMessage(const std::string& name, const std::vector<std::string>& known) {
+  const MetricDef* m = FindMetric(name);
+  if (m && m->group == MetricGroup::kEstimation && m->statistics)
+    return "a summary.csv column only of sweeps whose runs fly an estimator (estimator.type other than truth); "
+           "this sweep's runs fly none";
+  return UnknownMetricMessage(name, known);
 }
 
 std::size_t SummaryTable::Column(const std::string& column) const {
@@ -248,7 +257,7 @@ SweepStats ComputeSweepStats(const std::string& dir, std::vector<std::string> gr
   s.group_by = group_by;
   s.rank_metric = rank_metric.empty() ? kDefaultRankMetric : rank_metric;
   if (std::find(s.metrics.begin(), s.metrics.end(), s.rank_metric) == s.metrics.end())
-    throw ConfigError("--rank", 0, s.rank_metric, UnknownMetricMessage(s.rank_metric, s.metrics));
+    throw ConfigError("--rank", 0, s.rank_metric, MissingSummaryMetricMessage(s.rank_metric, s.metrics));
 
   struct Acc {
     GroupStats g;
@@ -440,7 +449,7 @@ PairedStats ComputePairedStats(const std::string& dir, const std::string& column
   if (a == b) throw ConfigError("--paired", 0, a, "compares a value with itself");
   for (const auto& m : metrics)
     if (std::find(t.metrics.begin(), t.metrics.end(), m) == t.metrics.end())
-      throw ConfigError("--metric", 0, m, UnknownMetricMessage(m, t.metrics));
+      throw ConfigError("--metric", 0, m, MissingSummaryMetricMessage(m, t.metrics));
   if (group_by.empty()) {
     for (const auto& g : DefaultGroupBy(t.has_grid_parameters ? t.grid_parameters : params))
       if (g != column) group_by.push_back(g);

@@ -71,6 +71,10 @@ struct SummaryTable {
 /// Read DIR/summary.csv and DIR/sweep.json. Throws ConfigError naming the file (and line).
 SummaryTable ReadSummaryTable(const std::string& dir);
 
+/// Why metric `name` is not among a summary's `known` metrics: UnknownMetricMessage, or, for an
+/// estimation metric, that summary.csv has it only when the sweep's runs fly an estimator.
+std::string MissingSummaryMetricMessage(const std::string& name, const std::vector<std::string>& known);
+
 /// The default grouping of a sweep: its grid parameters except seeds (a key ending in "seed").
 std::vector<std::string> DefaultGroupBy(const std::vector<std::string>& grid_parameters);
 

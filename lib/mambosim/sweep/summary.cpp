@@ -106,11 +106,11 @@ bool SplitCsvLine(const std::string& line, std::vector<std::string>& fields) {
   }
 }
 
-std::vector<std::string> SummaryHeader(const std::vector<std::string>& parameters) {
+std::vector<std::string> SummaryHeader(const std::vector<std::string>& parameters, bool estimation) {
   std::vector<std::string> h{"run_id"};
   h.insert(h.end(), parameters.begin(), parameters.end());
   h.emplace_back("status");
-  for (const MetricDef* m : SummaryMetrics()) h.emplace_back(m->name);
+  for (const MetricDef* m : SummaryMetrics(estimation)) h.emplace_back(m->name);
   h.emplace_back("message");
   return h;
 }
@@ -124,12 +124,17 @@ std::string CsvLine(const std::vector<std::string>& fields) {
   return s;
 }
 
-std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& values, const RunOutcome& outcome) {
+std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& values, const RunOutcome& outcome,
+                       bool estimation) {
   std::vector<std::string> f{std::to_string(id)};
   for (const auto& v : values) f.push_back(v.value_or(""));
   f.push_back(outcome.status);
-  for (const MetricDef* m : SummaryMetrics())
-    f.push_back(outcome.has_report ? FormatNumber(m->get(Numbers(outcome.report)), m->integer) : "");
+  for (const MetricDef* m : SummaryMetrics(estimation)) {
+    // A run without an estimator in the loop has no estimation error (not a zero one).
+    const bool measured =
+        outcome.has_report && (m->group != MetricGroup::kEstimation || outcome.report.estimation);
+    f.push_back(measured ? FormatNumber(m->get(Numbers(outcome.report)), m->integer) : "");
+  }
   std::string msg = outcome.message;
   for (char& c : msg)
     if (c == '\n' || c == '\r') c = ' ';
@@ -138,9 +143,9 @@ std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& va
 }
 
 SweepOutcome WriteSummaryFiles(const std::string& out_dir, const std::vector<std::string>& params,
-                               const std::map<int, std::string>& rows) {
+                               const std::map<int, std::string>& rows, bool estimation) {
   SweepOutcome o;
-  std::string summary = CsvLine(SummaryHeader(params)) + "\n";
+  std::string summary = CsvLine(SummaryHeader(params, estimation)) + "\n";
   std::string timing = fmt::format("run_id,{}\n", kWallColumn);
   std::vector<std::string> fields;
   const std::size_t status_col = StatusColumn(params);

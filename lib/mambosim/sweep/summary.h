@@ -45,14 +45,18 @@ std::string CsvField(const std::string& s);
 /// Split one CSV line into fields (quotes removed). False if the line is malformed.
 bool SplitCsvLine(const std::string& line, std::vector<std::string>& fields);
 
-/// summary.csv columns: run_id, every parameter, status, the metric columns (SummaryMetrics()), message.
-std::vector<std::string> SummaryHeader(const std::vector<std::string>& parameters);
+/// summary.csv columns: run_id, every parameter, status, the metric columns, message. The metric
+/// columns are SummaryMetrics(estimation): with `estimation` (the sweep flies an estimator,
+/// SweepFliesEstimator) the estimation metrics are columns too.
+std::vector<std::string> SummaryHeader(const std::vector<std::string>& parameters, bool estimation = false);
 
 /// Index of the status column in a summary row.
 inline std::size_t StatusColumn(const std::vector<std::string>& parameters) { return 1 + parameters.size(); }
 
-/// One summary.csv row (no line break); a message loses its line breaks.
-std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& values, const RunOutcome& outcome);
+/// One summary.csv row (no line break); a message loses its line breaks. With `estimation` the
+/// estimation metrics' cells too (empty for a run without an estimator in the loop).
+std::string SummaryRow(int id, const std::vector<std::optional<std::string>>& values, const RunOutcome& outcome,
+                       bool estimation = false);
 
 /// Join fields with commas, each quoted as needed.
 std::string CsvLine(const std::vector<std::string>& fields);
@@ -77,8 +81,9 @@ struct SweepOutcome {
 };
 
 /// OUT_DIR/summary.csv and OUT_DIR/timing.csv from journal rows (by run id, each ending in its
-/// wall time); rows, completed, statuses and summary_path of the outcome filled in.
+/// wall time); rows, completed, statuses and summary_path of the outcome filled in. `estimation`:
+/// the rows carry the estimation metrics (SummaryHeader).
 SweepOutcome WriteSummaryFiles(const std::string& out_dir, const std::vector<std::string>& parameters,
-                               const std::map<int, std::string>& rows);
+                               const std::map<int, std::string>& rows, bool estimation = false);
 
 }  // namespace mambosim

@@ -466,8 +466,14 @@ LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>
   return lo;
 }
 
-std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs) {
+std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs,
+                                 bool* flies_estimator) {
   const std::vector<std::string> cols = ParameterColumns(spec);
+  auto column = [&cols](const std::string& key) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), key) - cols.begin());
+  };
+  auto estimated = [](const ScenarioConfig& c) { return c.sim.estimator.type != EstimatorType::kTruth; };
+  if (flies_estimator) *flies_estimator = false;
   std::string resolved;
   std::vector<GridBlock> blocks = spec.grid;
   if (blocks.empty()) blocks.emplace_back();
@@ -476,18 +482,20 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
     probe.values.resize(cols.size());
     std::vector<std::pair<std::string, int>> lines;  // key → line, for this probe
     for (const auto& g : block.parameters) {
-      probe.values[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), g.key) - cols.begin())] = g.values.front();
+      probe.values[column(g.key)] = g.values.front();
       lines.emplace_back(g.key, g.line);
     }
     for (const auto& p : spec.random) {
-      probe.values[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), p.key) - cols.begin())] = FirstValue(p);
+      probe.values[column(p.key)] = FirstValue(p);
       lines.emplace_back(p.key, p.line);
     }
     for (std::size_t i = 0; i < spec.overrides.size(); ++i)
       lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
     const LoadOptions lo = RunLoadOptions(spec, cols, probe, search_dirs);
     try {
-      resolved += ResolvedYaml(LoadScenario(spec.scenario, lo).config());
+      const Scenario loaded = LoadScenario(spec.scenario, lo);
+      resolved += ResolvedYaml(loaded.config());
+      if (flies_estimator && estimated(loaded.config())) *flies_estimator = true;
     } catch (const ConfigError& e) {
       // Which sweep entry caused it: overrides name themselves ("--set key=value"); an error in
       // the controller file (a plugin that does not load) is the controller entry's.
@@ -508,6 +516,26 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
       }
       throw ConfigError(spec.file, line, at, fmt::format("rejected by the base scenario {}: {}", spec.scenario, e.what()));
     }
+    // The probe flies each parameter's first value. A key under `estimator` may switch the
+    // estimator on at another of its values (a grid value, a choice): those are probed too (not
+    // part of the fingerprint; a value the scenario rejects is that run's config_error).
+    if (!flies_estimator || *flies_estimator) continue;
+    auto under_estimator = [](const std::string& key) { return key == "estimator" || key.rfind("estimator.", 0) == 0; };
+    auto try_value = [&](const std::string& key, const std::string& value) {
+      SweepRun other = probe;
+      other.values[column(key)] = value;
+      try {
+        if (estimated(LoadScenario(spec.scenario, RunLoadOptions(spec, cols, other, search_dirs)).config()))
+          *flies_estimator = true;
+      } catch (const ConfigError&) {
+      }
+    };
+    for (const auto& g : block.parameters)
+      if (under_estimator(g.key))
+        for (std::size_t v = 1; v < g.values.size() && !*flies_estimator; ++v) try_value(g.key, g.values[v]);
+    for (const auto& p : spec.random)
+      if (under_estimator(p.key) && p.distribution == Distribution::kChoice)
+        for (std::size_t v = 1; v < p.choices.size() && !*flies_estimator; ++v) try_value(p.key, p.choices[v]);
   }
   return resolved;
 }

@@ -105,7 +105,11 @@ LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>
 /// each parameter (uniform: lo, normal: mean, integer: lo, choice: the first). A ConfigError is
 /// re-thrown naming the sweep file and the line of the parameter it concerns. Returns the resolved
 /// configurations of these probes (ResolvedYaml, concatenated), for SweepFingerprint.
-std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs);
+/// `flies_estimator`, when given, is set when a run of the sweep flies an estimator (a probe does,
+/// or another value of a grid or choice parameter under `estimator` switches one on): then its
+/// summary.csv carries the estimation metrics (SummaryHeader), empty in the rows of runs without one.
+std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::string>& search_dirs,
+                                 bool* flies_estimator = nullptr);
 
 /// Stable hash of what the sweep computes: every run's controller and overrides, and the resolved
 /// probe configurations from CheckSweepParameters (so editing the scenario, the vehicle or a

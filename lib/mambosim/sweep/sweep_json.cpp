@@ -40,7 +40,7 @@ std::string RunKey(const std::string& controller, const std::vector<std::string>
 
 std::string SweepJsonText(const SweepSpec& spec, const std::vector<std::string>& parameters,
                           const std::vector<SweepRun>& runs, const std::string& fingerprint,
-                          const std::string& base_fingerprint, const Shard& shard) {
+                          const std::string& base_fingerprint, const Shard& shard, bool estimation) {
   nlohmann::ordered_json j;
   j["format"] = kFormat;
   j["name"] = spec.name;
@@ -51,7 +51,7 @@ std::string SweepJsonText(const SweepSpec& spec, const std::vector<std::string>&
   j["total_runs"] = runs.size();
   j["shard"] = {{"index", shard.index}, {"count", shard.count}};
   j["parameters"] = parameters;
-  j["columns"] = SummaryHeader(parameters);
+  j["columns"] = SummaryHeader(parameters, estimation);
   std::vector<std::string> grid_params, random_params;
   for (const auto& b : spec.grid)
     for (const auto& g : b.parameters)
@@ -98,6 +98,11 @@ SweepManifest ReadSweepManifest(const std::string& dir) {
   if (!j.contains("columns") || !IsStringArray(j["columns"]) || j["columns"].size() < fixed || j["columns"][0] != "run_id")
     bad("columns", "the summary.csv columns (run_id, parameters, status, metrics, message)");
   const auto columns = j["columns"].get<std::vector<std::string>>();
+  // The estimation metrics are columns of a sweep that flies an estimator (all of them, or none).
+  m.estimation = std::any_of(columns.begin(), columns.end(), [](const std::string& c) {
+    const MetricDef* d = FindMetric(c);
+    return d && d->group == MetricGroup::kEstimation;
+  });
   for (const auto& c : columns)
     if (const char* now = RenamedMetric(c))
       bad("columns", fmt::format("this version's metric names (written before the renames: {} is now {}; "
@@ -105,7 +110,7 @@ SweepManifest ReadSweepManifest(const std::string& dir) {
   if (j.contains("parameters")) {
     if (!IsStringArray(j["parameters"])) bad("parameters", "a list of parameter names");
     m.parameters = j["parameters"].get<std::vector<std::string>>();
-    if (SummaryHeader(m.parameters) != columns)
+    if (SummaryHeader(m.parameters, m.estimation) != columns)
       bad("columns", "the summary.csv columns of its \"parameters\" (run_id, parameters, status, metrics, message)");
   } else {
     // Written before sweep.json stored its parameters: they sit between run_id and status.

@@ -26,6 +26,7 @@ struct SweepManifest {
   int total_runs = 0;
   Shard shard;
   std::vector<std::string> parameters;  // the parameter columns of summary.csv, in order
+  bool estimation = false;              // its columns hold the estimation metrics (SummaryHeader)
   bool has_runs = false;
   std::vector<ManifestRun> runs;
 };
@@ -33,10 +34,11 @@ struct SweepManifest {
 /// A run's identity across sweep versions: its controller and overrides.
 std::string RunKey(const std::string& controller, const std::vector<std::string>& overrides);
 
-/// The sweep.json text of (the shard of) a sweep whose parameter columns are `parameters`.
+/// The sweep.json text of (the shard of) a sweep whose parameter columns are `parameters` (and
+/// whose summary holds the estimation metrics with `estimation`).
 std::string SweepJsonText(const SweepSpec& spec, const std::vector<std::string>& parameters,
                           const std::vector<SweepRun>& runs, const std::string& fingerprint,
-                          const std::string& base_fingerprint, const Shard& shard);
+                          const std::string& base_fingerprint, const Shard& shard, bool estimation = false);
 
 /// DIR/sweep.json, checked: a missing, malformed or foreign file is a ConfigError naming the key.
 /// A sweep.json written before the parameter list was stored (no "parameters") has its parameters
