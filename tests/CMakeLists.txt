@@ -130,6 +130,13 @@ add_test(NAME plot_figures
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_figures)
 set_tests_properties(plot_figures PROPERTIES LABELS io)
 
+# scripts/animate.py: an MP4 and a GIF of two real runs, read back with ffprobe (codec, frames,
+# size, duration) and decoded (not blank, both runs' colours, the vehicles moving; animate_check.py).
+add_test(NAME animate_movie
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/animate_check.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/animate_movie)
+set_tests_properties(animate_movie PROPERTIES LABELS io SKIP_RETURN_CODE 77)
+
 # The documentation site: mkdocs build --strict over docs/ (no broken link, no page missing from the
 # nav; tests/docs_site.sh). Skipped without Debian's mkdocs, except under CI=true.
 add_test(NAME docs_site COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_site.sh ${PROJECT_SOURCE_DIR}
