@@ -170,16 +170,22 @@ TEST_F(LockTest, SecondWriterIsRefusedUntilTheFirstReleases) {
 
 TEST_F(LockTest, StaleTemporariesOfDeadProcessesAreRemoved) {
   // pid 999999999 exceeds any pid_max (at most 2²² on Linux): that process cannot exist.
-  const fs::path dead = dir_ / "timeseries.csv.tmp.999999999";
-  const fs::path live = dir_ / ("metrics.json.tmp." + std::to_string(::getppid()));
-  const fs::path own = dir_ / ("resolved.yaml.tmp." + std::to_string(::getpid()));
+  const std::string tmp = kTemporaryMarker;
+  const fs::path dead = dir_ / ("timeseries.csv" + tmp + "999999999");
+  const fs::path live = dir_ / ("metrics.json" + tmp + std::to_string(::getppid()));
+  const fs::path own = dir_ / ("resolved.yaml" + tmp + std::to_string(::getpid()));
   const fs::path other = dir_ / "notes.tmp.txt";
-  for (const auto& p : {dead, live, own, other}) std::ofstream(p) << "partial";
+  // A user's file that merely looks like "NAME.tmp.PID" of a dead process: not this program's.
+  const fs::path users = dir_ / "thesis.tmp.2024";
+  const fs::path users_dead = dir_ / "thesis.tmp.999999999";
+  for (const auto& p : {dead, live, own, other, users, users_dead}) std::ofstream(p) << "partial";
   EXPECT_EQ(RemoveStaleTemporaries(dir_.string()), 1);
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(own));
   EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(users));
+  EXPECT_TRUE(fs::exists(users_dead));
 }
 
 class InterruptTest : public testing::TempDirTest {

@@ -46,29 +46,29 @@ void PrintGains(const Scenario& scenario, bool json) {
       j["poles"].push_back({g.closed_loop_poles[i].real(), g.closed_loop_poles[i].imag()});
     j["stable"] = g.stable;
     j["care_residual"] = g.care_residual;
-    fmt::print("{}\n", j.dump(2));
+    PrintOutput("{}\n", j.dump(2));
     return;
   }
-  fmt::print("TG-ELQR hover gain K ({}x{}), u = u_ref - K x~   [controller {}]\n", g.K.rows(), g.K.cols(),
+  PrintOutput("TG-ELQR hover gain K ({}x{}), u = u_ref - K x~   [controller {}]\n", g.K.rows(), g.K.cols(),
              c.controller.name);
-  fmt::print("{:>6}", "");
+  PrintOutput("{:>6}", "");
   const char* names[] = {"dp_x", "dp_y", "dp_z", "dv_x", "dv_y", "dv_z", "dth_x", "dth_y", "dth_z", "xi_x", "xi_y", "xi_z"};
-  for (int k = 0; k < g.K.cols(); ++k) fmt::print("{:>11}", names[k]);
-  fmt::print("\n");
+  for (int k = 0; k < g.K.cols(); ++k) PrintOutput("{:>11}", names[k]);
+  PrintOutput("\n");
   const char* rows[] = {"dF", "dp", "dq", "dr"};
   for (int r = 0; r < g.K.rows(); ++r) {
-    fmt::print("{:>6}", rows[r]);
+    PrintOutput("{:>6}", rows[r]);
     // Entries below 1e-12·max are round-off of structural zeros: shown as 0.
     for (int k = 0; k < g.K.cols(); ++k)
-      fmt::print("{:>11.4g}", std::abs(g.K(r, k)) < 1e-12 * g.K.cwiseAbs().maxCoeff() ? 0.0 : g.K(r, k));
-    fmt::print("\n");
+      PrintOutput("{:>11.4g}", std::abs(g.K(r, k)) < 1e-12 * g.K.cwiseAbs().maxCoeff() ? 0.0 : g.K(r, k));
+    PrintOutput("\n");
   }
-  fmt::print("closed-loop poles (rad/s):\n");
+  PrintOutput("closed-loop poles (rad/s):\n");
   for (int i = 0; i < g.closed_loop_poles.size(); ++i) {
     const auto p = g.closed_loop_poles[i];
-    fmt::print("  {:>10.4f} {} {:.4f}i\n", p.real(), p.imag() < 0 ? "-" : "+", std::abs(p.imag()));
+    PrintOutput("  {:>10.4f} {} {:.4f}i\n", p.real(), p.imag() < 0 ? "-" : "+", std::abs(p.imag()));
   }
-  fmt::print("stable: {}   (CARE residual {:.2e})\n", g.stable ? "yes" : "NO", g.care_residual);
+  PrintOutput("stable: {}   (CARE residual {:.2e})\n", g.stable ? "yes" : "NO", g.care_residual);
 }
 
 void WriteReference(const Scenario& scenario, const std::string& out_dir) {
@@ -108,7 +108,7 @@ void WriteReference(const Scenario& scenario, const std::string& out_dir) {
     j["yaw"] = w->UnwrappedYaws();
     WriteFileAtomic((fs::path(out_dir) / "reference.json").string(), j.dump(2) + "\n");
   }
-  fmt::print("{}: {} samples of the {} reference over {} s → {}/reference.csv{}\n", c.name, n + 1, ref.Name(),
+  PrintOutput("{}: {} samples of the {} reference over {} s → {}/reference.csv{}\n", c.name, n + 1, ref.Name(),
              c.sim.duration, out_dir, dynamic_cast<const WaypointReference*>(&ref) ? " (+ reference.json)" : "");
 }
 

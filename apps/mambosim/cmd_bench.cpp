@@ -110,20 +110,20 @@ nlohmann::ordered_json ToJson(const BenchResult& b) {
 
 void PrintText(const BenchResult& b, int warmup) {
   auto ms = [](double s) { return 1e3 * s; };
-  fmt::print("{} / {}: {:g} s simulated, {}, {} repeats after {} warm-up\n", b.scenario, b.controller,
+  PrintOutput("{} / {}: {:g} s simulated, {}, {} repeats after {} warm-up\n", b.scenario, b.controller,
              b.simulated_time, b.status, b.repeats, warmup);
-  fmt::print("  simulate       median {:8.2f} ms  min {:8.2f}  max {:8.2f}   real-time factor {:.0f}x\n",
+  PrintOutput("  simulate       median {:8.2f} ms  min {:8.2f}  max {:8.2f}   real-time factor {:.0f}x\n",
              ms(b.simulate.median), ms(b.simulate.min), ms(b.simulate.max), b.simulated_time / b.simulate.median);
-  fmt::print("  write outputs  median {:8.2f} ms  min {:8.2f}  max {:8.2f}   (timeseries.csv {:.2f} MB + metrics.json"
+  PrintOutput("  write outputs  median {:8.2f} ms  min {:8.2f}  max {:8.2f}   (timeseries.csv {:.2f} MB + metrics.json"
              " + resolved.yaml)\n",
              ms(b.write.median), ms(b.write.min), ms(b.write.max), static_cast<double>(b.timeseries_bytes) / 1e6);
-  fmt::print("  load config    median {:8.2f} ms  min {:8.2f}  max {:8.2f}\n", ms(b.load.median), ms(b.load.min),
+  PrintOutput("  load config    median {:8.2f} ms  min {:8.2f}  max {:8.2f}\n", ms(b.load.median), ms(b.load.min),
              ms(b.load.max));
-  fmt::print("  run, streamed  median {:8.2f} ms  min {:8.2f}  max {:8.2f}   real-time factor {:.0f}x (as `mambosim run`"
+  PrintOutput("  run, streamed  median {:8.2f} ms  min {:8.2f}  max {:8.2f}   real-time factor {:.0f}x (as `mambosim run`"
              " after loading)\n",
              ms(b.streamed.median), ms(b.streamed.min), ms(b.streamed.max), b.simulated_time / b.streamed.median);
   const double sim_s = std::max(b.simulated_time, 1e-300);
-  fmt::print("  CVODE          {:.0f} steps, {:.0f} RHS evaluations per simulated second ({} steps, {} RHS in total)\n",
+  PrintOutput("  CVODE          {:.0f} steps, {:.0f} RHS evaluations per simulated second ({} steps, {} RHS in total)\n",
              static_cast<double>(b.steps) / sim_s, static_cast<double>(b.rhs_evals) / sim_s, b.steps, b.rhs_evals);
 }
 
@@ -190,7 +190,7 @@ void AddBenchCommands(CLI::App& app) {
       throw;
     }
     fs::remove_all(tmp);
-    if (a->json) fmt::print("{}\n", all.dump(2));
+    if (a->json) PrintOutput("{}\n", all.dump(2));
     ExitCode() = ok ? kExitOk : kExitRunFailed;
   });
 }

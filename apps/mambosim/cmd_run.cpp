@@ -23,9 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 
 void PrintSummary(const RunReport& r, const std::string& out_dir) {
-  fmt::print("{} / {}: {}{}\n", r.scenario, r.controller, ToString(r.status),
+  PrintOutput("{} / {}: {}{}\n", r.scenario, r.controller, ToString(r.status),
              r.message.empty() ? "" : " (" + r.message + ")");
-  fmt::print("  simulated {:.3f} s in {:.1f} ms ({:.0f}x real time), CVODE {} steps, {} RHS evaluations\n",
+  PrintOutput("  simulated {:.3f} s in {:.1f} ms ({:.0f}x real time), CVODE {} steps, {} RHS evaluations\n",
              r.simulated_time, 1e3 * r.wall_time, r.simulated_time / std::max(r.wall_time, 1e-12), r.cvode.steps,
              r.cvode.rhs_evals);
   // The table's headline metrics: "position RMSE 3-D 0.4545 m, max position error 0.6786 m, ...".
@@ -34,8 +34,8 @@ void PrintSummary(const RunReport& r, const std::string& out_dir) {
     if (m.headline)
       line += fmt::format("{}{} {}{}{}", line.empty() ? "" : ", ", m.label, FormatMetricCell(m, m.get(Numbers(r))),
                           *m.unit ? " " : "", m.unit);
-  fmt::print("  {}\n", line);
-  fmt::print("  outputs: {}/{{timeseries.csv,metrics.json,resolved.yaml}}\n", out_dir);
+  PrintOutput("  {}\n", line);
+  PrintOutput("  outputs: {}/{{timeseries.csv,metrics.json,resolved.yaml}}\n", out_dir);
 }
 
 /// One row of the compare table: a metric of metrics.json (the table's `compare` metrics), or the
@@ -124,12 +124,12 @@ void Compare(const std::vector<std::string>& dirs, std::vector<std::string> labe
   std::size_t longest = 0;
   for (const auto& l : labels) longest = std::max(longest, l.size());
   const int w = static_cast<int>(std::max<std::size_t>(16, longest + 2));
-  fmt::print("{:<30}", "metric");
-  for (const auto& l : labels) fmt::print("{:>{}}", l, w);
-  if (m.size() == 2) fmt::print("{:>{}}", "ratio", w);
-  fmt::print("\n{:<30}", "status");
-  for (const auto& r : m) fmt::print("{:>{}}", r.status, w);
-  fmt::print("\n");
+  PrintOutput("{:<30}", "metric");
+  for (const auto& l : labels) PrintOutput("{:>{}}", l, w);
+  if (m.size() == 2) PrintOutput("{:>{}}", "ratio", w);
+  PrintOutput("\n{:<30}", "status");
+  for (const auto& r : m) PrintOutput("{:>{}}", r.status, w);
+  PrintOutput("\n");
   const auto& rows = CompareRows();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     // The estimation metrics only when an estimator was in the loop of some run (null otherwise).
@@ -137,15 +137,15 @@ void Compare(const std::vector<std::string>& dirs, std::vector<std::string> labe
     if (def && def->group == MetricGroup::kEstimation &&
         std::none_of(m.begin(), m.end(), [&](const ComparedRun& r) { return std::isfinite(r.values[i]); }))
       continue;
-    fmt::print("{:<30}", rows[i].label);
+    PrintOutput("{:<30}", rows[i].label);
     for (const auto& r : m)  // a run without an estimator has no estimation metric: "-"
-      fmt::print("{:>{}}", def && def->group == MetricGroup::kEstimation && !std::isfinite(r.values[i])
+      PrintOutput("{:>{}}", def && def->group == MetricGroup::kEstimation && !std::isfinite(r.values[i])
                                ? std::string("-") : fmt::format("{:.{}g}", r.values[i], rows[i].digits), w);
     if (m.size() == 2) {
       const double a = m[0].values[i], b = m[1].values[i];
-      fmt::print("{:>{}}", std::isfinite(a / b) ? fmt::format("{:.3g}x", a / b) : std::string("-"), w);
+      PrintOutput("{:>{}}", std::isfinite(a / b) ? fmt::format("{:.3g}x", a / b) : std::string("-"), w);
     }
-    fmt::print("\n");
+    PrintOutput("\n");
   }
 }
 
@@ -186,7 +186,7 @@ void AddRunCommands(CLI::App& app) {
     for (const auto& s : val_args->scenarios) {
       const Scenario scenario = LoadScenario(s, MakeLoadOptions(val_args->common));
       const ScenarioConfig& c = scenario.config();
-      fmt::print("{}: ok ({} / {}, {} s)\n", s, c.name, c.controller.name, c.sim.duration);
+      PrintOutput("{}: ok ({} / {}, {} s)\n", s, c.name, c.controller.name, c.sim.duration);
     }
   });
 

@@ -56,13 +56,13 @@ void PrintRegressTable(const std::vector<BaselineCase>& cases, const std::vector
   for (const auto& c : cases) wc = std::max(wc, c.name.size());
   for (const auto& c : cases)
     for (const auto& m : c.metrics) wm = std::max(wm, m.name.size());
-  fmt::print("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  {}\n", "case", wc, "metric", wm, "baseline", "now",
+  PrintOutput("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  {}\n", "case", wc, "metric", wm, "baseline", "now",
              "delta", "tolerance", "result");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const CaseCheck& k = checks[i];
     const bool completed = RanToEnd(k.outcome.status);
     if (!completed) {
-      fmt::print("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  FAIL{} {}\n", cases[i].name, wc, "status", wm,
+      PrintOutput("{:<{}}  {:<{}}  {:>14}  {:>14}  {:>11}  {:>10}  FAIL{} {}\n", cases[i].name, wc, "status", wm,
                  "completed", k.outcome.status, "", "", update ? " (not updated)" : "", k.outcome.message);
     }
     for (std::size_t mi = 0; mi < k.metrics.size(); ++mi) {
@@ -79,7 +79,7 @@ void PrintRegressTable(const std::vector<BaselineCase>& cases, const std::vector
                                         : "FAIL (no baseline value; run regress --update)";
       const std::string tolerance =
           !m.baseline ? "—" : fmt::format("{}{:.3g}", one_sided ? "≤ +" : "±", m.allowed);
-      fmt::print("{:<{}}  {:<{}}  {}  {}  {}  {}  {}\n", cases[i].name, wc, m.metric, wm, PadLeft(Num(m.baseline), 14),
+      PrintOutput("{:<{}}  {:<{}}  {}  {}  {}  {}  {}\n", cases[i].name, wc, m.metric, wm, PadLeft(Num(m.baseline), 14),
                  PadLeft(Num(m.now), 14), PadLeft(delta, 11), PadLeft(tolerance, 10), result);
     }
   }
@@ -97,26 +97,26 @@ void PrintStatsTable(const SweepStats& s, const std::vector<std::string>& metric
     for (const auto& g : s.groups) w = std::max(w, g.values[c].size());
     width.push_back(w);
   }
-  fmt::print("{}: {} runs in {} groups; statistics over the completed runs; ranked by the fraction completed, "
+  PrintOutput("{}: {} runs in {} groups; statistics over the completed runs; ranked by the fraction completed, "
              "then the mean {} (lower is better)\n",
              s.name, s.runs, s.groups.size(), s.rank_metric);
   for (const auto& m : metrics) {
-    fmt::print("\n{}\n{:>4}", m, "rank");
-    for (std::size_t c = 0; c < s.group_by.size(); ++c) fmt::print("  {:<{}}", s.group_by[c], width[c]);
-    fmt::print("  {:>9}", "completed");
-    for (const char* h : {"mean", "±95% CI", "std", "min", "p5", "p50", "p95", "max", "CVaR95"}) fmt::print("  {:>10}", h);
-    fmt::print("  {}\n", "not completed: n, mean");
+    PrintOutput("\n{}\n{:>4}", m, "rank");
+    for (std::size_t c = 0; c < s.group_by.size(); ++c) PrintOutput("  {:<{}}", s.group_by[c], width[c]);
+    PrintOutput("  {:>9}", "completed");
+    for (const char* h : {"mean", "±95% CI", "std", "min", "p5", "p50", "p95", "max", "CVaR95"}) PrintOutput("  {:>10}", h);
+    PrintOutput("  {}\n", "not completed: n, mean");
     for (const std::size_t i : order) {
       const GroupStats& g = s.groups[i];
       const MetricStats& x = g.metrics.at(m);
-      fmt::print("{:>4}", g.rank);
-      for (std::size_t c = 0; c < s.group_by.size(); ++c) fmt::print("  {:<{}}", g.values[c], width[c]);
-      fmt::print("  {:>9}", fmt::format("{}/{}", g.completed, g.runs));
+      PrintOutput("{:>4}", g.rank);
+      for (std::size_t c = 0; c < s.group_by.size(); ++c) PrintOutput("  {:<{}}", g.values[c], width[c]);
+      PrintOutput("  {:>9}", fmt::format("{}/{}", g.completed, g.runs));
       const double half = x.ci95_high - x.mean;
-      for (double v : {x.mean, half, x.std, x.min, x.p5, x.p50, x.p95, x.max, x.cvar95}) fmt::print("  {:>10}", g4(v));
+      for (double v : {x.mean, half, x.std, x.min, x.p5, x.p50, x.p95, x.max, x.cvar95}) PrintOutput("  {:>10}", g4(v));
       const auto nc = g.not_completed.find(m);
-      if (nc != g.not_completed.end()) fmt::print("  {}, {}", g.runs - g.completed, g4(nc->second.mean));
-      fmt::print("\n");
+      if (nc != g.not_completed.end()) PrintOutput("  {}, {}", g.runs - g.completed, g4(nc->second.mean));
+      PrintOutput("\n");
     }
   }
 }
@@ -190,14 +190,14 @@ void AddSweepCommands(CLI::App& app) {
       CheckSweepParameters(spec, o.search_dirs);
       const auto columns = ParameterColumns(spec);
       const auto runs = ExpandSweep(spec);
-      fmt::print("{}: {} runs of {}; parameters: {}\n", spec.name, runs.size(), spec.scenario,
+      PrintOutput("{}: {} runs of {}; parameters: {}\n", spec.name, runs.size(), spec.scenario,
                  fmt::join(columns, ", "));
       for (const auto& run : runs) {
         if (!o.shard.Contains(run.id)) continue;
         const LoadOptions lo = RunLoadOptions(spec, columns, run, {});
-        fmt::print("  {:>5}{}", run.id, lo.controller.empty() ? "" : " --controller " + lo.controller);
-        for (const auto& ov : lo.overrides) fmt::print(" --set '{}'", ov);
-        fmt::print("\n");
+        PrintOutput("  {:>5}{}", run.id, lo.controller.empty() ? "" : " --controller " + lo.controller);
+        for (const auto& ov : lo.overrides) PrintOutput(" --set '{}'", ov);
+        PrintOutput("\n");
       }
       return;
     }
@@ -209,7 +209,7 @@ void AddSweepCommands(CLI::App& app) {
     if (!sa->quiet) {
       const std::string shard =
           o.shard.count > 1 ? fmt::format(" (shard {}/{}: {} runs)", o.shard.index, o.shard.count, r.selected) : "";
-      fmt::print("{}: {} runs{}, {} run now, {} already done; {}\n  summary: {}\n", spec.name, r.total, shard, r.ran,
+      PrintOutput("{}: {} runs{}, {} run now, {} already done; {}\n  summary: {}\n", spec.name, r.total, shard, r.ran,
                  r.skipped, StatusCounts(r), r.summary_path);
     }
     ExitCode() = r.statuses.count(kStatusIoError) ? kExitIoError : r.AllCompleted() ? kExitOk : kExitRunFailed;
@@ -234,9 +234,9 @@ void AddSweepCommands(CLI::App& app) {
       "or --out holds another sweep; 4 I/O error or --out in use (docs/cli.md: Exit codes).");
   merge->callback([ma] {
     const SweepOutcome r = MergeSweeps(ma->dirs, ma->out);
-    fmt::print("merged {} directories: {} of {} runs; {}\n  summary: {}\n", ma->dirs.size(), r.rows, r.total,
+    PrintOutput("merged {} directories: {} of {} runs; {}\n  summary: {}\n", ma->dirs.size(), r.rows, r.total,
                StatusCounts(r), r.summary_path);
-    if (!r.missing.empty()) fmt::print(stderr, "mambosim merge: {} runs missing: {}\n", r.missing.size(), IdList(r.missing));
+    if (!r.missing.empty()) PrintDiagnostic("mambosim merge: {} runs missing: {}\n", r.missing.size(), IdList(r.missing));
     ExitCode() = r.AllCompleted() ? kExitOk : kExitRunFailed;
   });
 
@@ -283,7 +283,7 @@ void AddSweepCommands(CLI::App& app) {
     for (const auto& m : metrics)
       if (std::find(s.metrics.begin(), s.metrics.end(), m) == s.metrics.end())
         throw ConfigError("--metric", 0, m, MissingSummaryMetricMessage(m, s.metrics));
-    if (st->json) fmt::print("{}", StatsJson(s, metrics));
+    if (st->json) PrintOutput("{}", StatsJson(s, metrics));
     else PrintStatsTable(s, metrics);
   });
 
@@ -320,7 +320,7 @@ void AddSweepCommands(CLI::App& app) {
       std::vector<std::pair<std::size_t, std::string>> updates;
       for (std::size_t i = 0; i < cases.size(); ++i) {
         if (!RanToEnd(outcomes[i].status)) {
-          fmt::print(stderr, "mambosim regress: {}: run {} ({}); not updated\n", cases[i].file, outcomes[i].status,
+          PrintDiagnostic("mambosim regress: {}: run {} ({}); not updated\n", cases[i].file, outcomes[i].status,
                      outcomes[i].message);
           ++failed;
           continue;
@@ -328,12 +328,12 @@ void AddSweepCommands(CLI::App& app) {
         updates.emplace_back(i, UpdatedBaselineText(ReadInputFile(cases[i].file), cases[i], outcomes[i].report));
       }
       for (const auto& [i, text] : updates) {
-        if (text != ReadInputFile(cases[i].file)) WriteFileAtomic(cases[i].file, text, Durability::kSyncFileAndDirectory);
-        fmt::print("updated {} ({} metrics)\n", cases[i].file, cases[i].metrics.size());
+        if (text != ReadInputFile(cases[i].file)) ReplaceFileAtomic(cases[i].file, text, Durability::kSyncFileAndDirectory);
+        PrintOutput("updated {} ({} metrics)\n", cases[i].file, cases[i].metrics.size());
       }
     } else {
       for (const auto& k : checks) failed += k.pass ? 0 : 1;
-      fmt::print("{} cases: {}\n", cases.size(), failed ? fmt::format("{} regressed", failed) : std::string("no regression"));
+      PrintOutput("{} cases: {}\n", cases.size(), failed ? fmt::format("{} regressed", failed) : std::string("no regression"));
     }
     ExitCode() = failed ? kExitRunFailed : kExitOk;
   });

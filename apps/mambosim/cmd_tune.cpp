@@ -50,15 +50,15 @@ void AddTuneCommands(CLI::App& app) {
     const TuneEvaluation& best = r.history[r.best];
     const TuneEvaluation& initial = r.history.front();
     if (!ta->quiet) {
-      fmt::print("{}: {} evaluations ({}); best: evaluation {}\n", spec.name, r.history.size(), r.stop_reason, best.index);
+      PrintOutput("{}: {} evaluations ({}); best: evaluation {}\n", spec.name, r.history.size(), r.stop_reason, best.index);
       for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-        fmt::print("  {} = {}  (initial {})\n", spec.parameters[i].key, Num(best.values[i]), Num(initial.values[i]));
-      fmt::print("  objective on the tuning samples: {} (initial {})\n", Num(best.value.objective), Num(initial.value.objective));
-      fmt::print("  objective on {} held-out samples (seed {}): {} ({}/{} completed; initial {}, {}/{} completed)\n",
+        PrintOutput("  {} = {}  (initial {})\n", spec.parameters[i].key, Num(best.values[i]), Num(initial.values[i]));
+      PrintOutput("  objective on the tuning samples: {} (initial {})\n", Num(best.value.objective), Num(initial.value.objective));
+      PrintOutput("  objective on {} held-out samples (seed {}): {} ({}/{} completed; initial {}, {}/{} completed)\n",
                  spec.held_out_samples, spec.held_out_seed, Num(r.held_out_best.objective), r.held_out_best.completed,
                  r.held_out_best.runs, Num(r.held_out_initial.objective), r.held_out_initial.completed,
                  r.held_out_initial.runs);
-      fmt::print("  best: {}\n", (fs::path(o.out_dir) / "best.yaml").string());
+      PrintOutput("  best: {}\n", (fs::path(o.out_dir) / "best.yaml").string());
     }
     ExitCode() = r.held_out_best.objective <= r.held_out_initial.objective ? kExitOk : kExitRunFailed;
   });

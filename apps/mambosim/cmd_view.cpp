@@ -253,7 +253,7 @@ void View(const std::vector<std::string>& dirs, std::vector<std::string> labels,
   html += "<div id=\"app\"></div>\n<script id=\"mambosim-data\" type=\"application/json\">{\"generator\":\"mambosim 0.1.0\",\"runs\":[";
   html += runs + "]}</script>\n<script>\n" + std::string(ViewerScript()) + "\n</script>\n</body>\n</html>\n";
   WriteFileAtomic(out, html);
-  fmt::print("{}: {} run{}, {:.2f} MB (open it in a web browser; it loads nothing else)\n", out, dirs.size(),
+  PrintOutput("{}: {} run{}, {:.2f} MB (open it in a web browser; it loads nothing else)\n", out, dirs.size(),
              dirs.size() == 1 ? "" : "s", static_cast<double>(html.size()) / 1e6);
 }
 

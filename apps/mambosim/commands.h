@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "exit_code.h"
+#include <mambosim/io/console.h>
 #include <mambosim/scenario/config.h>
 
 namespace mambosim::app {

@@ -7,21 +7,22 @@
 
 #include <fmt/format.h>
 
-#include <mambosim/scenario/config.h>
+#include <mambosim/io/console.h>
 #include <mambosim/io/io_error.h>
+#include <mambosim/scenario/config.h>
 
 namespace mambosim::app {
 
 namespace {
 
 int InterruptedExit(int signal) {
-  fmt::print(stderr, "mambosim: interrupted (signal {}); finished work is kept, nothing half-written\n", signal);
+  PrintDiagnostic("mambosim: interrupted (signal {}); finished work is kept, nothing half-written\n", signal);
   return kExitInterruptedBase + signal;
 }
 
 int Failed(const char* kind, const char* what, int code) {
   if (const int signal = PendingInterrupt(); signal != 0) return InterruptedExit(signal);
-  fmt::print(stderr, "mambosim: {}{}\n", kind, what);
+  PrintDiagnostic("mambosim: {}{}\n", kind, what);
   return code;
 }
 

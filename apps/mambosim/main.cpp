@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include <mambosim/io/console.h>
 #include <mambosim/io/io_error.h>
 
 namespace mambosim::app {
@@ -46,8 +47,25 @@ LoadOptions MakeLoadOptions(const CommonOptions& o) {
 
 }  // namespace mambosim::app
 
+namespace {
+
+// The command's exit code, unless its output on stdout was lost (a full disk, /dev/full, a closed
+// descriptor): then the output a 0 or 1 would vouch for is missing, and that is an I/O error.
+int WithOutputFlushed(int code) {
+  try {
+    mambosim::FlushOutput();
+  } catch (...) {
+    const int io = mambosim::app::ExitForException(std::current_exception());
+    return code == mambosim::app::kExitOk || code == mambosim::app::kExitRunFailed ? io : code;
+  }
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace mambosim;
+  ReserveStandardDescriptors();
   CLI::App app{"mambosim: closed-loop flight simulator of the Parrot Mambo minidrone"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mambosim 0.1.0");
@@ -63,9 +81,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? app::kExitOk : app::kExitBadInput;
+    return WithOutputFlushed(rc == 0 ? app::kExitOk : app::kExitBadInput);
   } catch (...) {
-    return app::ExitForException(std::current_exception());
+    return WithOutputFlushed(app::ExitForException(std::current_exception()));
   }
-  return app::ExitCode();
+  return WithOutputFlushed(app::ExitCode());
 }

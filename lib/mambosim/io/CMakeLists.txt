@@ -2,4 +2,4 @@
 # durable files, number formatting, the time series' file formats (a table of named double
 # columns). No simulation: the engine (sim) says what the columns are, and the scenario module
 # composes io with the engine.
-mambosim_add_library(io SOURCES atomic_file.cpp dir_lock.cpp io_error.cpp number_format.cpp posix_file.cpp text_file.cpp timeseries.cpp yaml.cpp DEPS mambosim::math PRIVATE_DEPS ${MAMBOSIM_YAML_CPP_LIBS} ${MAMBOSIM_FMT_LIBS})
+mambosim_add_library(io SOURCES atomic_file.cpp console.cpp dir_lock.cpp io_error.cpp number_format.cpp posix_file.cpp text_file.cpp timeseries.cpp yaml.cpp DEPS mambosim::math PRIVATE_DEPS ${MAMBOSIM_YAML_CPP_LIBS} ${MAMBOSIM_FMT_LIBS})

@@ -1,6 +1,7 @@
 #include <mambosim/io/atomic_file.h>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,7 +16,7 @@
 namespace mambosim {
 
 AtomicFile::AtomicFile(std::string path, Durability durability)
-    : path_(std::move(path)), tmp_(fmt::format("{}.tmp.{}", path_, ::getpid())), durability_(durability) {
+    : path_(std::move(path)), tmp_(fmt::format("{}{}{}", path_, kTemporaryMarker, ::getpid())), durability_(durability) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) ThrowIoError("cannot write", tmp_);
 }
@@ -28,6 +29,10 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::Write(const char* data, std::size_t size) { WriteAll(fd_, data, size, tmp_); }
+
+void AtomicFile::SetMode(unsigned mode) {
+  if (::fchmod(fd_, static_cast<mode_t>(mode)) != 0) ThrowIoError("cannot set the permissions of", tmp_);
+}
 
 void AtomicFile::WriteAt(std::size_t offset, const std::string& bytes) {
   std::size_t done = 0;
@@ -62,6 +67,18 @@ void AtomicFile::Commit() {
 
 void WriteFileAtomic(const std::string& path, const std::string& content, Durability durability) {
   AtomicFile f(path, durability);
+  f.Write(content);
+  f.Commit();
+}
+
+void ReplaceFileAtomic(const std::string& path, const std::string& content, Durability durability) {
+  std::error_code ec;
+  const std::string target = std::filesystem::canonical(path, ec).string();  // through every link
+  if (ec) throw IoError(fmt::format("cannot replace {}: {}", path, ec.message()), ec.value());
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0) ThrowIoError("cannot replace", path);
+  AtomicFile f(target, durability);
+  f.SetMode(st.st_mode & 07777);
   f.Write(content);
   f.Commit();
 }

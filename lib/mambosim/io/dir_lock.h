@@ -27,7 +27,17 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
-/// Removes `dir`/NAME.tmp.PID files (AtomicFile's temporaries) whose process PID no longer
+/// What a command's output directory holds: one run's set, one sweep, or one tune.
+enum class OutputKind { kRun, kSweep, kTune };
+
+/// Refuses (ConfigError naming `dir`: exit 2) to write `kind` into a directory that holds another
+/// kind's outputs (a run into a sweep's directory, a tune into a sweep's, a sweep into a tune's):
+/// their files would mix, and resume, merge and compare would read the wrong ones. Marks: a run's
+/// metrics.json, resolved.yaml or time series; a sweep's sweep.json or journal.csv; a tune's
+/// tune.json or history.csv. Subdirectories (a sweep's runs/, a tune's sweeps) are not looked at.
+void CheckOutputKind(const std::string& dir, OutputKind kind);
+
+/// Removes `dir`/NAME.mambosim-tmp.PID files (AtomicFile's temporaries, io/atomic_file.h) whose process PID no longer
 /// exists: what a killed or crashed writer left. Returns how many were removed. Temporaries of
 /// live processes are left alone.
 int RemoveStaleTemporaries(const std::string& dir);

@@ -86,6 +86,11 @@ std::string ReadInputFile(const std::string& path) {
   return text;
 }
 
+bool PathPresent(const std::string& path) noexcept {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0 || errno != ENOENT;
+}
+
 std::size_t InvalidUtf8Offset(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = SequenceLength(text, i);

@@ -15,6 +15,12 @@ namespace mambosim {
 /// device is refused before anything is read from it, so nothing ever blocks on it.
 std::string ReadInputFile(const std::string& path);
 
+/// Whether anything is at `path`: a file, a directory, a FIFO, or a link (also one that dangles or
+/// loops, which std::filesystem::exists reports as absent or throws for). A file there that cannot
+/// be read is then refused by ReadInputFile with its reason, instead of being taken as absent
+/// (and replaced) or failing with a raw library message.
+bool PathPresent(const std::string& path) noexcept;
+
 /// Where `text` stops being valid UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing above
 /// U+10FFFF), or std::string_view::npos when all of it is valid.
 std::size_t InvalidUtf8Offset(std::string_view text);

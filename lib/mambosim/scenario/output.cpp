@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -73,22 +74,38 @@ RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutp
   return r;
 }
 
-// Makes `dir` and removes the files of an earlier run there. metrics.json goes first: it is
-// written last and marks a complete set, so a failure part-way never leaves new files beside a
-// stale one. The others go too, so that every new file is renamed onto a free name: on ext4,
-// renaming over an existing file forces the new file's blocks to be allocated at once
-// (auto_da_alloc), which made the close and rename of a 4 MB timeseries.csv cost ~3 ms.
+// The files of a run's output set; metrics.json first: it is written last and marks a complete set.
+constexpr const char* kOutputSet[] = {"metrics.json", "timeseries.csv", "timeseries.npy", "resolved.yaml"};
+
+// Removes the files of an earlier run in `dir`. metrics.json goes first, so a failure part-way
+// never leaves new files beside a stale one. The others go too, so that every new file is renamed
+// onto a free name: on ext4, renaming over an existing file forces the new file's blocks to be
+// allocated at once (auto_da_alloc), which made the close and rename of a 4 MB timeseries.csv
+// cost ~3 ms.
 void StartOutputs(const std::string& dir) {
-  for (const char* name : {"metrics.json", "timeseries.csv", "timeseries.npy", "resolved.yaml"}) {
+  for (const char* name : kOutputSet) {
     std::error_code ec;
     fs::remove(fs::path(dir) / name, ec);
     if (ec) throw IoError(fmt::format("cannot replace {}: {}", (fs::path(dir) / name).string(), ec.message()), ec.value());
   }
 }
 
-void FinishOutputs(const std::string& dir, const ScenarioConfig& config, const RunReport& report) {
-  WriteFileAtomic((fs::path(dir) / "resolved.yaml").string(), ResolvedYaml(config));
-  WriteFileAtomic((fs::path(dir) / "metrics.json").string(), MetricsJson(report));
+// Writes the set's files once the run has flown (`commit_timeseries` moves its time series into
+// place first). A failure part-way (a full disk at resolved.yaml or metrics.json) removes the
+// files already in place: no set is left rather than an incomplete one, as after an interruption.
+void CompleteOutputs(const std::string& dir, const std::function<void()>& commit_timeseries,
+                     const ScenarioConfig& config, const RunReport& report) {
+  try {
+    commit_timeseries();
+    WriteFileAtomic((fs::path(dir) / "resolved.yaml").string(), ResolvedYaml(config));
+    WriteFileAtomic((fs::path(dir) / "metrics.json").string(), MetricsJson(report));
+  } catch (...) {
+    for (const char* name : kOutputSet) {
+      std::error_code ignored;  // best effort: the first failure is the one reported
+      fs::remove(fs::path(dir) / name, ignored);
+    }
+    throw;
+  }
 }
 
 }  // namespace
@@ -113,6 +130,7 @@ RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool 
   const ScenarioConfig& config = scenario.config();
   const std::unique_ptr<Controller> controller = scenario.MakeController();
   const DirectoryLock lock(dir);
+  CheckOutputKind(dir, OutputKind::kRun);
   StartOutputs(dir);
   SampleOutput output;
   output.keep_log = false;
@@ -123,8 +141,7 @@ RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool 
     output.sink = [&csv](const Sample& s) { csv->Add(s); };
   }
   RunResult r = Fly(scenario, *controller, output);
-  if (csv) csv->Commit();
-  FinishOutputs(dir, config, r.report);
+  CompleteOutputs(dir, [&csv] { if (csv) csv->Commit(); }, config, r.report);
   return r;
 }
 
@@ -135,12 +152,16 @@ RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, b
 void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
                      bool write_timeseries) {
   const DirectoryLock lock(dir);
+  CheckOutputKind(dir, OutputKind::kRun);
   StartOutputs(dir);
-  if (write_timeseries) {
-    WriteTimeseriesCsv((fs::path(dir) / TimeseriesFileName(config.output.format)).string(), result.sim.log,
-                       config.output.decimation, config.output.format, OutputColumns(config));
-  }
-  FinishOutputs(dir, config, result.report);
+  CompleteOutputs(
+      dir,
+      [&] {
+        if (write_timeseries)
+          WriteTimeseriesCsv((fs::path(dir) / TimeseriesFileName(config.output.format)).string(), result.sim.log,
+                             config.output.decimation, config.output.format, OutputColumns(config));
+      },
+      config, result.report);
 }
 
 }  // namespace mambosim

@@ -79,17 +79,22 @@ BaselineCase LoadBaseline(const std::string& path) {
 std::vector<std::string> FindBaselineFiles(const std::vector<std::string>& paths) {
   std::vector<std::string> files;
   for (const auto& p : paths) {
-    if (fs::is_directory(p)) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (st.type() == fs::file_type::directory) {
+      // Every entry named *.yaml is a case, whatever it is: one that is not a readable regular
+      // file (a dangling link, a FIFO, a directory, a link loop) is refused when LoadBaseline
+      // reads it, as any other input file is (ReadInputFile), never skipped.
       std::vector<std::string> in_dir;
-      for (const auto& e : fs::directory_iterator(p))
-        if (e.is_regular_file() && e.path().extension() == ".yaml") in_dir.push_back(e.path().string());
+      fs::directory_iterator it(p, ec);
+      for (; !ec && it != fs::directory_iterator(); it.increment(ec))
+        if (it->path().extension() == ".yaml") in_dir.push_back(it->path().string());
+      if (ec) throw ConfigError(Printable(p), 0, "", fmt::format("cannot read directory: {}", ec.message()));
       std::sort(in_dir.begin(), in_dir.end());
-      if (in_dir.empty()) throw ConfigError(p, 0, "", "no baseline files (*.yaml) in this directory");
+      if (in_dir.empty()) throw ConfigError(Printable(p), 0, "", "no baseline files (*.yaml) in this directory");
       files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else if (fs::is_regular_file(p)) {
-      files.push_back(p);
     } else {
-      throw ConfigError(p, 0, "", "no such file or directory");
+      files.push_back(p);  // a file, or what cannot be one: ReadInputFile says why (ENOENT, ELOOP, a FIFO)
     }
   }
   return files;
@@ -227,7 +232,7 @@ std::string UpdatedBaselineText(const std::string& text, const BaselineCase& c, 
 void UpdateBaseline(const BaselineCase& c, const RunReport& report) {
   const std::string text = ReadInputFile(c.file);
   const std::string updated = UpdatedBaselineText(text, c, report);
-  if (updated != text) WriteFileAtomic(c.file, updated, Durability::kSyncFileAndDirectory);
+  if (updated != text) ReplaceFileAtomic(c.file, updated, Durability::kSyncFileAndDirectory);
 }
 
 }  // namespace mambosim

@@ -3,7 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -11,8 +14,10 @@
 
 #include <fmt/format.h>
 
+#include <mambosim/io/console.h>
 #include <mambosim/io/io_error.h>
 #include <mambosim/io/posix_file.h>
+#include <mambosim/io/number_format.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/sweep/summary.h>
 
@@ -99,7 +104,8 @@ void Journal::WriteLoop() {
   }
 }
 
-std::map<int, std::string> ReadJournal(const std::string& path, const std::string& header, int total, int* ignored) {
+std::map<int, std::string> ReadJournal(const std::string& path, const std::string& header, int total, int* ignored,
+                                       std::vector<int>* repeated) {
   std::map<int, std::string> rows;
   const std::string text = ReadInputFile(path);
   std::size_t pos = 0;
@@ -132,10 +138,68 @@ std::map<int, std::string> ReadJournal(const std::string& path, const std::strin
       ++bad;
       continue;
     }
-    rows[static_cast<int>(id)] = line;
+    const auto [it, fresh] = rows.insert_or_assign(static_cast<int>(id), line);
+    if (!fresh && repeated && std::find(repeated->begin(), repeated->end(), it->first) == repeated->end())
+      repeated->push_back(it->first);
   }
   if (ignored) *ignored = bad;
   return rows;
+}
+
+std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters) {
+  std::vector<std::string> f;
+  if (!SplitCsvLine(line, f) || f.size() != SummaryHeader(parameters).size() + 1) return "not a row of this sweep";
+  const std::size_t status_col = StatusColumn(parameters);
+  const std::string& status = f[status_col];
+  const bool flown = status == kStatusCompleted || status == kStatusLanded || status == "diverged" ||
+                     status == "crashed" || status == "integrator_failed" || status == "controller_failed";
+  if (!flown && status != kStatusConfigError && status != kStatusIoError && status != kStatusError)
+    return fmt::format("status '{}' is not a run status", Printable(status));
+  // A number as this program writes it (FormatNumber): shortest round-trip text, or empty for a
+  // value that is not finite.
+  auto canonical = [](const std::string& s, bool integer) {
+    if (s.empty()) return true;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size() && errno == 0 && std::isfinite(v) && FormatNumber(v, integer) == s;
+  };
+  const auto& metrics = SummaryMetrics();
+  bool samples = false;
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    const std::string& v = f[status_col + 1 + k];
+    if (!canonical(v, metrics[k]->integer))
+      return fmt::format("{}='{}' is not a number", metrics[k]->name, Printable(v));
+    if (!flown && !v.empty()) return fmt::format("{} has a value, but a run that is {} has no metrics", metrics[k]->name, status);
+    if (std::string_view(metrics[k]->name) == "samples") {
+      if (flown && v.empty()) return "samples is empty in a run that flew";  // a count, always written
+      samples = v != "" && v != "0";
+    }
+  }
+  if (RanToEnd(status) && samples)
+    for (std::size_t k = 0; k < metrics.size(); ++k)
+      if (f[status_col + 1 + k].empty()) return fmt::format("{} is empty in a {} run", metrics[k]->name, status);
+  if (!canonical(f.back(), false)) return fmt::format("{}='{}' is not a number", kWallColumn, Printable(f.back()));
+  return "";
+}
+
+int DropInvalidRows(std::map<int, std::string>& rows, const std::vector<std::string>& parameters,
+                    const std::vector<int>& repeated, const std::string& journal_path) {
+  int dropped = 0;
+  for (auto it = rows.begin(); it != rows.end();) {
+    const bool twice = std::find(repeated.begin(), repeated.end(), it->first) != repeated.end();
+    const std::string problem = twice ? "it holds more than one row for this run" : JournalRowProblem(it->second, parameters);
+    if (problem.empty()) {
+      ++it;
+      continue;
+    }
+    PrintDiagnostic("mambosim: {}: the row of run {} is not one this program wrote ({}); row ignored, the run "
+                    "counts as not done\n",
+                    journal_path, it->first, problem);
+    it = rows.erase(it);
+    ++dropped;
+  }
+  return dropped;
 }
 
 int DropMismatchedRows(std::map<int, std::string>& rows, const std::vector<std::string>& params,
@@ -152,7 +216,7 @@ int DropMismatchedRows(std::map<int, std::string>& rows, const std::vector<std::
       ++it;
       continue;
     }
-    fmt::print(stderr, "mambosim: {}: the row of run {} has {}={}, which is not that run's value (sweep.json); "
+    PrintDiagnostic("mambosim: {}: the row of run {} has {}={}, which is not that run's value (sweep.json); "
                "row ignored, the run counts as not done\n", journal_path, it->first, params[bad], fields[1 + bad]);
     it = rows.erase(it);
     ++dropped;

@@ -55,9 +55,23 @@ class Journal {
 
 /// Journal rows by run id (the last one wins); `header` must match the journal's first line
 /// (std::runtime_error otherwise). Lines without a final line break (a write cut short by a
-/// crash), malformed lines and ids outside [0, total) are ignored and counted in `ignored`.
+/// crash), malformed lines and ids outside [0, total) are ignored and counted in `ignored`. The
+/// ids of which the journal holds more than one row (which a journal this program wrote never
+/// does) are added to `repeated`.
 std::map<int, std::string> ReadJournal(const std::string& path, const std::string& header, int total,
-                                       int* ignored = nullptr);
+                                       int* ignored = nullptr, std::vector<int>* repeated = nullptr);
+
+/// "" if the journal row `line` (of a sweep with these parameter columns) holds what this program
+/// writes there, else what is wrong: a status that is not a run status, a metric that is not a
+/// number in shortest round-trip form (or empty), a run that went its full duration over a
+/// non-empty window without every metric, a wall time that is not a number.
+std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters);
+
+/// Drops the rows that JournalRowProblem finds wrong, and every row of the ids in `repeated`
+/// (two rows for one run: neither can be trusted); each is reported on stderr, and its run counts
+/// as not done (--resume flies it again; merge lists it missing). Returns how many were dropped.
+int DropInvalidRows(std::map<int, std::string>& rows, const std::vector<std::string>& parameters,
+                    const std::vector<int>& repeated, const std::string& journal_path);
 
 /// Drops the rows whose parameter fields are not what run `id` sets (`expected(id, column, field)`
 /// false): a journal edited, or copied from another sweep with the same columns, must not put

@@ -10,6 +10,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/io/dir_lock.h>
+#include <mambosim/io/text_file.h>
 #include <mambosim/sweep/journal.h>
 #include <mambosim/sweep/stats.h>
 #include <mambosim/sweep/summary.h>
@@ -22,7 +23,8 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   if (dirs.empty()) throw ConfigError("merge", 0, "", "no shard directories given");
   std::vector<SweepManifest> meta;
   for (const auto& d : dirs) {
-    if (fs::exists(out_dir) && fs::exists(d) && fs::equivalent(d, out_dir))
+    std::error_code ec;
+    if (fs::equivalent(d, out_dir, ec) && !ec)
       throw ConfigError(d, 0, "", "--out must not be one of the shard directories");
     meta.push_back(ReadSweepManifest(d));
   }
@@ -40,6 +42,28 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
                                     "versions; fly the shard again",
                                     meta[i].estimation ? "has" : "lacks", dirs[0], ref.estimation ? "has" : "lacks"));
   }
+  // One fingerprint is one sweep: every shard's sweep.json must then say the same of it (an edited
+  // one would otherwise decide the run count, and list runs missing that no shard can have).
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const SweepManifest& m = meta[i];
+    if (m.has_runs && m.runs.size() != static_cast<std::size_t>(m.total_runs))
+      throw ConfigError(m.path, 0, "total_runs",
+                        fmt::format("{} runs, but its run list holds {}: an edited sweep.json", m.total_runs, m.runs.size()));
+    auto differs = [&](const char* key, const std::string& what) {
+      throw ConfigError(m.path, 0, key,
+                        fmt::format("{} from that of {} although the fingerprints agree: an edited sweep.json", what,
+                                    ref.path));
+    };
+    if (m.total_runs != ref.total_runs)
+      differs("total_runs", fmt::format("{} runs, which differs ({})", m.total_runs, ref.total_runs));
+    if (m.parameters != ref.parameters) differs("parameters", "its parameter columns differ");
+    if (m.has_runs && ref.has_runs) {
+      for (std::size_t k = 0; k < m.runs.size(); ++k)
+        if (m.runs[k].id != ref.runs[k].id || RunKey(m.runs[k].controller, m.runs[k].overrides) !=
+                                                  RunKey(ref.runs[k].controller, ref.runs[k].overrides))
+          differs("runs", fmt::format("its run list entry {} differs", k));
+    }
+  }
   const int total = ref.total_runs;
   const std::vector<std::string>& params = ref.parameters;
   const std::string header = JournalHeader(params, ref.estimation);
@@ -48,9 +72,10 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   // sweep merged before (its rows are kept: re-merging after more shards finished, or after
   // `sweep --resume --out DIR` flew the missing runs, loses nothing).
   const DirectoryLock lock(out_dir);
+  CheckOutputKind(out_dir, OutputKind::kSweep);
   std::vector<std::string> sources = dirs;
   const fs::path out_json = fs::path(out_dir) / "sweep.json";
-  if (fs::exists(out_json) || fs::exists(fs::path(out_dir) / "journal.csv")) {
+  if (PathPresent(out_json.string()) || PathPresent((fs::path(out_dir) / "journal.csv").string())) {
     const SweepManifest was = ReadSweepManifest(out_dir);
     if (was.fingerprint != fingerprint || was.estimation != ref.estimation)
       throw ConfigError(out_json.string(), 0, "fingerprint",
@@ -61,7 +86,7 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
       throw ConfigError(out_json.string(), 0, "shard",
                         fmt::format("--out is shard {}/{} of this sweep, not a merged directory: choose another --out",
                                     was.shard.index, was.shard.count));
-    if (fs::exists(fs::path(out_dir) / "journal.csv")) sources.push_back(out_dir);
+    if (PathPresent((fs::path(out_dir) / "journal.csv").string())) sources.push_back(out_dir);
   }
 
   // What each run id sets, from the run list of sweep.json: a journal row must carry those values.
@@ -83,8 +108,10 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
   std::vector<std::string> duplicates;
   for (const auto& dir : sources) {
     const std::string journal = (fs::path(dir) / "journal.csv").string();
-    if (!fs::exists(journal)) throw ConfigError(journal, 0, "", "missing: the shard never started");
-    std::map<int, std::string> found = ReadJournal(journal, header, total);
+    if (!PathPresent(journal)) throw ConfigError(journal, 0, "", "missing: the shard never started");
+    std::vector<int> repeated;
+    std::map<int, std::string> found = ReadJournal(journal, header, total, nullptr, &repeated);
+    DropInvalidRows(found, params, repeated, journal);
     DropMismatchedRows(found, params, expected, journal);
     for (auto& [id, line] : found) {
       if (const auto it = rows.find(id); it != rows.end()) {

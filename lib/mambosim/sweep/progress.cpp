@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <mambosim/io/console.h>
+
 namespace mambosim {
 
 Progress::Progress(int total, int before, bool enabled)
@@ -26,16 +28,15 @@ void Progress::Tick(int done, int failed, bool final) {
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = total_ > 0 ? kWidth * finished / total_ : kWidth;
-    fmt::print(stderr, "\r[{}{}] {}/{} runs  {:.2f} runs/s  {} {}{}   ", std::string(filled, '#'),
+    PrintDiagnostic("\r[{}{}] {}/{} runs  {:.2f} runs/s  {} {}{}   ", std::string(filled, '#'),
                std::string(kWidth - filled, '.'), finished, total_, rate, final ? "took" : "ETA",
                final ? Clock(elapsed) : eta, fails);
-    if (final) fmt::print(stderr, "\n");
+    if (final) PrintDiagnostic("\n");
   } else {
-    fmt::print(stderr, "sweep: {}/{} runs ({:.0f}%), {:.2f} runs/s, {} {}{}\n", finished, total_,
+    PrintDiagnostic("sweep: {}/{} runs ({:.0f}%), {:.2f} runs/s, {} {}{}\n", finished, total_,
                total_ > 0 ? 100.0 * finished / total_ : 100.0, rate, final ? "took" : "ETA",
                final ? Clock(elapsed) : eta, fails);
   }
-  std::fflush(stderr);
 }
 
 std::string Progress::Clock(double s) {

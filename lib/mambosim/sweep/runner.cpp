@@ -12,6 +12,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/io/dir_lock.h>
 #include <mambosim/io/io_error.h>
+#include <mambosim/io/text_file.h>
 #include <mambosim/sweep/journal.h>
 #include <mambosim/sweep/progress.h>
 #include <mambosim/sweep/stats.h>
@@ -32,12 +33,13 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const int total = static_cast<int>(runs.size());
   const fs::path out(options.out_dir);
   const DirectoryLock lock(out.string());  // one sweep per directory; creates it
+  CheckOutputKind(out.string(), OutputKind::kSweep);
   const std::string journal_path = (out / "journal.csv").string();
   const std::string json_path = (out / "sweep.json").string();
   const std::string header = JournalHeader(params, estimation);
 
   std::map<int, std::string> rows;
-  if (fs::exists(journal_path) || fs::exists(json_path)) {
+  if (PathPresent(journal_path) || PathPresent(json_path)) {
     if (!options.resume)
       throw std::runtime_error(fmt::format("{} already holds sweep results; pass --resume to continue that sweep, "
                                            "or choose another --out", out.string()));
@@ -56,10 +58,25 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     // results under their new ids (matched by controller and overrides) and only new runs fly.
     std::map<int, int> new_id;  // old id → new id
     const int old_total = j.total_runs;
+    // The name is not in the fingerprint (no run depends on it), but sweep.json records it.
+    if (!j.name.empty() && j.name != spec.name)
+      throw std::runtime_error(fmt::format("{} holds the sweep named '{}', not '{}': the sweep file changed; choose "
+                                           "another --out",
+                                           out.string(), j.name, spec.name));
     if (j.fingerprint == fingerprint) {
       for (int id = 0; id < total; ++id) new_id[id] = id;
     } else {
-      bool extends = j.base_fingerprint == base_fingerprint && was.count == 1 && j.has_runs;
+      // The one change allowed: more random samples. Then the sweep as it was is this one with
+      // the old sample count, to the fingerprint (an added grid value, another controller or
+      // override is not: its old runs would all be found among the new ones, too).
+      bool extends = j.base_fingerprint == base_fingerprint && was.count == 1 && j.has_runs && spec.samples > 0 &&
+                     total % spec.samples == 0 && old_total > 0 && old_total % (total / spec.samples) == 0;
+      if (extends) {
+        SweepSpec before = spec;
+        before.samples = old_total / (total / spec.samples);
+        extends = before.samples < spec.samples &&
+                  SweepFingerprint(before, ExpandSweep(before), resolved_probes) == j.fingerprint;
+      }
       if (extends) {
         std::map<std::string, int> now;
         for (const auto& r : runs) {
@@ -81,10 +98,16 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
                                              "unsharded sweep); choose another --out",
                                              out.string(), j.sweep_file, j.fingerprint, fingerprint));
     }
-    if (fs::exists(journal_path)) {
+    if (PathPresent(journal_path)) {
       const std::size_t status_col = StatusColumn(params);
       std::vector<std::string> fields;
-      for (auto& [id, line] : ReadJournal(journal_path, header, std::max(total, old_total))) {
+      std::vector<int> repeated;
+      std::map<int, std::string> journal_rows =
+          ReadJournal(journal_path, header, std::max(total, old_total), nullptr, &repeated);
+      // A tampered row (a status or metric this program never writes, two rows for one run) is
+      // not a result: reported, and its run flown again, as a row of another run's values is.
+      DropInvalidRows(journal_rows, params, repeated, journal_path);
+      for (auto& [id, line] : journal_rows) {
         const auto it = new_id.find(id);
         if (it == new_id.end() || !options.shard.Contains(it->second)) continue;
         // A run whose outputs could not be written (disk full) is flown again.

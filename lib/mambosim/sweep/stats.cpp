@@ -74,7 +74,7 @@ double StudentTCdf(double t, double dof) {
 
 /// The whole of a sweep directory's file `path`.
 std::string ReadText(const std::string& path) {
-  if (!fs::exists(path)) throw ConfigError(path, 0, "", "no such file (is its directory a sweep directory?)");
+  if (!PathPresent(path)) throw ConfigError(path, 0, "", "no such file (is its directory a sweep directory?)");
   return ReadInputFile(path);
 }
 
@@ -189,6 +189,7 @@ SummaryTable ReadSummaryTable(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError(json_path, 0, "", fmt::format("not valid JSON: {}", e.what()));
   }
+  if (!meta.is_object()) throw ConfigError(json_path, 0, "", "expected a JSON object (a sweep.json)");
   t.name = meta.value("name", fs::path(dir).filename().string());
   if (meta.contains("grid_parameters")) {
     t.grid_parameters = meta["grid_parameters"].get<std::vector<std::string>>();

@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kFormat = "mambosim-sweep 1";
 
 nlohmann::ordered_json ParseSweepJson(const std::string& path) {
-  if (!fs::exists(path)) throw ConfigError(path, 0, "", "not a sweep directory (no sweep.json)");
+  if (!PathPresent(path)) throw ConfigError(path, 0, "", "not a sweep directory (no sweep.json)");
   try {
     return nlohmann::ordered_json::parse(ReadInputFile(path));
   } catch (const nlohmann::json::exception& e) {
@@ -84,6 +84,8 @@ SweepManifest ReadSweepManifest(const std::string& dir) {
     m.base_fingerprint = j["base_fingerprint"].get<std::string>();
   if (j.contains("sweep_file") && !j["sweep_file"].is_string()) bad("sweep_file", "a string");
   m.sweep_file = j.contains("sweep_file") ? j["sweep_file"].get<std::string>() : "?";
+  if (j.contains("name") && !j["name"].is_string()) bad("name", "a string");
+  m.name = j.contains("name") ? j["name"].get<std::string>() : "";
   if (!j.contains("total_runs") || !j["total_runs"].is_number_unsigned() ||
       j["total_runs"].get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxSweepRuns))
     bad("total_runs", "a run count");

@@ -21,6 +21,7 @@ struct ManifestRun {
 struct SweepManifest {
   std::string path;              // the sweep.json read
   std::string sweep_file;        // "?" when absent
+  std::string name;              // the sweep's `name:`; "" when absent
   std::string fingerprint;       // the expanded sweep: runs, base scenario, resolved probes
   std::string base_fingerprint;  // the same without the random samples' count
   int total_runs = 0;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <nlopt.h>
 
+#include <mambosim/io/console.h>
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/io/dir_lock.h>
@@ -148,7 +149,7 @@ std::string HistoryRow(const TuneSpec& spec, const TuneEvaluation& e, double bes
 /// The evaluations already in history.csv (for --resume), by index.
 std::map<int, TuneEvaluation> ReadHistory(const std::string& path, const TuneSpec& spec) {
   std::map<int, TuneEvaluation> out;
-  if (!fs::exists(path)) return out;
+  if (!PathPresent(path)) return out;
   const std::string text = ReadInputFile(path);
   const std::vector<std::string> header = HistoryHeader(spec);
   std::vector<std::string> f;
@@ -460,6 +461,7 @@ TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& searc
 TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
   const fs::path out(options.out_dir);
   const DirectoryLock lock(out.string());  // one tune per directory; creates it
+  CheckOutputKind(out.string(), OutputKind::kTune);
   const std::string json_path = (out / "tune.json").string();
   const std::string history_path = (out / "history.csv").string();
 
@@ -468,7 +470,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
       SweepFingerprint(spec.sweep, ExpandSweep(spec.sweep), CheckSweepParameters(spec.sweep, options.search_dirs));
   const std::string fingerprint = HashText(spec.text_hash + "\n" + sweep_fingerprint);
   std::map<int, TuneEvaluation> journal;
-  if (fs::exists(json_path) || fs::exists(history_path)) {
+  if (PathPresent(json_path) || PathPresent(history_path)) {
     if (!options.resume)
       throw std::runtime_error(fmt::format("{} already holds tune results; pass --resume to continue that tune, "
                                            "or choose another --out", out.string()));
@@ -476,8 +478,9 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     try {
       was = nlohmann::json::parse(ReadInputFile(json_path));
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(fmt::format("{}: not valid JSON ({})", json_path, e.what()));
+      throw ConfigError(json_path, 0, "", fmt::format("not valid JSON: {}", e.what()));
     }
+    if (!was.is_object()) throw ConfigError(json_path, 0, "", "expected a JSON object (a tune.json)");
     if (was.value("fingerprint", "") != fingerprint)
       throw std::runtime_error(fmt::format("{} holds a different tune ({}, fingerprint {}; this one is {}): the tune "
                                            "file, its sweep or their configurations changed; choose another --out",
@@ -552,7 +555,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     history_text += HistoryRow(spec, e, best) + "\n";
     WriteFileAtomic(history_path, history_text, Durability::kSyncFileAndDirectory);
     if (options.progress)
-      fmt::print(stderr, "tune {}: evaluation {}/{}: objective {:.6g} ({}/{} completed){}; best {:.6g} (evaluation {})\n",
+      PrintDiagnostic("tune {}: evaluation {}/{}: objective {:.6g} ({}/{} completed){}; best {:.6g} (evaluation {})\n",
                  spec.name, e.index + 1, spec.optimizer.max_evaluations, e.value.objective, e.value.completed,
                  e.value.runs,
                  e.replayed     ? std::string(", from history.csv")
