@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -749,8 +750,12 @@ TEST(MinSnap, ThrustSamplesTakenOnceGiveTheDirectCheckForEveryMassAndLimit) {
   EXPECT_EQ(samples.min_specific_thrust, *s_lo);
   EXPECT_EQ(samples.max_specific_thrust, *s_hi);
   // Each limit on its own: the upper one with no lower limit, the lower one under a far upper.
-  for (const auto& [min_limit, max_limit, edge] : {std::tuple{0.0, kMaxThrust, kMaxThrust / *s_hi},
-                                                   std::tuple{0.55, 1e3, 0.55 / *s_lo}}) {
+  // The polynomial's own extremes (between the samples) are held to the limits too, so the edge is
+  // where the larger of the two extremes meets it.
+  ASSERT_TRUE(samples.pieces.has_value());
+  const double top = std::max(*s_hi, samples.pieces->max), bottom = std::min(*s_lo, samples.pieces->min);
+  for (const auto& [min_limit, max_limit, edge] : {std::tuple{0.0, kMaxThrust, kMaxThrust / top},
+                                                   std::tuple{0.55, 1e3, 0.55 / bottom}}) {
     int n_within = 0, n_masses = 0;
     double mass = edge;
     for (int k = 0; k < 3; ++k) mass = std::nextafter(mass, 0.0);
@@ -763,6 +768,7 @@ TEST(MinSnap, ThrustSamplesTakenOnceGiveTheDirectCheckForEveryMassAndLimit) {
         lo = std::min(lo, thrust);
         within = within && thrust <= max_limit && thrust >= min_limit;
       }
+      within = within && mass * samples.pieces->max <= max_limit && mass * samples.pieces->min >= min_limit;
       const ThrustCheck c = CheckThrustLimits(samples, ref, mass, min_limit, max_limit);
       EXPECT_EQ(c.ok, within) << mass;
       EXPECT_EQ(c.max_required_thrust, hi) << mass;
@@ -786,7 +792,9 @@ TEST(MinSnap, ThrustSamplesTakenOnceGiveTheDirectCheckForEveryMassAndLimit) {
   // And the direct check agrees with F = m ‖g e3 − a‖ computed here at its worst sample.
   const ThrustCheck heavy = CheckThrustLimits(samples, ref, 0.2, 0.0, kMaxThrust);
   ASSERT_FALSE(heavy.ok);
-  EXPECT_EQ(heavy.required_thrust, 0.2 * (Vector3d(0, 0, kGravity) - ref.Evaluate(heavy.t).a_I).norm());
+  // (its worst instant is the polynomial's peak, found in Bernstein form: the same norm to round-off)
+  EXPECT_NEAR(heavy.required_thrust, 0.2 * (Vector3d(0, 0, kGravity) - ref.Evaluate(heavy.t).a_I).norm(),
+              1e-12 * heavy.required_thrust);
   EXPECT_THROW(SampleSpecificThrust(ref, duration, kGravity, 0.0), std::invalid_argument);
   EXPECT_THROW(CheckThrustLimits(samples, ref, -1.0, 0.0, kMaxThrust), std::invalid_argument);
 }
@@ -834,6 +842,96 @@ TEST(MinSnap, ExampleIndoorMissionIsFeasible) {
   EXPECT_TRUE(c.ok) << c.message;
   EXPECT_LT(c.max_required_thrust, 0.5 * kMaxThrust);
   std::cout << "[ mission ] " << c.message << "\n";
+}
+
+
+// ===================================== size: the banded solve ===================================
+
+TEST(MinSnap, BandedSolveIsTheDenseSolveAndTheKktOptimum) {
+  // GIVEN random problems past the dense limit. THEN the banded LDLᵀ of the free derivatives and the
+  // dense one give the same plan to round-off, both ends and every knot derivative, and it is the
+  // optimum: the same cost as the independent null-space KKT solve (long double) of this file.
+  for (int segments : {kDenseSolveSegments + 1, 48}) {
+    const Problem p = RandomProblem(segments, 500u + static_cast<unsigned>(segments));
+    const PiecewisePolynomial dense = PlanMinimumSnap(p.knots, p.durations, {}, {}, KnotSolve::kDense);
+    const PiecewisePolynomial banded = PlanMinimumSnap(p.knots, p.durations, {}, {}, KnotSolve::kBanded);
+    const PiecewisePolynomial automatic = PlanMinimumSnap(p.knots, p.durations);
+    const Eigen::VectorXd x_dense = Stack(dense), x_banded = Stack(banded);
+    EXPECT_LT((x_banded - x_dense).norm(), kSolveTol * x_dense.norm()) << segments;
+    EXPECT_EQ(Stack(automatic), x_banded) << "kAuto is banded beyond kDenseSolveSegments";
+    EXPECT_NEAR(banded.IntegratedSquaredDerivative(4), dense.IntegratedSquaredDerivative(4),
+                kSolveTol * dense.IntegratedSquaredDerivative(4));
+    const PiecewisePolynomial jerk_dense = PlanMinimumJerk(p.knots, p.durations, KnotSolve::kDense);
+    const PiecewisePolynomial jerk_banded = PlanMinimumJerk(p.knots, p.durations, KnotSolve::kBanded);
+    EXPECT_LT((Stack(jerk_banded) - Stack(jerk_dense)).norm(), kSolveTol * Stack(jerk_dense).norm());
+  }
+  // Below the limit kAuto is the dense solve, bit for bit: every plan of before is unchanged.
+  const Problem small = RandomProblem(10, 77u);
+  EXPECT_EQ(Stack(PlanMinimumSnap(small.knots, small.durations)),
+            Stack(PlanMinimumSnap(small.knots, small.durations, {}, {}, KnotSolve::kDense)));
+}
+
+TEST(MinSnap, WaypointCountIsBoundedAndLargePlansSolve) {
+  // GIVEN a long zig-zag mission of the largest allowed size: it plans (the dense solve needed
+  // O(N²) memory and O(N³) time: 450 MB and 27 s at 1000 waypoints, bad_alloc at 5000) and stays
+  // through its waypoints; one more waypoint is refused, naming the bound.
+  WaypointParams p;
+  for (std::size_t i = 0; i < kMaxWaypoints; ++i)
+    p.waypoints_I.emplace_back(0.5 * static_cast<double>(i % 7), 0.3 * static_cast<double>(i % 5), -1.0 - 0.01 * static_cast<double>(i % 3));
+  const WaypointReference big(p);
+  ASSERT_EQ(big.ArrivalTimes().size(), kMaxWaypoints);
+  for (std::size_t i : {std::size_t{0}, kMaxWaypoints / 2, kMaxWaypoints - 1})
+    EXPECT_LT((big.Evaluate(big.ArrivalTimes()[i]).p_I - p.waypoints_I[i]).norm(), kSolveTol) << i;
+  p.waypoints_I.emplace_back(9.0, 9.0, -1.0);
+  ExpectInvalid([&] { WaypointReference r(p); }, "at most 10000 waypoints, got 10001");
+}
+
+// ===================================== feasibility between samples ==============================
+
+TEST(MinSnap, SegmentsShorterThanASamplePeriodAreCheckedOnTheirPolynomial) {
+  // GIVEN two 1 ms segments (times [0, 0.001, 0.002]) sampled at the 5 ms control period: the
+  // samples at t = 0 and 0.005 s see only the holds (m g), the segments need ~10⁶ m/s².
+  WaypointParams p;
+  p.waypoints_I = {{0, 0, -1}, {0.1, 0, -1}, {0.2, 0, -1}};
+  p.times = {0.0, 0.001, 0.002};
+  const WaypointReference fast(p);
+  const ThrustSamples samples = SampleSpecificThrust(fast, 1.0, kGravity, 0.005);
+  EXPECT_NEAR(samples.max_specific_thrust, kGravity, 1e-9);  // what the samples alone see
+  // THEN the check fails, at an instant inside the segments, with the thrust needed there.
+  const ThrustCheck c = CheckThrustLimits(fast, 1.0, kMass, kGravity, 0.0, kMaxThrust, 0.005);
+  ASSERT_FALSE(c.ok) << c.message;
+  EXPECT_GT(c.t, 0.0);
+  EXPECT_LT(c.t, 0.002);
+  EXPECT_NEAR(c.required_thrust, kMass * (Vector3d(0, 0, kGravity) - fast.Evaluate(c.t).a_I).norm(),
+              1e-9 * c.required_thrust);
+  EXPECT_GT(c.required_thrust, 1e3 * kMaxThrust);
+}
+
+TEST(MinSnap, PolynomialExtremesBoundEverySampleAndAreAttained) {
+  // GIVEN the documented mission. THEN the extremes from the polynomials bracket 10⁵ samples of
+  // ‖g e3 − a‖ and are reached by them to the sampling's O(dt²) (1e-6 relative at dt = 0.1 ms).
+  const WaypointReference ref(IndoorMission());
+  const std::optional<SpecificThrustExtremes> e = ref.PieceThrustExtremes(kGravity, ref.Duration());
+  ASSERT_TRUE(e.has_value());
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  const int n = 100000;
+  for (int k = 0; k <= n; ++k) {
+    const double t = ref.Duration() * k / n;
+    const double f = (Vector3d(0, 0, kGravity) - ref.Evaluate(t).a_I).norm();
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+  constexpr double kBoundTol = 1e-8;  // the branch and bound's 1e-9 of f², as a relative tolerance of √f
+  EXPECT_LE(hi, e->max * (1.0 + kBoundTol));
+  EXPECT_GE(lo, e->min * (1.0 - kBoundTol));
+  EXPECT_NEAR(hi, e->max, 1e-6 * e->max);
+  EXPECT_NEAR(lo, e->min, 1e-6 * e->min);
+  EXPECT_NEAR((Vector3d(0, 0, kGravity) - ref.Evaluate(e->t_max).a_I).norm(), e->max, 1e-9 * e->max);
+  // Cut at a duration inside the plan: only what is flown counts.
+  const std::optional<SpecificThrustExtremes> part = ref.PieceThrustExtremes(kGravity, 1.0);
+  ASSERT_TRUE(part.has_value());
+  EXPECT_LE(part->t_max, 1.0);
+  EXPECT_LE(part->max, e->max);
 }
 
 }  // namespace

@@ -7,10 +7,13 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <mambosim/math/check.h>
 #include <mambosim/math/so3.h>
@@ -20,6 +23,12 @@ namespace {
 
 // Consecutive waypoints closer than this (m) are duplicates: a zero-length segment.
 constexpr double kDuplicateWaypointDistance = 1e-9;
+// Bounds on a plan's inputs that keep every number of it finite: coordinates (m; a Mambo flies
+// rooms), the last arrival time (s) and the shortest segment (s: 1 µs, far below any control
+// period; its accelerations already exceed any rotor by ~10¹⁰).
+constexpr double kMaxWaypointCoordinate = 1e4;
+constexpr double kMaxPlanDuration = 1e6;
+constexpr double kMinSegmentDuration = 1e-6;
 
 // j!/(j−k)!: the factor d^k τ^j/dτ^k = FallingFactorial(j, k) τ^(j−k); 0 when k > j.
 double FallingFactorial(int j, int k) {
@@ -83,15 +92,81 @@ SegmentBasis MakeSegmentBasis(int r) {
 // Minimises Σ_i ∫ (d^r p/dt^r)² dt over piecewise degree-(2r+1) polynomials through knots at
 // breaks, derivatives 0..r continuous at interior knots; start[k−1] / end[k−1] fix derivative k
 // (k = 1..r) at the ends, nullopt leaves it free. Richter, Bry & Roy 2013's closed form.
+// The knot derivatives of SolveMinimumDerivative (scaled by t_ref^k) with the fixed ones set
+// (Richter et al.'s reordering into d_F and d_P): waypoint positions, the given end derivatives.
+struct KnotUnknowns {
+  Eigen::VectorXd d;
+  std::vector<bool> fixed;
+  std::vector<Eigen::Index> free_idx, fixed_idx;
+};
+
+KnotUnknowns MakeKnotUnknowns(const std::vector<double>& knots, int n_seg, int r, double t_ref,
+                              const std::vector<std::optional<double>>& start,
+                              const std::vector<std::optional<double>>& end) {
+  const int m = r + 1;
+  const int n_d = (n_seg + 1) * m;
+  KnotUnknowns u;
+  u.d = Eigen::VectorXd::Zero(n_d);
+  u.fixed.assign(static_cast<std::size_t>(n_d), false);
+  for (int i = 0; i <= n_seg; ++i) {
+    u.d[i * m] = knots[i];
+    u.fixed[i * m] = true;
+  }
+  for (int k = 1; k <= r; ++k) {
+    const double scale = std::pow(t_ref, k);
+    if (start[k - 1]) {
+      u.d[k] = *start[k - 1] * scale;
+      u.fixed[k] = true;
+    }
+    if (end[k - 1]) {
+      u.d[n_seg * m + k] = *end[k - 1] * scale;
+      u.fixed[n_seg * m + k] = true;
+    }
+  }
+  for (int i = 0; i < n_d; ++i) (u.fixed[i] ? u.fixed_idx : u.free_idx).push_back(i);
+  return u;
+}
+
+// The free knot derivatives d_P from the segments' cost blocks by a banded LDLᵀ: segment i's
+// Hessian fills rows and columns i·m .. i·m + 2m − 1 only, so in the natural order the factor stays
+// within the band (half-bandwidth 2m − 1) and costs O(N m³) time and O(N m²) memory.
+Eigen::VectorXd SolveFreeBanded(int m, const std::vector<Eigen::MatrixXd>& seg_cost, const KnotUnknowns& u) {
+  std::vector<Eigen::Index> position(u.fixed.size(), -1);  // original index → free index
+  for (std::size_t k = 0; k < u.free_idx.size(); ++k)
+    position[static_cast<std::size_t>(u.free_idx[k])] = static_cast<Eigen::Index>(k);
+  std::vector<Eigen::Triplet<double>> lower;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(u.free_idx.size()));
+  for (std::size_t i = 0; i < seg_cost.size(); ++i) {
+    const std::size_t base = i * static_cast<std::size_t>(m);
+    for (int a = 0; a < 2 * m; ++a) {
+      const Eigen::Index pa = position[base + static_cast<std::size_t>(a)];
+      if (pa < 0) continue;
+      for (int b = 0; b < 2 * m; ++b) {
+        const std::size_t ob = base + static_cast<std::size_t>(b);
+        const double hab = seg_cost[i](a, b);
+        if (u.fixed[ob]) rhs[pa] -= hab * u.d[static_cast<Eigen::Index>(ob)];  // −R_PF d_F
+        else if (position[ob] <= pa) lower.emplace_back(pa, position[ob], hab);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> h_pp(rhs.size(), rhs.size());
+  h_pp.setFromTriplets(lower.begin(), lower.end());  // entries shared by two segments are summed
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt(h_pp);
+  MAMBOSIM_CHECK(ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 0.0,
+                 "minimum-derivative Hessian is not positive definite");
+  return ldlt.solve(rhs);
+}
+
 PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
                                            const std::vector<double>& breaks, int r,
                                            const std::vector<std::optional<double>>& start,
-                                           const std::vector<std::optional<double>>& end) {
+                                           const std::vector<std::optional<double>>& end, KnotSolve solve) {
   const int n_seg = static_cast<int>(breaks.size()) - 1;
   const int m = r + 1;  // derivatives per knot
   const int n_d = (n_seg + 1) * m;
   MAMBOSIM_CHECK(static_cast<int>(start.size()) == r && static_cast<int>(end.size()) == r,
                  "one optional end derivative per order 1..r");
+  const bool banded = solve == KnotSolve::kBanded || (solve == KnotSolve::kAuto && n_seg > kDenseSolveSegments);
 
   // Normalise time by the mean segment time: unknown k at a knot is d^k p/dt^k · t_ref^k.
   const double t_ref = (breaks.back() - breaks.front()) / n_seg;
@@ -100,52 +175,42 @@ PiecewisePolynomial SolveMinimumDerivative(const std::vector<double>& knots,
   // Per segment: c = M⁻¹ S e with S = diag(h^k) (real → τ derivatives, h = T/t_ref), and cost
   // h^(1−2r) cᵀ Q c (Richter et al.'s cᵀ Q c after the change of variable t = t_i + T τ).
   std::vector<Eigen::MatrixXd> seg_map(n_seg);
-  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n_d, n_d);
+  std::vector<Eigen::MatrixXd> seg_cost(banded ? n_seg : 0);
+  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(banded ? 0 : n_d, banded ? 0 : n_d);
+  bool finite = true;
   for (int i = 0; i < n_seg; ++i) {
     const double h = (breaks[i + 1] - breaks[i]) / t_ref;
     Eigen::VectorXd s(2 * m);
     for (int k = 0; k < m; ++k) s[k] = s[m + k] = std::pow(h, k);
     seg_map[i] = basis.map_inv * s.asDiagonal();
-    hessian.block(i * m, i * m, 2 * m, 2 * m) +=
-        std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
+    if (banded) {
+      seg_cost[i] = std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
+      finite = finite && seg_cost[i].allFinite();
+    } else {
+      hessian.block(i * m, i * m, 2 * m, 2 * m) +=
+          std::pow(h, 1 - 2 * r) * (s.asDiagonal() * basis.cost * s.asDiagonal());
+    }
   }
 
-  if (!hessian.allFinite()) {
+  if (!finite || !hessian.allFinite()) {
     throw std::invalid_argument(
         "segment durations span too wide a range for a polynomial plan (the cost overflows)");
   }
 
-  // Fixed and free knot derivatives (Richter et al.'s reordering into d_F and d_P).
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(n_d);
-  std::vector<bool> fixed(n_d, false);
-  for (int i = 0; i <= n_seg; ++i) {
-    d[i * m] = knots[i];
-    fixed[i * m] = true;
-  }
-  for (int k = 1; k <= r; ++k) {
-    const double scale = std::pow(t_ref, k);
-    if (start[k - 1]) {
-      d[k] = *start[k - 1] * scale;
-      fixed[k] = true;
-    }
-    if (end[k - 1]) {
-      d[n_seg * m + k] = *end[k - 1] * scale;
-      fixed[n_seg * m + k] = true;
-    }
-  }
-  std::vector<Eigen::Index> free_idx, fixed_idx;
-  for (int i = 0; i < n_d; ++i) (fixed[i] ? fixed_idx : free_idx).push_back(i);
-
-  if (!free_idx.empty()) {
+  KnotUnknowns u = MakeKnotUnknowns(knots, n_seg, r, t_ref, start, end);
+  Eigen::VectorXd& d = u.d;
+  if (!u.free_idx.empty() && banded) {
+    d(u.free_idx) = SolveFreeBanded(m, seg_cost, u);
+  } else if (!u.free_idx.empty()) {
     // Richter et al.: d_P* = −R_PP⁻¹ R_FPᵀ d_F. R_PP is SPD (the cost is strictly convex on the
     // feasible set), so Cholesky applies; LDLᵀ keeps it robust to a near-singular pivot.
-    const Eigen::MatrixXd h_pp = hessian(free_idx, free_idx);
-    const Eigen::VectorXd rhs = -hessian(free_idx, fixed_idx) * d(fixed_idx);
+    const Eigen::MatrixXd h_pp = hessian(u.free_idx, u.free_idx);
+    const Eigen::VectorXd rhs = -hessian(u.free_idx, u.fixed_idx) * d(u.fixed_idx);
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(h_pp);
     MAMBOSIM_CHECK(ldlt.info() == Eigen::Success && ldlt.isPositive(),
                    "minimum-derivative Hessian is not positive definite");
     const Eigen::VectorXd d_free = ldlt.solve(rhs);
-    d(free_idx) = d_free;
+    d(u.free_idx) = d_free;
   }
 
   std::vector<Eigen::VectorXd> coefficients(n_seg);
@@ -189,10 +254,18 @@ void ValidateWaypointParams(const WaypointParams& p) {
   if (n < 2) {
     throw std::invalid_argument(where + "need at least 2 waypoints, got " + std::to_string(n));
   }
+  if (n > kMaxWaypoints) {
+    throw std::invalid_argument(where + "at most " + std::to_string(kMaxWaypoints) + " waypoints, got " +
+                                std::to_string(n) + " (split the mission into several scenarios)");
+  }
   for (size_t i = 0; i < n; ++i) {
     if (!p.waypoints_I[i].allFinite()) {
       throw std::invalid_argument(where + "waypoints_I[" + std::to_string(i) +
                                   "] = " + Str(p.waypoints_I[i]) + " is not finite");
+    }
+    if (p.waypoints_I[i].cwiseAbs().maxCoeff() > kMaxWaypointCoordinate) {
+      throw std::invalid_argument(where + "waypoints_I[" + std::to_string(i) + "] = " + Str(p.waypoints_I[i]) +
+                                  " m is more than " + Str(kMaxWaypointCoordinate) + " m from the origin in a coordinate");
     }
   }
   for (size_t i = 0; i + 1 < n; ++i) {
@@ -228,7 +301,16 @@ void ValidateWaypointParams(const WaypointParams& p) {
     if (p.times[0] != 0.0) {
       throw std::invalid_argument(where + "times[0] = " + Str(p.times[0]) + " s, must be 0");
     }
+    if (p.times.back() > kMaxPlanDuration) {
+      throw std::invalid_argument(where + "times[" + std::to_string(n - 1) + "] = " + Str(p.times.back()) +
+                                  " s is beyond " + Str(kMaxPlanDuration) + " s");
+    }
     for (size_t i = 1; i < n; ++i) {
+      if (p.times[i] > p.times[i - 1] && p.times[i] - p.times[i - 1] < kMinSegmentDuration) {
+        throw std::invalid_argument(where + "times[" + std::to_string(i) + "] − times[" + std::to_string(i - 1) +
+                                    "] = " + Str(p.times[i] - p.times[i - 1]) + " s is shorter than " +
+                                    Str(kMinSegmentDuration) + " s (a segment must last at least that)");
+      }
       if (!(p.times[i] > p.times[i - 1])) {
         throw std::invalid_argument(where + "times must be strictly increasing: times[" +
                                     std::to_string(i) + "] = " + Str(p.times[i]) +
@@ -245,6 +327,22 @@ void ValidateWaypointParams(const WaypointParams& p) {
     if (!std::isfinite(value) || !(value > 0.0)) {
       throw std::invalid_argument(where + name + " = " + Str(value) + " must be finite and > 0");
     }
+  }
+  // Bounds that keep every planned number finite (times, their powers up to the 9th, the cost).
+  const std::tuple<const char*, double, double, const char*> bounded[] = {
+      {"max_speed", p.max_speed, 1e3, "m/s"},
+      {"max_acceleration", p.max_acceleration, 1e4, "m/s²"},
+      {"time_factor", p.time_factor.value_or(1.0), 1e3, ""},
+      {"min_segment_time", p.min_segment_time, 3600.0, "s"}};
+  for (const auto& [name, value, most, unit] : bounded) {
+    if (value > most) {
+      const std::string u = *unit ? std::string(" ") + unit : std::string();
+      throw std::invalid_argument(where + name + " = " + Str(value) + u + " is above its bound " + Str(most) + u);
+    }
+  }
+  if (p.min_segment_time < kMinSegmentDuration) {
+    throw std::invalid_argument(where + "min_segment_time = " + Str(p.min_segment_time) + " s is below " +
+                                Str(kMinSegmentDuration) + " s");
   }
 }
 
@@ -325,7 +423,7 @@ Eigen::MatrixXd ScaledSquaredDerivativeHessian(int degree, int k) {
 
 PiecewisePolynomial PlanMinimumSnap(const std::vector<double>& knots,
                                     const std::vector<double>& durations,
-                                    const EndDerivatives& start, const EndDerivatives& end) {
+                                    const EndDerivatives& start, const EndDerivatives& end, KnotSolve solve) {
   CheckKnotsAndDurations(knots, durations);
   for (const auto* e : {&start, &end}) {
     if (!std::isfinite(e->velocity) || !std::isfinite(e->acceleration) || !std::isfinite(e->jerk) ||
@@ -337,14 +435,14 @@ PiecewisePolynomial PlanMinimumSnap(const std::vector<double>& knots,
   const auto fixed = [](const EndDerivatives& e) {
     return std::vector<std::optional<double>>{e.velocity, e.acceleration, e.jerk, e.snap};
   };
-  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 4, fixed(start), fixed(end));
+  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 4, fixed(start), fixed(end), solve);
 }
 
 PiecewisePolynomial PlanMinimumJerk(const std::vector<double>& knots,
-                                    const std::vector<double>& durations) {
+                                    const std::vector<double>& durations, KnotSolve solve) {
   CheckKnotsAndDurations(knots, durations);
   const std::vector<std::optional<double>> rest{0.0, 0.0, std::nullopt};
-  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 3, rest, rest);
+  return SolveMinimumDerivative(knots, BreaksFromDurations(durations), 3, rest, rest, solve);
 }
 
 double RestToRestTime(double length, double max_speed, double max_acceleration) {
@@ -367,7 +465,7 @@ std::vector<PiecewisePolynomial> PlanAxes(const std::vector<Vector3d>& waypoints
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> knots(waypoints_I.size());
     for (size_t i = 0; i < knots.size(); ++i) knots[i] = waypoints_I[i][axis];
-    axes.push_back(SolveMinimumDerivative(knots, times, 4, rest, rest));
+    axes.push_back(SolveMinimumDerivative(knots, times, 4, rest, rest, KnotSolve::kAuto));
   }
   return axes;
 }
@@ -450,7 +548,124 @@ WaypointReference::WaypointReference(const WaypointParams& params)
       times_(TimesOrAllocate(params)),
       axes_(PlanAxes(waypoints_I_, times_, params.free_end_snap)),
       yaw_spline_(SolveMinimumDerivative(yaws_, times_, 3, {0.0, 0.0, std::nullopt},
-                                         {0.0, 0.0, std::nullopt})) {}
+                                         {0.0, 0.0, std::nullopt}, KnotSolve::kAuto)) {}
+
+namespace {
+
+// Bernstein coefficients of Σ c_i τ^i (τ in [0, 1]), b_k = Σ_{i≤k} C(k,i)/C(n,i) c_i: the
+// polynomial lies between their least and largest (convex hull), with b_0 = p(0), b_n = p(1).
+std::vector<double> ToBernstein(const std::vector<double>& c) {
+  const std::size_t n = c.size() - 1;
+  std::vector<double> b(c.size(), 0.0);
+  for (std::size_t k = 0; k <= n; ++k) {
+    double ratio = 1.0;  // C(k, i) / C(n, i), from i = 0
+    for (std::size_t i = 0; i <= k; ++i) {
+      b[k] += ratio * c[i];
+      ratio *= static_cast<double>(k - i) / static_cast<double>(n - i);
+    }
+  }
+  return b;
+}
+
+// de Casteljau at τ: the Bernstein coefficients of the two halves [0, τ] and [τ, 1].
+std::pair<std::vector<double>, std::vector<double>> SplitBernstein(std::vector<double> b, double tau) {
+  const std::size_t n = b.size();
+  std::vector<double> left(n), right(n);
+  for (std::size_t level = 0; level < n; ++level) {
+    left[level] = b[0];
+    right[n - 1 - level] = b[n - 1 - level];
+    for (std::size_t i = 0; i + 1 < n - level; ++i) b[i] = (1.0 - tau) * b[i] + tau * b[i + 1];
+  }
+  return {left, right};
+}
+
+// The extreme (largest if `largest`, else least) of the polynomial with Bernstein coefficients `b`
+// on [0, 1]: branch and bound on the convex-hull bounds, to `tolerance`. Returns (τ, value) of a
+// point where it is attained (an end or a subdivision point), which is within `tolerance` of it.
+std::pair<double, double> BernsteinExtreme(const std::vector<double>& b, bool largest, double tolerance) {
+  struct Piece {
+    std::vector<double> b;
+    double lo, hi;  // τ range
+    double bound;   // the hull bound, sign-flipped for the least
+  };
+  const double sign = largest ? 1.0 : -1.0;
+  auto bound = [sign](const std::vector<double>& c) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (double v : c) m = std::max(m, sign * v);
+    return m;
+  };
+  double best_tau = 0.0, best = sign * b.front();
+  if (sign * b.back() > best) {
+    best_tau = 1.0;
+    best = sign * b.back();
+  }
+  std::vector<Piece> open{{b, 0.0, 1.0, bound(b)}};
+  constexpr int kMaxSplits = 4096;  // far beyond what a degree-14 piece needs (~60)
+  for (int splits = 0; !open.empty() && splits < kMaxSplits; ++splits) {
+    const auto top = std::max_element(open.begin(), open.end(), [](const Piece& x, const Piece& y) { return x.bound < y.bound; });
+    if (top->bound - best <= tolerance) break;
+    Piece p = std::move(*top);
+    open.erase(top);
+    auto [l, r] = SplitBernstein(p.b, 0.5);
+    const double mid = 0.5 * (p.lo + p.hi);
+    if (sign * l.back() > best) {
+      best = sign * l.back();
+      best_tau = mid;
+    }
+    for (auto* half : {&l, &r}) {
+      const double hb = bound(*half);
+      if (hb - best > tolerance) open.push_back({std::move(*half), half == &l ? p.lo : mid, half == &l ? mid : p.hi, hb});
+    }
+  }
+  return {best_tau, sign * best};
+}
+
+}  // namespace
+
+std::optional<SpecificThrustExtremes> WaypointReference::PieceThrustExtremes(double gravity, double duration) const {
+  const double g[3] = {0.0, 0.0, gravity};
+  SpecificThrustExtremes e;
+  e.min = std::numeric_limits<double>::infinity();
+  e.max = -std::numeric_limits<double>::infinity();
+  const std::size_t n_seg = times_.size() - 1;
+  for (std::size_t i = 0; i < n_seg && times_[i] < duration; ++i) {
+    const double T = times_[i + 1] - times_[i];
+    // u(τ) = g e3 − a(τ) per axis, a = T⁻² d²p/dτ²; f = Σ u² (degree 2(deg − 2)).
+    std::vector<double> f;
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::VectorXd& c = axes_[static_cast<std::size_t>(axis)].Coefficients(static_cast<int>(i));
+      std::vector<double> u(static_cast<std::size_t>(std::max<Eigen::Index>(c.size() - 2, 1)), 0.0);
+      for (Eigen::Index j = 2; j < c.size(); ++j)
+        u[static_cast<std::size_t>(j - 2)] = -static_cast<double>(j * (j - 1)) * c[j] / (T * T);
+      u[0] += g[axis];
+      if (f.empty()) f.assign(2 * u.size() - 1, 0.0);
+      for (std::size_t a = 0; a < u.size(); ++a)
+        for (std::size_t b = 0; b < u.size(); ++b) f[a + b] += u[a] * u[b];
+    }
+    std::vector<double> bern = ToBernstein(f);
+    double span = 1.0;  // the part of the segment within the duration
+    if (times_[i + 1] > duration) {
+      span = (duration - times_[i]) / T;
+      bern = SplitBernstein(bern, span).first;
+    }
+    double scale = 0.0;
+    for (double v : bern) scale = std::max(scale, std::abs(v));
+    constexpr double kRelTolerance = 1e-9;  // of ‖g e3 − a‖², far below any thrust margin
+    const auto [t_hi, hi] = BernsteinExtreme(bern, true, kRelTolerance * scale);
+    const auto [t_lo, lo] = BernsteinExtreme(bern, false, kRelTolerance * scale);
+    if (!std::isfinite(hi) || !std::isfinite(lo)) return SpecificThrustExtremes{times_[i], hi, times_[i], hi};
+    if (hi > e.max * e.max || e.max < 0.0) {
+      e.max = std::sqrt(std::max(hi, 0.0));
+      e.t_max = times_[i] + t_hi * span * T;
+    }
+    if (lo < e.min * e.min) {
+      e.min = std::sqrt(std::max(lo, 0.0));
+      e.t_min = times_[i] + t_lo * span * T;
+    }
+  }
+  if (e.max < 0.0) return std::nullopt;  // the duration ends before the first segment
+  return e;
+}
 
 FlatOutput WaypointReference::Evaluate(double t) const {
   FlatOutput f;
@@ -512,6 +727,7 @@ ThrustSamples SampleSpecificThrust(const Reference& ref, double duration, double
     s.t.push_back(t);
     s.specific_thrust.push_back((g_I - ref.Evaluate(t).a_I).norm());
   }
+  s.pieces = ref.PieceThrustExtremes(gravity, duration);
   const auto [lo, hi] = std::minmax_element(s.specific_thrust.begin(), s.specific_thrust.end());
   const bool has_nan = std::any_of(s.specific_thrust.begin(), s.specific_thrust.end(),
                                    [](double v) { return std::isnan(v); });
@@ -553,6 +769,22 @@ ThrustCheck CheckThrustLimits(const ThrustSamples& samples, const Reference& ref
       if (excess > 0.0 && excess > out.excess) {
         out.ok = false;
         out.t = samples.t[k];
+        out.required_thrust = thrust;
+        out.limit = over > 0.0 ? max_total_thrust : min_total_thrust;
+        out.excess = excess;
+        out.excess_percent = 100.0 * excess / out.limit;
+      }
+    }
+  }
+  // Between the samples: a piece shorter than the sampling period can need any thrust there.
+  if (samples.pieces && std::isfinite(samples.pieces->max) && std::isfinite(samples.pieces->min)) {
+    const SpecificThrustExtremes& e = *samples.pieces;
+    for (const auto& [t, thrust] : {std::pair{e.t_max, mass * e.max}, std::pair{e.t_min, mass * e.min}}) {
+      const double over = thrust - max_total_thrust, under = min_total_thrust - thrust;
+      const double excess = std::max(over, under);
+      if (excess > 0.0 && excess > out.excess) {
+        out.ok = false;
+        out.t = t;
         out.required_thrust = thrust;
         out.limit = over > 0.0 ? max_total_thrust : min_total_thrust;
         out.excess = excess;

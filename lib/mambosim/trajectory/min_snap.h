@@ -15,7 +15,10 @@
 ///  * Knot derivatives are fixed (waypoint positions; the end derivatives 1..r−1, and the end
 ///    snap if asked) or free (all the rest, including the end snap by default). The cost is a
 ///    quadratic form in them; the free ones solve R_PP d_P = −R_PF d_F (Richter et al.'s d_P*)
-///    by a dense Cholesky (LDLᵀ) factorisation: exact, not iterative.
+///    by a Cholesky (LDLᵀ) factorisation: exact, not iterative. The Hessian is banded (a segment
+///    couples only the derivatives at its two ends: half-bandwidth 2(r + 1) − 1), so beyond
+///    kDenseSolveSegments segments it is factorised as a band, in O(N) time and memory (a dense
+///    factorisation is O(N³): 27 s and 450 MB at 1000 waypoints); up to there densely, as always.
 ///  * The per-segment constants A⁻¹ and A⁻ᵀ Q A⁻¹ are formed in long double (in double the
 ///    cancellation in A⁻ᵀ Q A⁻¹, Q being Hilbert-like, costs ~6 digits of the free derivatives).
 ///  * Times are divided by their mean before the solve, so the plan does not depend on the time
@@ -104,6 +107,17 @@ class PiecewisePolynomial {
   std::vector<Eigen::VectorXd> coefficients_;
 };
 
+/// How the free knot derivatives are solved for: kAuto is dense up to kDenseSolveSegments segments
+/// (every plan before the banded solve existed, bit for bit) and banded beyond; the two agree to
+/// round-off (test_min_snap).
+enum class KnotSolve { kAuto, kDense, kBanded };
+inline constexpr int kDenseSolveSegments = 32;
+
+/// At most this many waypoints in a plan (a scenario's `reference.waypoints`): with the banded
+/// solve a plan of 10⁴ waypoints takes well under a second; the bound keeps every size of the plan
+/// (its polynomials, the peak sampling of the allocation, reference.json) bounded.
+inline constexpr std::size_t kMaxWaypoints = 10000;
+
 /// Derivatives 1–3 (and optionally 4) of a 1-D minimum-snap spline at one end; default: at rest.
 struct EndDerivatives {
   double velocity = 0.0;       // unit/s
@@ -122,12 +136,12 @@ Eigen::MatrixXd ScaledSquaredDerivativeHessian(int degree, int k);
 PiecewisePolynomial PlanMinimumSnap(const std::vector<double>& knots,
                                     const std::vector<double>& durations,
                                     const EndDerivatives& start = {},
-                                    const EndDerivatives& end = {});
+                                    const EndDerivatives& end = {}, KnotSolve solve = KnotSolve::kAuto);
 
 /// Minimum-jerk 1-D spline (7th order, derivatives 0–3 continuous, rest to rest: first and
 /// second derivatives 0 at both ends, third free). Used for yaw.
 PiecewisePolynomial PlanMinimumJerk(const std::vector<double>& knots,
-                                    const std::vector<double>& durations);
+                                    const std::vector<double>& durations, KnotSolve solve = KnotSolve::kAuto);
 
 /// Rest-to-rest time (s) of the bang–coast–bang profile over length L (m) with |v| ≤ max_speed,
 /// |a| ≤ max_acceleration: 2√(L/a) if L < v²/a, else L/v + v/a.
@@ -162,6 +176,10 @@ class WaypointReference final : public Reference {
 
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "waypoints"; }
+  /// The least and largest ‖g e3 − a_I‖ over the planned segments within [0, duration], each to
+  /// within 1e-9 relative, by bounding each segment's polynomial (Bernstein form, subdivided):
+  /// a segment shorter than the control period is checked as well as a long one.
+  std::optional<SpecificThrustExtremes> PieceThrustExtremes(double gravity, double duration) const override;
 
   /// Arrival time at each waypoint (s), given or allocated; front() = 0.
   const std::vector<double>& ArrivalTimes() const { return times_; }
@@ -209,6 +227,9 @@ struct ThrustSamples {
   // goes through every sample, as it must to skip the NaN ones as it always did).
   double min_specific_thrust = std::numeric_limits<double>::quiet_NaN();
   double max_specific_thrust = std::numeric_limits<double>::quiet_NaN();
+  // The extremes between the samples, from the reference's polynomial pieces
+  // (Reference::PieceThrustExtremes), when it has them: what CheckThrustLimits also holds to the limits.
+  std::optional<SpecificThrustExtremes> pieces;
 };
 
 /// Samples the reference as described above. Throws std::invalid_argument on bad arguments.

@@ -3,6 +3,7 @@
 /// analytically at any t.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -23,7 +24,12 @@ struct FlatOutput {
   double yaw_accel = 0.0;           // rad/s²
 };
 
-/// A time-parameterised reference trajectory.
+/// Where the thrust per unit mass ‖g e3 − a_I(t)‖ a reference needs is least and largest (m/s², at
+/// t in s), as a reference built of polynomial pieces can tell exactly (Reference::SpecificThrustExtremes).
+struct SpecificThrustExtremes {
+  double t_min = 0.0, min = 0.0;  // s, m/s²
+  double t_max = 0.0, max = 0.0;  // s, m/s²
+};
 class Reference {
  public:
   virtual ~Reference() = default;
@@ -31,6 +37,14 @@ class Reference {
   virtual FlatOutput Evaluate(double t) const = 0;
   /// A short name for logs ("hover", "lemniscate", ...).
   virtual std::string Name() const = 0;
+  /// The extremes of ‖g e3 − a_I‖ over [0, duration] that samples at the control rate can miss
+  /// (pieces shorter than a control period), found from the polynomials themselves, for the
+  /// references made of them; nothing (the default) for the analytic ones, whose samples suffice.
+  virtual std::optional<SpecificThrustExtremes> PieceThrustExtremes(double gravity, double duration) const {
+    static_cast<void>(gravity);
+    static_cast<void>(duration);
+    return std::nullopt;
+  }
 };
 
 /// A fixed point with fixed yaw.

@@ -48,6 +48,16 @@ TakeoffReference::TakeoffReference(std::shared_ptr<const Reference> flight, cons
                             duration);
 }
 
+std::optional<SpecificThrustExtremes> TakeoffReference::PieceThrustExtremes(double gravity, double duration) const {
+  if (duration <= duration_) return std::nullopt;
+  std::optional<SpecificThrustExtremes> e = flight_->PieceThrustExtremes(gravity, duration - duration_);
+  if (e) {
+    e->t_min += duration_;
+    e->t_max += duration_;
+  }
+  return e;
+}
+
 FlatOutput TakeoffReference::Evaluate(double t) const {
   if (t >= duration_) return flight_->Evaluate(t - duration_);
   const double T = duration_;

@@ -20,6 +20,8 @@ class TakeoffReference final : public Reference {
   TakeoffReference(std::shared_ptr<const Reference> flight, const Vector3d& start_I, double duration);
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "takeoff+" + flight_->Name(); }
+  /// The flight's, shifted by the segment (the take-off segment itself is sampled: it lasts seconds).
+  std::optional<SpecificThrustExtremes> PieceThrustExtremes(double gravity, double duration) const override;
   double duration() const { return duration_; }
 
  private:
