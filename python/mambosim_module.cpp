@@ -2,12 +2,16 @@
 // load and validate scenarios, fly them, run sweeps, with the same library calls as the CLI's
 // `run`, `validate` and `sweep`, so every number is the CLI's.
 #include <charconv>
+#include <chrono>
+#include <csignal>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -16,6 +20,7 @@
 
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
+#include <mambosim/io/io_error.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/sim/timeseries.h>
 #include <mambosim/sweep/runner.h>
@@ -37,7 +42,63 @@ Scenario Load(const std::string& path, const std::string& controller, const std:
   o.controller = controller;
   o.overrides = overrides;
   o.search_dirs = SearchDirs();
+  // Loading builds the reference (a waypoint plan's QP) and the controller (a CARE): C++ only, so
+  // other Python threads run meanwhile.
+  py::gil_scoped_release release;
   return LoadScenario(path, o);
+}
+
+// Runs `work` (C++ only: it must not touch Python objects) with the GIL released, and stops it on
+// Ctrl-C as the CLI's SIGINT does. Python's own SIGINT handler only records the signal; its
+// KeyboardInterrupt is raised when the main thread next runs Python code, which a long run or
+// sweep would reach only at its end. So on the main thread the work goes to a thread of its own
+// while this one checks for signals (PyErr_CheckSignals) every kSignalPoll: on an exception there
+// (KeyboardInterrupt, or whatever a Python handler raised) the work is cancelled, waited for (a
+// sweep syncs its journal and stays resumable; a run removes its temporaries) and the exception
+// is raised. Cancelling sets the process's interrupt flag (io/io_error.h), as SIGINT does in the
+// CLI; a cancellation token per call would replace it (and would spare other threads' runs).
+template <typename Work>
+auto Interruptible(Work work) -> decltype(work()) {
+  using Result = decltype(work());
+  const py::object threading = py::module_::import("threading");
+  if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) {
+    py::gil_scoped_release release;  // no signal is handled on this thread: run it here
+    return work();
+  }
+  constexpr auto kSignalPoll = std::chrono::milliseconds(50);
+  std::packaged_task<Result()> task(std::move(work));
+  std::future<Result> done = task.get_future();
+  std::thread worker;
+  {
+    py::gil_scoped_release release;
+    worker = std::thread(std::move(task));
+  }
+  for (;;) {
+    bool finished = false;
+    {
+      py::gil_scoped_release release;
+      finished = done.wait_for(kSignalPoll) == std::future_status::ready;
+    }
+    if (finished) break;
+    if (PyErr_CheckSignals() != 0) {
+      {
+        py::gil_scoped_release release;
+        SetPendingInterrupt(SIGINT);  // the run's next control step, a sweep's next run, stops
+        worker.join();
+        SetPendingInterrupt(0);
+      }
+      try {
+        done.get();  // the work's own end (Interrupted, or it had just finished): superseded
+      } catch (...) {
+      }
+      throw py::error_already_set();
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    worker.join();
+  }
+  return done.get();
 }
 
 // timeseries.csv text → one NumPy array per column, in header order. The CSV holds every number
@@ -82,8 +143,7 @@ py::dict Run(const Scenario& scenario, const std::string& out) {
   std::string csv, metrics_json;
   RunStatus status;
   std::string message;
-  {
-    py::gil_scoped_release release;
+  Interruptible([&] {
     if (!out.empty()) {
       const RunResult r = RunToDirectory(out, scenario);
       // An npy run's doubles are read back from its timeseries.npy by the Python side.
@@ -104,7 +164,7 @@ py::dict Run(const Scenario& scenario, const std::string& out) {
       status = r.report.status;
       message = r.report.message;
     }
-  }
+  });
   py::dict d;
   d["status"] = ToString(status);
   d["message"] = message;
@@ -143,11 +203,7 @@ py::dict Sweep(const std::string& path, const std::string& out, int jobs, const 
   o.save_runs = save_runs;
   o.progress = progress;
   o.search_dirs = SearchDirs();
-  SweepOutcome r;
-  {
-    py::gil_scoped_release release;
-    r = RunSweep(spec, o);
-  }
+  const SweepOutcome r = Interruptible([&] { return RunSweep(spec, o); });
   py::dict d;
   d["name"] = spec.name;
   d["total"] = r.total;
@@ -172,6 +228,14 @@ PYBIND11_MODULE(_mambosim, m) {
   using namespace mambosim;
   m.doc() = "mambosim's C++ library; use the `mambosim` package, not this module.";
 
+  // pybind11 looks NumPy's C API up on the first py::array_t, in a function-local static
+  // (npy_api::get) whose initialisation imports numpy. Left to the first run, two threads' first
+  // calls deadlock: one holds the static's initialisation guard while the import waits for the
+  // GIL, the other holds the GIL while it waits at the guard. Done here, under the import lock,
+  // the static is initialised before any thread can call in.
+  py::array_t<double> numpy_api_initialised(0);
+  static_cast<void>(numpy_api_initialised);
+
   // ConfigError → mambosim.ConfigError(message, file, line, key), defined in __init__.py.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -180,6 +244,10 @@ PYBIND11_MODULE(_mambosim, m) {
       const py::object type = py::module_::import("mambosim").attr("ConfigError");
       const py::object error = type(e.what(), e.file(), e.line(), e.key());
       PyErr_SetObject(type.ptr(), error.ptr());
+    } catch (const Interrupted& e) {
+      // Work stopped by a Ctrl-C handled on the main thread (Interruptible) while this thread's
+      // run or sweep was flying: interrupted as well, as the CLI's runs are.
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
 

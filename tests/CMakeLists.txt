@@ -57,6 +57,11 @@ if(MAMBOSIM_BUILD_PYTHON)
             MAMBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
             ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_stepping.py)
   set_tests_properties(python_stepping PROPERTIES LABELS python)
+  # Threads and Ctrl-C (tests/test_python_threads.py; also run under ThreadSanitizer by scripts/test-tsan).
+  add_test(NAME python_threads
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${MAMBOSIM_PYTHON_DIR} MAMBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+            PYTHONDONTWRITEBYTECODE=1 ${MAMBOSIM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_threads.py)
+  set_tests_properties(python_threads PROPERTIES LABELS python TIMEOUT 900)
 endif()
 
 # Every docs/design.md §N citation names an existing section; nothing points outside the repository.
@@ -80,7 +85,8 @@ set_tests_properties(cluster_slurm_sweep cluster_parallel_sweep PROPERTIES FIXTU
 
 # The command line under hostile use: real processes, signals and file-system failures, every
 # exit code of the README table (cli_robustness.sh says what each group checks).
-foreach(group paths names sizes lock signals stale merge resume io codes)
+foreach(group paths names sizes lock signals stale merge resume io codes lockfile streams baselines partial mixed journal
+              jsonfiles)
   add_test(NAME cli_robustness_${group}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_robustness.sh $<TARGET_FILE:mambosim> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${group} ${group})

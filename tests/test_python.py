@@ -197,6 +197,45 @@ class ConfigErrors(unittest.TestCase):
             self.assertEqual((cm.exception.file, cm.exception.line, cm.exception.key), (path, 4, "randon"))
 
 
+class InputChecks(unittest.TestCase):
+    """What the CLI refuses, the Python calls refuse too (ConfigError, a ValueError), instead of
+    acting on a cut or reinterpreted value."""
+
+    def test_a_nul_in_a_path_is_refused_not_cut_short(self):
+        with self.assertRaises(ValueError) as cm:
+            mambosim.validate(scenario("hover") + "\0ignored")
+        self.assertIn("NUL", str(cm.exception))
+        with tempfile.TemporaryDirectory() as d, self.assertRaises(ValueError):
+            mambosim.run(scenario("hover"), overrides={"duration": 0.1}, out=os.path.join(d, "a\0b"))
+
+    def test_empty_controller_and_out_are_refused_as_the_cli_refuses_them(self):
+        with self.assertRaises(ValueError) as cm:
+            mambosim.validate(scenario("hover"), controller="")
+        self.assertEqual(cm.exception.file, "--controller")
+        with self.assertRaises(ValueError) as cm:
+            mambosim.run(scenario("hover"), overrides={"duration": 0.1}, out="")
+        self.assertEqual(cm.exception.file, "--out")
+        self.assertEqual(cli("run", scenario("hover"), "--controller", ""), 2)
+        self.assertEqual(cli("run", scenario("hover"), "--out", ""), 2)
+
+    def test_jobs_out_of_range_is_refused(self):
+        sweep = os.path.join(SRC, "scenarios", "sweeps", "lqr_weights.yaml")
+        with tempfile.TemporaryDirectory() as d:
+            for jobs in (-1, 1025, 1.5, True, "2"):
+                with self.assertRaises(ValueError, msg=repr(jobs)):
+                    mambosim.sweep(sweep, out=os.path.join(d, "s"), jobs=jobs)
+            self.assertFalse(os.path.exists(os.path.join(d, "s")))
+        self.assertEqual(cli("sweep", sweep, "--jobs", "-1", "--dry-run"), 2)
+
+    def test_an_override_key_with_an_equals_sign_is_refused(self):
+        # {"duration=0.5": 1} would be --set duration=0.5=1: another key's value.
+        with self.assertRaises(ValueError) as cm:
+            mambosim.validate(scenario("hover"), overrides={"name=x": 1})
+        self.assertIn("'='", str(cm.exception))
+        with self.assertRaises(ValueError):
+            mambosim.validate(scenario("hover"), overrides={"name": "a\0b"})
+
+
 class LoadAndValidate(unittest.TestCase):
     def test_load_resolves_composition_and_overrides(self):
         s = mambosim.load(scenario("paper_lemniscate"), controller="tgelqr", overrides={"duration": 5.5})

@@ -53,6 +53,38 @@ TIMESERIES_TABLE = {c: (f["unit"], f["meaning"], f["group"])
                     for f in _mambosim.timeseries_fields() for c in f["columns"]}
 
 
+_MAX_JOBS = 1024  # as the CLI's --jobs (apps/mambosim/commands.h: kMaxJobs)
+
+
+def _text(value, what):
+    """A path or string argument as the C++ side takes it: a str (or os.PathLike), never with a NUL
+    byte, which would cut it short there (the CLI cannot even be given one)."""
+    text = os.fspath(value)
+    if isinstance(text, bytes):
+        text = os.fsdecode(text)
+    if "\0" in text:
+        raise ConfigError(f"{what}: {text!r} contains a NUL byte", file=what)
+    return text
+
+
+def _option(value, what):
+    """An optional string argument: None means not given; "" is refused, as the CLI refuses
+    `--controller ""` and `--out ""`, instead of silently meaning None."""
+    if value is None:
+        return ""
+    text = _text(value, what)
+    if text == "":
+        raise ConfigError(f"{what}: must not be empty (pass None for the default)", file=what)
+    return text
+
+
+def _check_jobs(jobs):
+    """jobs as the CLI's --jobs takes it: an integer in [0, _MAX_JOBS], 0 meaning every core."""
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, float)) or int(jobs) != jobs or not 0 <= int(jobs) <= _MAX_JOBS:
+        raise ConfigError(f"--jobs: expected an integer in [0, {_MAX_JOBS}] (0: every core), got {jobs!r}",
+                          file="--jobs")
+
+
 def _yaml_value(value):
     """A Python value as the YAML text `--set KEY=VALUE` takes."""
     if value is None:
@@ -76,8 +108,17 @@ def _override_list(overrides):
     if overrides is None:
         return []
     if isinstance(overrides, dict):
-        return [f"{k}={_yaml_value(v)}" for k, v in overrides.items()]
-    return [str(o) for o in overrides]  # already "KEY=VALUE" strings
+        out = []
+        for k, v in overrides.items():
+            key = _text(k, "overrides")
+            # "a=b": 1 would become --set a=b=1 and set key a to "b=1".
+            if "=" in key:
+                raise ConfigError(f"override key {key!r} contains '=': keys are dotted names", file="overrides")
+            out.append(_text(f"{key}={_yaml_value(v)}", f"--set {key}"))
+        return out
+    if isinstance(overrides, str):
+        raise TypeError("overrides: expected a dict or a list of 'KEY=VALUE' strings, got a str")
+    return [_text(o, "--set") for o in overrides]  # already "KEY=VALUE" strings
 
 
 class Scenario:
@@ -118,8 +159,7 @@ def load(scenario, controller=None, overrides=None, controller_params=None):
     a controller NAME or file (`--controller`), or a Python controller (a class or factory called
     as factory(model, control_period, **controller_params), or an instance)."""
     controller, overrides = _controller_options(controller, overrides, controller_params)
-    return Scenario(_mambosim.load(os.fspath(scenario), os.fspath(controller) if controller is not None else "",
-                                   overrides))
+    return Scenario(_mambosim.load(_text(scenario, "scenario"), _option(controller, "--controller"), overrides))
 
 
 def validate(scenario, controller=None, overrides=None, controller_params=None):
@@ -159,8 +199,9 @@ def run(scenario, controller=None, overrides=None, out=None, controller_params=N
         s = scenario
     else:
         s = load(scenario, controller, overrides, controller_params)
-    raw = _mambosim.run(s._config, os.fspath(out) if out is not None else "")
-    return RunResult(raw, os.fspath(out) if out is not None else None)
+    out_dir = _option(out, "--out")
+    raw = _mambosim.run(s._config, out_dir)
+    return RunResult(raw, out_dir if out is not None else None)
 
 
 def read_timeseries(path):
@@ -234,6 +275,8 @@ def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, save_runs=Fals
     and grid keys then apply to it). It flies in `jobs` worker processes (forked: the controller
     need not be importable), shard k of `jobs` each, merged into `out`: summary.csv is
     byte-identical to the serial run's (jobs=1, in this process)."""
+    _check_jobs(jobs)
+    sweep_file, out_dir, shard = _text(sweep_file, "sweep_file"), _option(out, "--out"), _option(shard, "--shard")
     section = ""
     if controller is not None:
         if not _controllers.is_python_controller(controller):
@@ -245,13 +288,12 @@ def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, save_runs=Fals
     workers = int(jobs) if int(jobs) > 0 else (os.cpu_count() or 1)
     if not section or workers == 1 or shard:
         # A Python controller in this process flies on one thread: its steps take the GIL in turn.
-        raw = _mambosim.sweep(os.fspath(sweep_file), os.fspath(out) if out is not None else "",
-                              1 if section else int(jobs), shard or "", bool(resume), bool(save_runs),
+        raw = _mambosim.sweep(sweep_file, out_dir, 1 if section else int(jobs), shard, bool(resume), bool(save_runs),
                               bool(progress), section)
         return SweepResult(raw, os.path.dirname(raw["summary_path"]))
     if resume:
         raise ValueError("resume with a Python controller in several processes: resume with jobs=1")
-    return _sweep_in_processes(os.fspath(sweep_file), out, workers, save_runs, section)
+    return _sweep_in_processes(sweep_file, out_dir or None, workers, save_runs, section)
 
 
 def _sweep_worker(args):
@@ -269,7 +311,7 @@ def _sweep_in_processes(sweep_file, out, workers, save_runs, section):
     import multiprocessing
     import tempfile
     name = _mambosim.sweep_name(sweep_file)
-    out_dir = os.fspath(out) if out is not None else os.path.join("sweeps", name)
+    out_dir = out if out is not None else os.path.join("sweeps", name)
     parent = os.path.dirname(os.path.abspath(out_dir))
     os.makedirs(parent, exist_ok=True)
     work = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}-shards-", dir=parent)
@@ -294,7 +336,7 @@ def regress(paths, update=False):
     baseline, before anything flies."""
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
-    return _mambosim.regress([os.fspath(p) for p in paths], bool(update))
+    return _mambosim.regress([_text(p, "paths") for p in paths], bool(update))
 
 
 def tune(tune_file, out=None, jobs=0, resume=False):
@@ -302,7 +344,8 @@ def tune(tune_file, out=None, jobs=0, resume=False):
     evaluation); returns its outcome as a dict (history, best, held_out_initial, held_out_best).
     Python controllers named by its sweep's scenario or controller file (register_controller)
     fly on the tune's threads, one step at a time under the GIL."""
-    return _mambosim.tune(os.fspath(tune_file), os.fspath(out) if out is not None else "", int(jobs), bool(resume))
+    _check_jobs(jobs)
+    return _mambosim.tune(_text(tune_file, "tune_file"), _option(out, "--out"), int(jobs), bool(resume))
 
 
 # The stepping API (docs/stepping.md). Command levels, from the motors up; each takes 4 numbers:
