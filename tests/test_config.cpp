@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <mambosim/trajectory/min_snap.h>
+
 #include <mambosim/scenario/output.h>
 #include "mambo_table.h"
 #include "test_helpers.h"
@@ -233,6 +235,76 @@ TEST_F(ConfigErrors, EstimatorKeysAreCheckedAgainstTheEstimatorType) {
   const ConfigError set = ScenarioLoadError(Write(std::string(kGood) + "estimator: {type: simulink}\n"), o);
   EXPECT_EQ(set.key(), "estimator.sonar.dropout_probability");
   EXPECT_NE(set.file().find("--set"), std::string::npos) << set.file();
+}
+
+TEST_F(ConfigErrors, RelationsBetweenValuesAreCheckedAndBlameTheOverride) {
+  // Each value alone is in range; together they are not (issue: sonar range 5..1 m was accepted,
+  // and feet above the centre of mass).
+  const ConfigError sonar =
+      ScenarioLoadError(Write(std::string(kGood) + "estimator:\n  type: simulink\n  sonar: {min_range: 5, max_range: 1}\n"));
+  EXPECT_EQ(sonar.key(), "estimator.sonar.min_range");
+  EXPECT_NE(std::string(sonar.what()).find("must be below estimator.sonar.max_range"), std::string::npos) << sonar.what();
+  LoadOptions o;
+  o.overrides = {"ground.foot_height=-1"};
+  EXPECT_EQ(ScenarioLoadError(Write(std::string(kGood) + "ground: {}\n"), o).key(), "ground.foot_height");
+  // A relation broken by an override names the override, not the other value's file line.
+  o.overrides = {"vehicle.command_min=500"};
+  const ConfigError cmd = ScenarioLoadError(Write(kGood), o);
+  EXPECT_EQ(cmd.file(), "--set vehicle.command_min=500");
+  EXPECT_EQ(cmd.line(), 0);
+  EXPECT_EQ(cmd.key(), "vehicle.command_min");
+  o.overrides = {"estimator.sonar.max_range=0.1"};
+  const ConfigError range = ScenarioLoadError(
+      Write(std::string(kGood) + "estimator:\n  type: simulink\n  sonar: {min_range: 0.2}\n"), o);
+  EXPECT_EQ(range.file(), "--set estimator.sonar.max_range=0.1");
+}
+
+TEST_F(ConfigErrors, WaypointCountIsBoundedAndShortSegmentsAreChecked) {
+  const std::string head = "duration: 5\nreference:\n  type: waypoints\n  waypoints: [";
+  std::string many;
+  for (std::size_t i = 0; i <= kMaxWaypoints; ++i) many += (i ? ", [" : "[") + std::to_string(i % 7) + ", 0, -1]";
+  const ConfigError big = ScenarioLoadError(Write(head + many + "]\n"));
+  EXPECT_EQ(big.key(), "reference");
+  EXPECT_NE(std::string(big.what()).find("at most 10000 waypoints, got 10001"), std::string::npos) << big.what();
+  // Two 1 ms segments between 5 ms control instants: the samples see only the holds.
+  const ConfigError fast = ScenarioLoadError(Write(head + "[0, 0, -1], [0.1, 0, -1], [0.2, 0, -1]]\n  times: [0, 0.001, 0.002]\n"));
+  EXPECT_EQ(fast.key(), "reference");
+  EXPECT_NE(std::string(fast.what()).find("cannot fly"), std::string::npos) << fast.what();
+  // Inputs whose arithmetic would not be finite (an error said "commanded acceleration (-nan, ...)"
+  // with no key): bounded, and named.
+  const std::string three = head + "[0, 0, -1], [0.1, 0, -1], [0.2, 0, -1]]\n";
+  for (const auto& [text, needle] : std::vector<std::pair<std::string, std::string>>{
+           {three + "  time_factor: 1e300\n", "time_factor = 1e+300 is above its bound 1000"},
+           {three + "  min_segment_time: 1e300\n", "min_segment_time = 1e+300 s is above its bound"},
+           {three + "  times: [0, 1e-300, 2e-300]\n", "times[1] − times[0] = 1e-300 s is shorter than 1e-06 s"},
+           {head + "[0, 0, -1], [1e300, 0, -1]]\n", "waypoints_I[1]"}}) {
+    const ConfigError e = ScenarioLoadError(Write(text));
+    EXPECT_EQ(e.key(), "reference") << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("nan"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ConfigErrors, EveryFileValuedSectionTakesAFileThroughSet) {
+  // --set vehicle=FILE and --set controller=FILE load the file as --set estimator=FILE does (and as
+  // the scenario's own `vehicle: FILE` does), instead of "expected a mapping".
+  const fs::path heavy = dir_ / "heavy.yaml";
+  {
+    std::ifstream in(SourcePath("configs/vehicles/mambo.yaml"));
+    std::ofstream out(heavy);
+    std::string line;
+    while (std::getline(in, line)) out << (line.rfind("mass:", 0) == 0 ? "mass: 0.07" : line) << "\n";
+  }
+  LoadOptions o;
+  o.overrides = {"vehicle=" + heavy.string()};
+  const ScenarioConfig c = LoadScenarioConfig(Write(kGood), o);
+  EXPECT_EQ(c.vehicle.mass, 0.07);
+  o.overrides = {"vehicle=" + heavy.string(), "vehicle.mass=0.08"};  // a later key changes the file's value
+  EXPECT_EQ(LoadScenarioConfig(Write(kGood), o).vehicle.mass, 0.08);
+  o.overrides = {"controller=" + SourcePath("configs/controllers/tgelqr.yaml")};
+  EXPECT_EQ(LoadScenarioConfig(Write(kGood), o).controller.type, "tgelqr");
+  o.overrides = {"vehicle=" + (dir_ / "missing.yaml").string()};
+  EXPECT_NE(std::string(ScenarioLoadError(Write(kGood), o).what()).find("missing.yaml"), std::string::npos);
 }
 
 TEST(Config, SectionErrorsCausedByOverridesNameThem) {

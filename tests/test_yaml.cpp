@@ -332,6 +332,46 @@ TEST(YamlArchive, AQuotedNumberIsAString) {
   EXPECT_FALSE(yaml::ParseFiniteNumber(yaml::ParseDocument("-.inf", "n"), v));
 }
 
+TEST(YamlArchive, NestingTooDeepIsSaidSo) {
+  // yaml-cpp refuses ~1000 levels with the message "bad file"; the error says what is wrong.
+  for (const auto& [open, close] : {std::pair<std::string, std::string>{"[", "]"}, {"{a: ", "}"}}) {
+    std::string text = "name: x\nduration: ";
+    for (int i = 0; i < 1200; ++i) text += open;
+    for (int i = 0; i < 1200; ++i) text += close;
+    const ConfigError e = ErrorOf([&] { yaml::ParseDocument(text, "deep.yaml"); });
+    EXPECT_EQ(e.file(), "deep.yaml");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_TRUE(Contains(e.what(), "nested too deep")) << e.what();
+    EXPECT_FALSE(Contains(e.what(), "bad file")) << e.what();
+  }
+}
+
+TEST(YamlArchive, ANumberIsDecimalAndUntagged) {
+  // strtod reads hexadecimal (0x10 = 16, 0x1p3 = 8) and C's inf/nan spellings: none of them is a
+  // YAML decimal, so none is a number (duration: 0x10 flew 16 s). A tag is respected as a quoted
+  // number is: !!str 1.0 is a string, an application tag (!custom 1.0) no number either; YAML's own
+  // !!float and !!int tags keep a number a number.
+  double v = 0.0;
+  for (const char* bad : {"0x10", "0X10", "0x1p3", "-0x1", "inf", "nan", "infinity", "1e", "e5", ".", "+", "1.2.3",
+                          "1e5x", "!!str 1.0", "!custom 1.0", "!!bool 1", "! 1.0"})
+    EXPECT_FALSE(yaml::ParseNumberText(yaml::ParseDocument(bad, "n"), v)) << bad;
+  for (const auto& [text, want] : std::vector<std::pair<const char*, double>>{
+           {"16", 16.0}, {"-.5", -0.5}, {"+2.", 2.0}, {"1e3", 1000.0}, {"6.5E-05", 6.5e-05}, {"!!float 1.5", 1.5}, {"!!int 3", 3.0}}) {
+    EXPECT_TRUE(yaml::ParseNumberText(yaml::ParseDocument(text, "n"), v)) << text;
+    EXPECT_EQ(v, want) << text;
+  }
+  std::uint64_t seed = 0;
+  EXPECT_FALSE(yaml::ParseSeed(yaml::ParseDocument("!!str 7", "n"), seed));
+  EXPECT_TRUE(yaml::ParseSeed(yaml::ParseDocument("!!int 7", "n"), seed));
+  bool b = false;
+  EXPECT_FALSE(yaml::ParseBool(yaml::ParseDocument("!!str true", "n"), b));
+  for (const char* value : {"0x10", "0x1p3", "!!str 1.0", "!custom 1.0"}) {
+    const ConfigError e = ErrorOf([&] { LoadShipped("hover", "", {std::string("duration=") + value}); });
+    EXPECT_EQ(e.key(), "duration") << value;
+    EXPECT_TRUE(Contains(e.what(), "expected a number")) << e.what();
+  }
+}
+
 TEST(YamlArchive, ABooleanIsTrueOrFalse) {
   bool v = false;
   EXPECT_TRUE(yaml::ParseBool(yaml::ParseDocument("true", "b"), v));

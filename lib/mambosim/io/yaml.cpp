@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -104,6 +106,9 @@ auto ParseOneDocument(const std::string& text, const std::string& origin, const 
       throw fail(second_node, "a second YAML document ('---'): one " + std::string(key.empty() ? "file" : "value") +
                                   " holds one document");
     return load();
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's message for this is "bad file". (Its depth counts parser levels: a few per list.)
+    throw fail(e.mark, "lists or mappings nested too deep (beyond the YAML parser's depth limit)");
   } catch (const YAML::Exception& e) {
     throw fail(e.mark, fmt::format(key.empty() ? "YAML syntax error: {}" : "value is not valid YAML: {}", e.msg));
   }
@@ -470,12 +475,52 @@ std::string FlowText(const Node& n) {
 
 // ---- The scalar rules ----
 
+namespace {
+
+// A plain scalar (no quotes, no tag), or one tagged as YAML's own `kind` ("int", "float", "bool"):
+// a quoted number is a string, and so is `!!str 1.0`; `!custom 1.0` is not a number either.
+bool PlainOrTagged(const Node& n, std::initializer_list<const char*> kinds) {
+  if (!n.IsScalar()) return false;
+  if (n.Tag() == "?") return true;
+  for (const char* kind : kinds)
+    if (n.Tag() == std::string("tag:yaml.org,2002:") + kind) return true;
+  return false;
+}
+
+// Decimal text only: [+-] digits [. digits] [e [+-] digits] (either side of the point may be
+// empty, not both). strtod also reads hexadecimal (0x10, 0x1p3), "inf", "nan" and "infinity".
+bool IsDecimalNumber(const std::string& s) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+    return i - from;
+  };
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
+}  // namespace
+
 bool ParseNumberText(const Node& n, double& v) {
-  if (!n.IsScalar() || n.IsQuoted()) return false;
+  if (!PlainOrTagged(n, {"int", "float"})) return false;
   const std::string& s = n.Scalar();
   char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  if (!s.empty() && end == s.c_str() + s.size()) return true;
+  if (IsDecimalNumber(s)) {
+    v = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size();
+  }
   // YAML's spellings of infinity and NaN parse, for callers to refuse as non-finite.
   static const std::vector<std::string> kInfinity{".inf", "+.inf", ".Inf", "+.Inf", ".INF", "+.INF"};
   static const std::vector<std::string> kMinusInfinity{"-.inf", "-.Inf", "-.INF"};
@@ -491,7 +536,7 @@ bool ParseNumberText(const Node& n, double& v) {
 bool ParseFiniteNumber(const Node& n, double& v) { return ParseNumberText(n, v) && std::isfinite(v); }
 
 bool ParseSeed(const Node& n, std::uint64_t& v) {
-  if (!n.IsScalar() || n.IsQuoted()) return false;
+  if (!PlainOrTagged(n, {"int"})) return false;
   std::string s = n.Scalar();
   if (!s.empty() && s.front() == '+') s.erase(0, 1);
   if (s.empty() || s.size() > 20 || (s.size() > 1 && s.front() == '0')) return false;
@@ -503,7 +548,7 @@ bool ParseSeed(const Node& n, std::uint64_t& v) {
 }
 
 bool ParseBool(const Node& n, bool& v) {
-  if (!n.IsScalar() || n.IsQuoted()) return false;
+  if (!PlainOrTagged(n, {"bool"})) return false;
   if (n.Scalar() == "true") v = true;
   else if (n.Scalar() == "false") v = false;
   else return false;

@@ -117,6 +117,15 @@ class Reader final : public Archive {
     throw ConfigError(src.origin, at.Line(), key_path, msg);
   }
 
+  /// An error about a relation between values (`keys`, dotted paths from the root, the first one at
+  /// `at`): blamed on the first of them that an override set, so an override that broke the
+  /// relation is named as given (never the file line of the other value); else on the first key.
+  [[noreturn]] void FailRelation(std::initializer_list<std::string> keys, const yaml::Node& at, const std::string& msg) const {
+    for (const std::string& key : keys)
+      if (prov_.Origin(key).is_override) Fail(key, yaml::Node(), msg);
+    Fail(*keys.begin(), at, msg);
+  }
+
   bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
   void MarkKnown(const char* key) { known_.emplace_back(key); }
 
@@ -1112,7 +1121,7 @@ void VisitScenario(A& a, ScenarioConfig& c) {
   OptionalSection(a, "wind", c.wind, [](auto& s, WindConfig& w) { VisitWind(s, w); },
                   {"", "a wind model (docs/design.md §11.3); absent = none"});
   OptionalSection(a, "ground", c.ground, [](auto& s, GroundConfig& g) {
-    s.Num("foot_height", g.foot_height, kAny, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
+    s.Num("foot_height", g.foot_height, kPositive, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
     s.Num("stiffness", g.stiffness, kPositive, false, {"N/m^1.5", "per foot: f_n = k δ^1.5 (1 + d δ̇)"});
     s.Num("damping", g.damping, kNonNegative, false, {"s/m", "d"});
     s.Num("friction", g.friction, kNonNegative, false, {"", "μ, Coulomb"});
@@ -1400,11 +1409,18 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
                          const LoadOptions& options, const ReferenceSource& source,
                          std::optional<std::string> source_file = std::nullopt) {
   const fs::path base = fs::path(path).parent_path();
+  yaml::Node nominal = nominal_vehicle;
   for (const auto& spec : options.overrides) {
     ApplyOverride(tree, spec, prov);
-    // `--set estimator=FILE` names an estimator file like the scenario's own key does (at once,
-    // so that later `--set estimator.KEY=...` change it).
-    InlineFile(tree, "estimator", base, path, prov);
+    // `--set vehicle=FILE`, `--set controller=FILE` and `--set estimator=FILE` name a file like
+    // the scenario's own keys do (at once, so that later `--set KEY.x=...` change it); a vehicle
+    // file named so is then the nominal vehicle too (controller.model: nominal).
+    for (const char* key : {"vehicle", "controller", "estimator"}) {
+      const yaml::Node& n = std::as_const(tree)[key];
+      if (!n.IsScalar() && !(n.IsMap() && n["file"].IsDefined())) continue;
+      yaml::Node loaded = InlineFile(tree, key, base, path, prov);
+      if (std::string_view(key) == "vehicle") nominal = std::move(loaded);
+    }
   }
   const yaml::Node& root = tree;
 
@@ -1414,7 +1430,7 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   VisitScenario(reader, c);
   reader.Finish();
   if (c.name.empty()) c.name = fs::path(path).stem().string();
-  if (c.controller.model.nominal) ApplyNominalModel(c, nominal_vehicle, prov);
+  if (c.controller.model.nominal) ApplyNominalModel(c, nominal, prov);
   if (c.controller.name.empty()) {
     const auto it = prov.files.find("controller");
     c.controller.name = it != prov.files.end() ? fs::path(it->second).stem().string() : c.controller.type;
@@ -1425,7 +1441,14 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   if (const std::string why = PathNameProblem(c.controller.name); !why.empty())
     reader.Fail("controller.name", root["controller"]["name"], why);
   if (c.vehicle.command_min >= c.vehicle.command_max)
-    reader.Fail("vehicle.command_max", root["vehicle"]["command_max"], "must exceed vehicle.command_min");
+    reader.FailRelation({"vehicle.command_max", "vehicle.command_min"}, root["vehicle"]["command_max"],
+                        fmt::format("vehicle.command_max ({}) must exceed vehicle.command_min ({})", c.vehicle.command_max,
+                                    c.vehicle.command_min));
+  // Relations between sensor values: each value alone is in range, together they must make sense.
+  if (!(c.sim.sensors.sonar.min_range < c.sim.sensors.sonar.max_range))
+    reader.FailRelation({"estimator.sonar.min_range", "estimator.sonar.max_range"}, root["estimator"]["sonar"]["min_range"],
+                        fmt::format("estimator.sonar.min_range ({} m) must be below estimator.sonar.max_range ({} m)",
+                                    c.sim.sensors.sonar.min_range, c.sim.sensors.sonar.max_range));
   if (c.metrics.end < c.metrics.start)
     reader.Fail("metrics.end", root["metrics"]["end"], "must not be before metrics.start");
   if (c.metrics.start > c.sim.duration)
@@ -1668,6 +1691,11 @@ std::string PathNameProblem(const std::string& name) {
   if (name.empty()) return "must not be empty (it names the output directory)";
   if (name.find('/') != std::string::npos) return fmt::format("'{}' must not contain '/' (it names one output directory)", name);
   if (name.find("..") != std::string::npos) return fmt::format("'{}' must not contain '..' (it names one output directory)", name);
+  if (name == ".") return "'.' is the directory itself, not a name for one";
+  if (name.size() > kMaxNameBytes)
+    return fmt::format("is {} bytes long, at most {} (runs/<scenario>-<controller>/ and sweeps/<name>-shard-K-of-N/ "
+                       "must fit a file name's 255 bytes)",
+                       name.size(), kMaxNameBytes);
   for (const char ch : name) {
     const auto u = static_cast<unsigned char>(ch);
     if (u < 0x20 || u == 0x7f)

@@ -34,9 +34,12 @@ inline constexpr double kMaxControlPeriods = 1e7;
 
 /// Why `name` cannot be an output directory's name ("" if it can). Scenario, controller and
 /// sweep names become runs/<scenario>-<controller>/ and sweeps/<name>/, one path component each:
-/// a name must not be empty and must not contain '/', "..", or control characters (bytes below
-/// 0x20, and 0x7F).
+/// a name must not be empty, be ".", be longer than kMaxNameBytes, or contain '/', "..", or
+/// control characters (bytes below 0x20, and 0x7F).
 std::string PathNameProblem(const std::string& name);
+/// The longest name: two of them and a dash (runs/<scenario>-<controller>/), or one and its shard
+/// suffix (-shard-K-of-N), stay within the 255 bytes of a file name.
+inline constexpr std::size_t kMaxNameBytes = 100;
 
 /// Vehicle as configured (configs/vehicles/*.yaml); BuildVehicle derives b, k and D_i.
 struct VehicleConfig {
