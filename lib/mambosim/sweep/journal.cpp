@@ -146,9 +146,10 @@ std::map<int, std::string> ReadJournal(const std::string& path, const std::strin
   return rows;
 }
 
-std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters) {
+std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters, bool estimation) {
   std::vector<std::string> f;
-  if (!SplitCsvLine(line, f) || f.size() != SummaryHeader(parameters).size() + 1) return "not a row of this sweep";
+  if (!SplitCsvLine(line, f) || f.size() != SummaryHeader(parameters, estimation).size() + 1)
+    return "not a row of this sweep";
   const std::size_t status_col = StatusColumn(parameters);
   const std::string& status = f[status_col];
   const bool flown = status == kStatusCompleted || status == kStatusLanded || status == "diverged" ||
@@ -164,7 +165,7 @@ std::string JournalRowProblem(const std::string& line, const std::vector<std::st
     const double v = std::strtod(s.c_str(), &end);
     return end == s.c_str() + s.size() && errno == 0 && std::isfinite(v) && FormatNumber(v, integer) == s;
   };
-  const auto& metrics = SummaryMetrics();
+  const auto& metrics = SummaryMetrics(estimation);
   bool samples = false;
   for (std::size_t k = 0; k < metrics.size(); ++k) {
     const std::string& v = f[status_col + 1 + k];
@@ -176,19 +177,32 @@ std::string JournalRowProblem(const std::string& line, const std::vector<std::st
       samples = v != "" && v != "0";
     }
   }
-  if (RanToEnd(status) && samples)
-    for (std::size_t k = 0; k < metrics.size(); ++k)
-      if (f[status_col + 1 + k].empty()) return fmt::format("{} is empty in a {} run", metrics[k]->name, status);
+  if (RanToEnd(status) && samples) {
+    // The estimation metrics are empty together in a run that flew no estimator (SummaryRow).
+    int estimation_cells = 0, estimation_empty = 0;
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      const bool empty = f[status_col + 1 + k].empty();
+      if (metrics[k]->group == MetricGroup::kEstimation) {
+        ++estimation_cells;
+        estimation_empty += empty ? 1 : 0;
+      } else if (empty) {
+        return fmt::format("{} is empty in a {} run", metrics[k]->name, status);
+      }
+    }
+    if (estimation_empty != 0 && estimation_empty != estimation_cells)
+      return fmt::format("{} of its {} estimation metrics are empty in a {} run (none or all are)", estimation_empty,
+                         estimation_cells, status);
+  }
   if (!canonical(f.back(), false)) return fmt::format("{}='{}' is not a number", kWallColumn, Printable(f.back()));
   return "";
 }
 
 int DropInvalidRows(std::map<int, std::string>& rows, const std::vector<std::string>& parameters,
-                    const std::vector<int>& repeated, const std::string& journal_path) {
+                    const std::vector<int>& repeated, const std::string& journal_path, bool estimation) {
   int dropped = 0;
   for (auto it = rows.begin(); it != rows.end();) {
     const bool twice = std::find(repeated.begin(), repeated.end(), it->first) != repeated.end();
-    const std::string problem = twice ? "it holds more than one row for this run" : JournalRowProblem(it->second, parameters);
+    const std::string problem = twice ? "it holds more than one row for this run" : JournalRowProblem(it->second, parameters, estimation);
     if (problem.empty()) {
       ++it;
       continue;

@@ -65,13 +65,16 @@ std::map<int, std::string> ReadJournal(const std::string& path, const std::strin
 /// writes there, else what is wrong: a status that is not a run status, a metric that is not a
 /// number in shortest round-trip form (or empty), a run that went its full duration over a
 /// non-empty window without every metric, a wall time that is not a number.
-std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters);
+/// `estimation`: the sweep's rows carry the estimation metrics (SummaryHeader), empty together in
+/// a run that flew no estimator.
+std::string JournalRowProblem(const std::string& line, const std::vector<std::string>& parameters,
+                              bool estimation = false);
 
 /// Drops the rows that JournalRowProblem finds wrong, and every row of the ids in `repeated`
 /// (two rows for one run: neither can be trusted); each is reported on stderr, and its run counts
 /// as not done (--resume flies it again; merge lists it missing). Returns how many were dropped.
 int DropInvalidRows(std::map<int, std::string>& rows, const std::vector<std::string>& parameters,
-                    const std::vector<int>& repeated, const std::string& journal_path);
+                    const std::vector<int>& repeated, const std::string& journal_path, bool estimation = false);
 
 /// Drops the rows whose parameter fields are not what run `id` sets (`expected(id, column, field)`
 /// false): a journal edited, or copied from another sweep with the same columns, must not put

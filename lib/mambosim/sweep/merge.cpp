@@ -111,7 +111,7 @@ SweepOutcome MergeSweeps(const std::vector<std::string>& dirs, const std::string
     if (!PathPresent(journal)) throw ConfigError(journal, 0, "", "missing: the shard never started");
     std::vector<int> repeated;
     std::map<int, std::string> found = ReadJournal(journal, header, total, nullptr, &repeated);
-    DropInvalidRows(found, params, repeated, journal);
+    DropInvalidRows(found, params, repeated, journal, ref.estimation);
     DropMismatchedRows(found, params, expected, journal);
     for (auto& [id, line] : found) {
       if (const auto it = rows.find(id); it != rows.end()) {

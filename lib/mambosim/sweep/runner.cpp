@@ -106,7 +106,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
           ReadJournal(journal_path, header, std::max(total, old_total), nullptr, &repeated);
       // A tampered row (a status or metric this program never writes, two rows for one run) is
       // not a result: reported, and its run flown again, as a row of another run's values is.
-      DropInvalidRows(journal_rows, params, repeated, journal_path);
+      DropInvalidRows(journal_rows, params, repeated, journal_path, estimation);
       for (auto& [id, line] : journal_rows) {
         const auto it = new_id.find(id);
         if (it == new_id.end() || !options.shard.Contains(it->second)) continue;
