@@ -4,6 +4,8 @@
 #include <fstream>
 #include <functional>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <mambosim/trajectory/min_snap.h>
@@ -315,6 +317,61 @@ TEST(Config, SectionErrorsCausedByOverridesNameThem) {
     EXPECT_NE(std::string(e.what()).find("--set reference.yaw_deg="), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("4 entries for 7 waypoints"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(ConfigErrors, SectionAndTypeErrorsCausedByAnOverrideNameIt) {
+  // Issue 25 item 10: each of these broke a section as a whole (a singular allocation, a duration
+  // that is no whole number of periods, the keys of another reference or controller type, an
+  // unreadable file) and was blamed on a file line the override never touched. The README: an
+  // override's error names the override.
+  const std::string hover = SourcePath("scenarios/hover.yaml");
+  const auto blame = [&](const std::string& override_spec) {
+    LoadOptions o;
+    o.overrides = {override_spec};
+    o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+    return ScenarioLoadError(hover, o);
+  };
+  for (const auto& [spec, key] : std::vector<std::pair<std::string, std::string>>{
+           {"vehicle.spin=[1,1,1,1]", "vehicle.spin"},
+           {"control_period=0.003", "control_period"},
+           {"reference.type=circle", "reference.type"},
+           {"controller.type=tgelqr", "controller.type"},
+           {"vehicle.command_min=500", "vehicle.command_min"}}) {
+    const ConfigError e = blame(spec);
+    EXPECT_EQ(e.file(), "--set " + spec) << e.what();
+    EXPECT_EQ(e.line(), 0) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+  }
+  // The error still says what is wrong (the other type's key, the relation).
+  EXPECT_NE(std::string(blame("reference.type=circle").what()).find("at reference."), std::string::npos);
+  EXPECT_NE(std::string(blame("control_period=0.003").what()).find("whole number"), std::string::npos);
+  // A file named by --set that cannot be read (a FIFO would block; a directory is not a file) is
+  // that override's error, not the scenario's.
+  const fs::path fifo = dir_ / "fifo.yaml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& spec : {"estimator=" + fifo.string(), "vehicle=" + dir_.string()}) {
+    const ConfigError e = blame(spec);
+    EXPECT_EQ(e.file(), "--set " + spec) << e.what();
+  }
+  // Once read, a file named by --set is blamed on its own lines.
+  const fs::path bad = dir_ / "bad_vehicle.yaml";
+  {
+    std::ifstream in(SourcePath("configs/vehicles/mambo.yaml"));
+    std::ofstream out(bad);
+    std::string line;
+    while (std::getline(in, line)) out << (line.rfind("mass:", 0) == 0 ? "mass: -1" : line) << "\n";
+  }
+  const ConfigError e = blame("vehicle=" + bad.string());
+  EXPECT_EQ(e.file(), bad.string()) << e.what();
+  EXPECT_GT(e.line(), 0) << e.what();
+  EXPECT_EQ(e.key(), "vehicle.mass") << e.what();
+  // Two overrides inside a section that is wrong as a whole: both are named.
+  LoadOptions two;
+  two.overrides = {"vehicle.spin=[1,1,1,1]", "vehicle.mass=0.07"};
+  two.search_dirs = {MAMBOSIM_SOURCE_DIR};
+  const ConfigError both = ScenarioLoadError(hover, two);
+  EXPECT_NE(both.file().find("--set vehicle.spin="), std::string::npos) << both.what();
+  EXPECT_NE(both.file().find("--set vehicle.mass="), std::string::npos) << both.what();
 }
 
 TEST(Config, ShippedMamboIsTheDesignTable) {

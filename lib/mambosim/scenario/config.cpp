@@ -117,13 +117,35 @@ class Reader final : public Archive {
     throw ConfigError(src.origin, at.Line(), key_path, msg);
   }
 
-  /// An error about a relation between values (`keys`, dotted paths from the root, the first one at
-  /// `at`): blamed on the first of them that an override set, so an override that broke the
-  /// relation is named as given (never the file line of the other value); else on the first key.
+  /// An error about a relation between values, or about a whole section (`keys`, dotted paths from
+  /// the root, values or sections, the first one at `at`), blamed on an override that set one of
+  /// them, a section holding one, or a key inside one (--set vehicle.spin=... for `vehicle`), so an
+  /// override that broke the relation is named as given, never the file line of a value it left
+  /// alone; several overrides inside are named together. Else the first key's file and line.
   [[noreturn]] void FailRelation(std::initializer_list<std::string> keys, const yaml::Node& at, const std::string& msg) const {
     for (const std::string& key : keys)
       if (prov_.Origin(key).is_override) Fail(key, yaml::Node(), msg);
+    std::vector<std::pair<std::string, std::string>> inside;  // (key, "--set key=value")
+    for (const std::string& key : keys)
+      for (const auto& [k, spec] : prov_.overrides)
+        if (k.rfind(key + ".", 0) == 0 || k.rfind(key + "[", 0) == 0) inside.emplace_back(k, spec);
+    if (inside.size() == 1) throw ConfigError(inside.front().second, 0, inside.front().first, msg);
+    if (!inside.empty()) {
+      std::string specs;
+      for (const auto& [k, spec] : inside) specs += (specs.empty() ? "" : ", ") + spec;
+      throw ConfigError(specs, 0, *keys.begin(), msg);
+    }
     Fail(*keys.begin(), at, msg);
+  }
+
+  /// An error about one key of this section, missing or unknown: when an override changed the
+  /// section's `type` (--set reference.type=circle) and the key itself came from a file, the keys
+  /// fitted the type the files gave, so the override is named (with the key), not the file line.
+  [[noreturn]] void FailKey(const std::string& key_path, const yaml::Node& at, const std::string& msg) const {
+    const Provenance::Source type = prov_.Origin(Join(path_, "type"));
+    if (type.is_override && !prov_.Origin(key_path).is_override && type.override_key.size() > path_.size())
+      throw ConfigError(type.origin, 0, type.override_key, fmt::format("at {}: {}", key_path, msg));
+    Fail(key_path, at, msg);
   }
 
   bool Has(const char* key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
@@ -360,7 +382,7 @@ class Reader final : public Archive {
         std::string all;
         for (const auto& s : std::set<std::string_view>(known_.begin(), known_.end()))
           all += (all.empty() ? "" : ", ") + std::string(s);
-        Fail(Join(path_, k), at, fmt::format("unknown key (known here: {})", all));
+        FailKey(Join(path_, k), at, fmt::format("unknown key (known here: {})", all));
       }
     }
   }
@@ -371,7 +393,7 @@ class Reader final : public Archive {
     known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined() || n.IsNull()) {
-      if (required) Fail(Join(path_, key), node_, "missing required key");
+      if (required) FailKey(Join(path_, key), node_, "missing required key");
       return nullptr;
     }
     return &n;
@@ -1188,8 +1210,20 @@ yaml::Node InlineFile(yaml::Node& tree, const std::string& key, const fs::path& 
     return n;
   }
   const fs::path file = (base_dir / name).lexically_normal();
-  yaml::Node loaded = yaml::LoadFile(file.string(), scenario_file, key);
+  // Named by `--set KEY=FILE`: a file that cannot be read is that override's error; once read,
+  // its values are the file's, blamed on its lines (and replace what earlier overrides set inside).
+  const Provenance::Source named_by = prov.Origin(key);
+  yaml::Node loaded = yaml::LoadFile(file.string(), named_by.is_override ? named_by.origin : scenario_file, key);
   if (!loaded.IsMap()) throw ConfigError(file.string(), 1, "", "expected a mapping of keys");
+  if (named_by.is_override) {
+    const auto at_or_below = [&key](const std::string& k) { return k == key || k.rfind(key + ".", 0) == 0; };
+    for (auto it = prov.overrides.begin(); it != prov.overrides.end();)
+      it = at_or_below(it->first) ? prov.overrides.erase(it) : std::next(it);
+    for (auto it = prov.created.begin(); it != prov.created.end();)  // (created: section → its override's key)
+      it = at_or_below(it->first) || at_or_below(it->second) ? prov.created.erase(it) : std::next(it);
+    for (auto it = prov.files.begin(); it != prov.files.end();)
+      it = it->first.rfind(key + ".", 0) == 0 ? prov.files.erase(it) : std::next(it);
+  }
   const yaml::Node nominal = loaded;
   yaml::Node& inlined = tree.Set(key, std::move(loaded));
   prov.files[key] = file.string();
@@ -1450,26 +1484,30 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
                         fmt::format("estimator.sonar.min_range ({} m) must be below estimator.sonar.max_range ({} m)",
                                     c.sim.sensors.sonar.min_range, c.sim.sensors.sonar.max_range));
   if (c.metrics.end < c.metrics.start)
-    reader.Fail("metrics.end", root["metrics"]["end"], "must not be before metrics.start");
+    reader.FailRelation({"metrics.end", "metrics.start"}, root["metrics"]["end"],
+                        fmt::format("metrics.end ({} s) must not be before metrics.start ({} s)", c.metrics.end,
+                                    c.metrics.start));
   if (c.metrics.start > c.sim.duration)
-    reader.Fail("metrics.start", root["metrics"]["start"], fmt::format("is after the end of the run ({} s)", c.sim.duration));
+    reader.FailRelation({"metrics.start", "duration"}, root["metrics"]["start"],
+                        fmt::format("metrics.start ({} s) is after the end of the run (duration {} s)", c.metrics.start,
+                                    c.sim.duration));
   // The engine steps whole control periods: a duration between two of them is ambiguous.
   const double periods = c.sim.duration / c.sim.ts;
   if (std::round(periods) > kMaxControlPeriods)
-    reader.Fail("duration", root["duration"],
-                fmt::format("{} s is {:.6g} control periods of {} s; at most {:g} fit one run", c.sim.duration, periods,
-                            c.sim.ts, kMaxControlPeriods));
+    reader.FailRelation({"duration", "control_period"}, root["duration"],
+                        fmt::format("duration {} s is {:.6g} control periods of {} s; at most {:g} fit one run",
+                                    c.sim.duration, periods, c.sim.ts, kMaxControlPeriods));
   if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods) || std::round(periods) < 1.0)
-    reader.Fail("duration", root["duration"],
-                fmt::format("must be a whole number (≥ 1) of control periods ({} s), got {} s = {} periods",
-                            c.sim.ts, c.sim.duration, periods));
+    reader.FailRelation({"duration", "control_period"}, root["duration"],
+                        fmt::format("duration must be a whole number (≥ 1) of control periods ({} s), got {} s = {} "
+                                    "periods", c.sim.ts, c.sim.duration, periods));
   if (c.sim.estimator.type != EstimatorType::kTruth) {
     const SensorOptions& so = c.sim.sensor;
     if (so.delay_steps != 0 || so.position_noise > 0 || so.velocity_noise > 0 || so.attitude_noise > 0 ||
         so.rate_noise > 0)
-      reader.Fail("sensor", root["sensor"], "noise and delay of the sensor: section act on the true state only "
-                                             "(estimator.type: truth); with an estimator, configure its sensors under "
-                                             "estimator:" + prov.OverridesBelow("sensor"));
+      reader.FailRelation({"sensor", "estimator.type"}, root["sensor"],
+                          "noise and delay of the sensor: section act on the true state only (estimator.type: "
+                          "truth); with an estimator, configure its sensors under estimator:");
     // Sensors are sampled on the control grid: at most one reading per control period.
     const SensorSuiteParams& s = c.sim.sensors;
     const std::pair<const char*, double> rates[] = {
@@ -1478,50 +1516,58 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
     for (const auto& [name, sensor] : {std::pair<const char*, const InertialSensorParams*>{"gyro", &s.gyro},
                                        {"accelerometer", &s.accelerometer}}) {
       if (sensor->vibration.enabled() && !(sensor->vibration.frequency < 0.5 * sensor->rate))
-        reader.Fail(fmt::format("estimator.{}.vibration.frequency", name), root["estimator"][name]["vibration"]["frequency"],
-                    fmt::format("{} Hz is not below the sensor's Nyquist frequency {} Hz (give the band as sampled, folded)",
-                                sensor->vibration.frequency, 0.5 * sensor->rate));
+        reader.FailRelation({fmt::format("estimator.{}.vibration.frequency", name), fmt::format("estimator.{}.rate", name)},
+                            root["estimator"][name]["vibration"]["frequency"],
+                            fmt::format("estimator.{}.vibration.frequency {} Hz is not below the sensor's Nyquist "
+                                        "frequency {} Hz (give the band as sampled, folded)",
+                                        name, sensor->vibration.frequency, 0.5 * sensor->rate));
     }
     for (const auto& [name, rate] : rates) {
       if (rate * c.sim.ts > 1.0 + 1e-9) {
         const yaml::Node& section = root["estimator"][name];
-        reader.Fail(fmt::format("estimator.{}.rate", name), section.IsDefined() ? section["rate"] : root["estimator"],
-                    fmt::format("{} Hz is above the control rate {} Hz (sensors are read once per control period)",
-                                rate, 1.0 / c.sim.ts));
+        reader.FailRelation({fmt::format("estimator.{}.rate", name), "control_period"},
+                            section.IsDefined() ? section["rate"] : root["estimator"],
+                            fmt::format("estimator.{}.rate {} Hz is above the control rate {} Hz (control_period {} s; "
+                                        "sensors are read once per control period)",
+                                        name, rate, 1.0 / c.sim.ts, c.sim.ts));
       }
     }
     if (c.sim.estimator.type == EstimatorType::kMocap && !s.mocap.enabled)
-      reader.Fail("estimator.mocap.enabled", root["estimator"], "estimator.type: mocap needs the motion-capture pose "
-                                                                "(estimator.mocap.enabled: true)");
+      reader.FailRelation({"estimator.mocap.enabled", "estimator.type"}, root["estimator"],
+                          "estimator.type: mocap needs the motion-capture pose (estimator.mocap.enabled: true)");
   }
   // Build the reference now so bad waypoint data is reported as a configuration error, and
   // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
   if (c.ground) {
     if (!c.sim.bounds.ground_z)
-      reader.Fail("ground", root["ground"], "ground contact needs the plane: termination.ground_z is null");
+      reader.FailRelation({"ground", "termination.ground_z"}, root["ground"],
+                          "ground contact needs the plane: termination.ground_z is null");
   }
   if (c.initial_state.mode == InitialMode::kOnGround && !c.ground)
-    reader.Fail("initial_state.mode", root["initial_state"]["mode"], "on_ground needs the `ground` section (contact)");
+    reader.FailRelation({"initial_state.mode", "ground"}, root["initial_state"]["mode"],
+                        "initial_state.mode: on_ground needs the `ground` section (contact)");
   if (c.takeoff && c.initial_state.mode != InitialMode::kOnGround)
-    reader.Fail("takeoff", root["takeoff"], "a take-off starts on the ground: set initial_state.mode: on_ground");
+    reader.FailRelation({"takeoff", "initial_state.mode"}, root["takeoff"],
+                        "a take-off starts on the ground: set initial_state.mode: on_ground");
   FlownReference flown;
   try {
     flown = source.build(c);
   } catch (const std::invalid_argument& e) {
-    reader.Fail("reference", root["reference"], e.what() + prov.OverridesBelow("reference"));
+    reader.FailRelation({"reference"}, root["reference"], e.what());
   }
   if (c.plant_mismatch.motor_time_constant != 1.0 && c.vehicle.motor_time_constant == 0.0)
-    reader.Fail("plant_mismatch.motor_time_constant", root["plant_mismatch"]["motor_time_constant"],
-                "the vehicle has no motor lag (vehicle.motor_time_constant: 0, the static map): a factor cannot "
+    reader.FailRelation({"plant_mismatch.motor_time_constant", "vehicle.motor_time_constant"},
+                        root["plant_mismatch"]["motor_time_constant"], "the vehicle has no motor lag (vehicle.motor_time_constant: 0, the static map): a factor cannot "
                 "give the plant one; set vehicle.motor_time_constant instead");
   if (c.wind) {
     const WindConfig& w = *c.wind;
     if (w.dryden && !w.dryden->wind_speed_20ft && !(w.dryden->sigma && w.dryden->length_scale))
-      reader.Fail("wind.dryden", root["wind"]["dryden"],
-                  "give wind_speed_20ft (the MIL-F-8785C low-altitude intensities and scale lengths) or both sigma "
-                  "and length_scale" + prov.OverridesBelow("wind.dryden"));
+      reader.FailRelation({"wind.dryden"}, root["wind"]["dryden"],
+                          "give wind_speed_20ft (the MIL-F-8785C low-altitude intensities and scale lengths) or "
+                          "both sigma and length_scale");
     if (w.mean_I != Vector3d::Zero() && c.sim.disturbance.wind_I != Vector3d::Zero())
-      reader.Fail("wind.mean", root["wind"]["mean"], "disturbance.wind is set too: give the constant wind once");
+      reader.FailRelation({"wind.mean", "disturbance.wind"}, root["wind"]["mean"],
+                          "wind.mean and disturbance.wind are both set: give the constant wind once");
   }
   // Wind acts only through the air-relative velocity; a wind nothing feels is a mistake.
   const bool has_wind = c.wind || c.sim.disturbance.wind_I != Vector3d::Zero();
@@ -1531,18 +1577,20 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
                                       aero->body_drag > 0.0));
   if (has_wind && !wind_coupled) {
     const char* key = c.wind ? "wind" : "disturbance.wind";
-    reader.Fail(key, c.wind ? root["wind"] : root["disturbance"]["wind"],
-                "nothing couples the wind to the vehicle: set disturbance.drag_coefficient > 0 (linear body drag) "
+    reader.FailRelation({key, "disturbance.drag_coefficient", "aerodynamics"},
+                        c.wind ? root["wind"] : root["disturbance"]["wind"], "nothing couples the wind to the vehicle: set disturbance.drag_coefficient > 0 (linear body drag) "
                 "or switch on aerodynamics");
   }
   const VehicleParams vehicle = BuildVehicle(c.vehicle);
   if (Eigen::FullPivLU<Matrix4d>(AllocationMatrix(vehicle)).rank() < 4)
-    reader.Fail("vehicle", root["vehicle"], "rotor geometry and spin directions cannot produce independent thrust, roll, "
-                                            "pitch and yaw (singular allocation matrix)");
+    reader.FailRelation({"vehicle"}, root["vehicle"],
+                        "rotor geometry and spin directions cannot produce independent thrust, roll, pitch and yaw "
+                        "(singular allocation matrix)");
   const VehicleParams plant = BuildPlant(c);
   const VehicleParams model = BuildControllerModel(vehicle, c.controller.model);
   if (Eigen::FullPivLU<Matrix4d>(AllocationMatrix(model)).rank() < 4)
-    reader.Fail("controller.model", root["controller"], "the controller's vehicle model has a singular allocation matrix");
+    reader.FailRelation({"controller.model", "vehicle"}, root["controller"],
+                        "the controller's vehicle model has a singular allocation matrix");
   // Design the controller now, as the run will: a design that fails (an LQR whose CARE has no
   // stabilising solution for these weights and this model) is a configuration error, reported by
   // `validate` and as config_error in sweeps. One hover CARE solve, microseconds.
@@ -1573,8 +1621,8 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   const ThrustCheck check = CheckThrustLimits(*source.thrust(c, flown, plant), *flown.reference, plant.mass,
                                               thrust_per_cmd * plant.command_min, thrust_per_cmd * plant.command_max);
   if (!check.ok)
-    reader.Fail("reference", root["reference"],
-                "the vehicle cannot fly this reference: " + check.message + prov.OverridesBelow("reference"));
+    reader.FailRelation({"reference", "vehicle", "plant_mismatch"}, root["reference"],
+                        "the vehicle cannot fly this reference: " + check.message);
   return ScenarioBuilder::Make(std::move(c), std::move(flown), std::move(controller));
 }
 
