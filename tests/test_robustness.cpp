@@ -90,6 +90,27 @@ TEST_F(SweepSizeTest, AtMostOneHundredThousandRuns) {
             "random.samples");
 }
 
+TEST_F(SweepSizeTest, TheParameterTextOfAllRunsIsBounded) {
+  // Issue 25 item 14: a 100 KB grid value × 1000 samples wrote 288 MB (summary.csv, journal.csv and
+  // sweep.json each hold every run's values). At most 64 MiB of parameter text, refused at load
+  // naming the parameter that contributes most.
+  const std::string big(100 * 1024, 'x');
+  auto with_samples = [&](int n) {
+    return "grid: {controller.name: [" + big + "]}\nrandom: {samples: " + std::to_string(n) +
+           ", seed: 1, parameters: {sensor.rate_noise: {uniform: [0, 0.01]}}}\n";
+  };
+  EXPECT_EQ(KeyOf(with_samples(1000)), "controller.name");
+  EXPECT_EQ(KeyOf(with_samples(600)), "(accepted)");  // 58.6 MiB + 600 numbers
+  // The largest sweep (10⁵ runs) with 27 random numbers (at most 24 bytes each) fits; 28 do not.
+  auto numbers = [](int n) {
+    std::string s = "random: {samples: 100000, seed: 1, parameters: {";
+    for (int i = 0; i < n; ++i) s += (i ? ", controller.gains.k" : "controller.gains.k") + std::to_string(i) + ": {uniform: [0, 1]}";
+    return s + "}}\n";
+  };
+  EXPECT_EQ(KeyOf(numbers(27)), "(accepted)");
+  EXPECT_EQ(KeyOf(numbers(28)), "controller.gains.k0");
+}
+
 TEST_F(SweepSizeTest, MalformedSweepJsonIsAConfigErrorNamingTheKey) {
   // A 2-run sweep, then its sweep.json edited field by field.
   const fs::path sweep = dir_ / "two.yaml";

@@ -37,6 +37,61 @@ std::string TooManyRuns() {
 }
 constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
 
+/// The bytes of parameter text a sweep may write: the sum, over its runs, of the YAML text of the
+/// run's parameter values (each run's values are written into summary.csv, journal.csv and
+/// sweep.json's run list, so the three hold about three times this). The largest sweep (10⁵ runs)
+/// with 30 numeric parameters of up to 22 bytes each fits; a 100 KB grid value × 1000 samples
+/// (100 MB, about 290 MB written) does not.
+constexpr double kMaxParameterBytes = 64.0 * 1024 * 1024;
+
+/// The longest YAML text a random parameter's value can have (a number in shortest round-trip form
+/// is at most 24 bytes; a scaled list is its components and their separators; a choice its
+/// longest value).
+double LongestRandomValue(const RandomParameter& p) {
+  constexpr double kNumber = 24.0;
+  if (p.scale) return p.base_is_list ? 2.0 + static_cast<double>(p.base.size()) * (kNumber + 2.0) : kNumber;
+  if (p.distribution != Distribution::kChoice) return kNumber;
+  std::size_t longest = 0;
+  for (const auto& c : p.choices) longest = std::max(longest, c.size());
+  return static_cast<double>(longest);
+}
+
+/// kMaxParameterBytes: refused at validation (before any directory is made) naming the
+/// parameter that contributes most, with the total.
+void CheckParameterBytes(const SweepSpec& spec, long long total_points) {
+  const double samples = std::max(spec.samples, 1);
+  double total = 0.0, worst = -1.0;
+  const std::string* worst_key = nullptr;
+  int worst_line = 0;
+  auto add = [&](double bytes, const std::string& key, int line) {
+    total += bytes;
+    if (bytes > worst) {
+      worst = bytes;
+      worst_key = &key;
+      worst_line = line;
+    }
+  };
+  for (const auto& block : spec.grid) {
+    double points = 1.0;
+    for (const std::size_t n : block.dimension_sizes) points *= static_cast<double>(n);
+    // Each of a parameter's values appears at points / (its axis' size) grid points.
+    for (const auto& g : block.parameters) {
+      double text = 0.0;
+      for (const auto& v : g.values) text += static_cast<double>(v.size());
+      add(text * points / static_cast<double>(block.dimension_sizes[static_cast<std::size_t>(g.dimension)]) * samples,
+          g.key, g.line);
+    }
+  }
+  for (const auto& p : spec.random)
+    add(LongestRandomValue(p) * static_cast<double>(total_points) * samples, p.key, p.line);
+  if (total > kMaxParameterBytes && worst_key)
+    throw ConfigError(spec.file, worst_line, *worst_key,
+                      fmt::format("the runs' parameter values add up to {:.1f} MiB of text ({:.1f} MiB from this "
+                                  "parameter), written into summary.csv, journal.csv and sweep.json each; at most "
+                                  "{:.0f} MiB (fewer runs, or shorter values)",
+                                  total / 1048576.0, worst / 1048576.0, kMaxParameterBytes / 1048576.0));
+}
+
 RandomParameter ParseDistribution(const yaml::Reader& r, const std::string& key, const yaml::Node& n,
                                   const std::string& path) {
   RandomParameter p;
@@ -341,6 +396,7 @@ SweepSpec LoadSweep(const std::string& path, const std::vector<std::string>& sea
   if (total_points * std::max(spec.samples, 1) > kMaxRuns)
     throw ConfigError(path, spec.random_line, "random.samples", TooManyRuns());
   ResolveScaleBases(spec, search_dirs);
+  CheckParameterBytes(spec, total_points);
   return spec;
 }
 
