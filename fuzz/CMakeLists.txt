@@ -3,11 +3,12 @@
 # is a libFuzzer executable fuzz_TARGET, run by scripts/fuzz. In every other build each target is
 # linked with replay_main.cpp instead, and ctest replays the kept findings (fuzz/regressions/TARGET)
 # and the seeds (the shipped files the fuzzer starts from) through it.
-set(_mambosim_fuzz_targets scenario sweep baseline journal)
+set(_mambosim_fuzz_targets scenario sweep baseline journal log)
 set(_seeds_scenario ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/inputs/scenario)
 set(_seeds_sweep ${PROJECT_SOURCE_DIR}/scenarios/sweeps ${CMAKE_CURRENT_SOURCE_DIR}/inputs/sweep)
 set(_seeds_baseline ${PROJECT_SOURCE_DIR}/tests/baselines)
 set(_seeds_journal ${CMAKE_CURRENT_SOURCE_DIR}/inputs/journal)
+set(_seeds_log ${CMAKE_CURRENT_SOURCE_DIR}/inputs/log ${PROJECT_SOURCE_DIR}/tests/data/rolling_spider)
 foreach(t IN LISTS _mambosim_fuzz_targets)
   if(MAMBOSIM_FUZZ)
     set(exe fuzz_${t})
@@ -24,7 +25,7 @@ foreach(t IN LISTS _mambosim_fuzz_targets)
     # A reader that does not return is a finding too: each replay takes well under a second.
     set_tests_properties(fuzz_replay_${t} PROPERTIES LABELS fuzz TIMEOUT 120)
   endif()
-  target_link_libraries(${exe} PRIVATE mambosim::sweep mambosim::scenario)
+  target_link_libraries(${exe} PRIVATE mambosim::sweep mambosim::scenario mambosim::log)
   target_compile_definitions(${exe} PRIVATE MAMBOSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mambosim_warnings(${exe})
 endforeach()
