@@ -285,6 +285,21 @@ class PythonControllerTest(unittest.TestCase):
             mambosim.run(scenario("hover"), controller=Geometric, controller_params={"position_omgea": 1.0})
         self.assertIn("position_omgea", str(e.exception))
 
+    def test_a_class_without_model_and_control_period_is_refused_before_it_flies(self):
+        # GIVEN a controller class whose constructor takes no (model, control_period)
+        class NoArguments:
+            def step(self, t, estimate, reference):
+                return (0.0, 0.0, 0.0, 0.0)
+        out = os.path.join(self.dir, "no_arguments")
+        # WHEN it is flown as a factory THEN the error says how it is called and what to do
+        with self.assertRaisesRegex(TypeError, r"NoArguments\(\): mambosim calls it once per run as "
+                                    r"NoArguments\(model, control_period, \*\*params\).*controller=NoArguments\(\)"):
+            mambosim.run(scenario("hover"), controller=NoArguments, out=out)
+        self.assertFalse(os.path.exists(out), "a refused controller left an output directory")
+        # AND an instance of it flies (a zero wrench: the vehicle falls, but the run is flown)
+        r = mambosim.run(scenario("hover"), controller=NoArguments(), out=out)
+        self.assertGreater(r.metrics["simulated_time_s"], 0.0)
+
     def test_hostile_controllers_in_a_sweep_end_their_runs_and_spare_the_others(self):
         # GIVEN a sweep over a controller that flies well (mode 0), raises (1), returns NaN (2),
         # returns three numbers (3), or a string (4), flown in two worker processes

@@ -49,15 +49,20 @@ _declared = {}    # name -> ((param, default), ...) as registered with the C++ r
 
 
 def _parameters(factory):
-    """The factory's numeric parameters after (model, control_period): (name, default) pairs."""
-    target = factory.__init__ if isinstance(factory, type) else factory
+    """The factory's numeric parameters after (model, control_period): (name, default) pairs.
+    A factory that cannot be called as factory(model, control_period) is refused here, before
+    anything flies, rather than with the TypeError of its first run."""
     try:
-        sig = inspect.signature(target)
+        sig = inspect.signature(factory)  # a class: its constructor's, without self
     except (TypeError, ValueError):
         return ()
     params = list(sig.parameters.values())
-    if isinstance(factory, type) and params:
-        params = params[1:]  # self
+    positional = [p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    if len(positional) < 2 and not any(p.kind == p.VAR_POSITIONAL for p in params):
+        what = getattr(factory, "__name__", repr(factory))
+        raise TypeError(f"controller factory {what}{sig}: mambosim calls it once per run as "
+                        f"{what}(model, control_period, **params); give it those two parameters, "
+                        f"or pass an instance (controller={what}()) to fly one object in every run")
     out = []
     for p in params[2:]:
         if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
