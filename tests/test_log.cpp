@@ -149,6 +149,15 @@ TEST_F(FlightLogErrors, AMatV73FileIsRefused) {
   EXPECT_NE(ErrorOf([&] { ReadMatLog(WriteText("junk.mat", "hello")); }).find("not a MAT file"), std::string::npos);
 }
 
+TEST_F(FlightLogErrors, ADamagedStructureIsRefusedNotACrash) {
+  // A fuzz finding (fuzz/inputs/log/damaged_struct.mat, from the example flight): libmatio reads a
+  // struct whose field pointers are missing without complaint, and its field accessors then read
+  // through a null pointer (the CLI died with SIGSEGV).
+  const std::string e = ErrorOf([] { ReadMatLog(SourcePath("fuzz/inputs/log/damaged_struct.mat")); });
+  EXPECT_NE(e.find("damaged_struct.mat"), std::string::npos) << e;
+  EXPECT_NE(e.find("a structure whose fields hold no data (a damaged file)"), std::string::npos) << e;
+}
+
 TEST_F(FlightLogErrors, MappingErrorsNameFileLineAndKey) {
   const std::string base = testing::ReadFile(kMapping);
   auto with = [&](const std::string& from, const std::string& to) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <mambosim/log/signals.h>
 
 #include <cerrno>
@@ -150,6 +151,30 @@ bool ReadStructureWithTime(const std::string& path, const std::string& var, matv
   return true;
 }
 
+// A struct (or any struct inside it) that declares fields but holds fewer field pointers than its
+// elements need: a damaged file libmatio read without complaint. Its field accessors would read through
+// a null or short pointer array, so such a variable is refused before any field is looked at.
+bool DamagedStruct(const matvar_t* s, int depth = 0) {
+  if (s == nullptr || s->class_type != MAT_C_STRUCT) return false;
+  if (depth > 64) return true;
+  const std::size_t fields = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(s));
+  if (fields == 0) return false;
+  if (s->rank < 1 || s->dims == nullptr) return true;
+  std::size_t elements = 1;
+  for (int d = 0; d < s->rank; ++d)
+    if (__builtin_mul_overflow(elements, s->dims[d], &elements)) return true;
+  // libmatio's field accessors read element 0 even of an empty array (nmemb == 0), so even an
+  // empty struct with fields must hold that row of pointers.
+  elements = std::max<std::size_t>(elements, 1);
+  std::size_t pointers = 0;
+  if (__builtin_mul_overflow(fields, elements, &pointers)) return true;
+  if (s->data == nullptr || s->nbytes / sizeof(matvar_t*) < pointers) return true;
+  const auto* const* children = static_cast<const matvar_t* const*>(s->data);
+  for (std::size_t i = 0; i < pointers; ++i)
+    if (DamagedStruct(children[i], depth + 1)) return true;
+  return false;
+}
+
 // libmatio read a struct array of `s` with no fields although it has elements: the fields it lost
 // (see log/mat5_walker.h), to be read again with the walker.
 bool LostFields(matvar_t* s) {
@@ -217,6 +242,8 @@ SignalTable ReadMatLog(const std::string& path) {
     if (!v) Fail(path, "libmatio cannot read variable '" + name + "' (a damaged or truncated file)");
     if (v->class_type == MAT_C_STRUCT) {
       if (have_struct_time) continue;
+      if (DamagedStruct(v.get()))
+        Fail(path, "variable '" + name + "': a structure whose fields hold no data (a damaged file)");
       if (LostFields(v.get())) {
         mat5::Array a;
         try {
