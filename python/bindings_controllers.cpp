@@ -159,6 +159,22 @@ void RegisterPythonController(const std::string& name, const std::vector<std::pa
 
 }  // namespace
 
+py::dict SweepOutcomeDict(const std::string& name, const SweepOutcome& r) {
+  py::dict d;
+  d["name"] = name;
+  d["total"] = r.total;
+  d["selected"] = r.selected;
+  d["skipped"] = r.skipped;
+  d["ran"] = r.ran;
+  d["rows"] = r.rows;
+  d["completed"] = r.completed;
+  d["missing"] = r.missing;
+  d["statuses"] = r.statuses;
+  d["summary_path"] = r.summary_path;
+  d["all_completed"] = r.AllCompleted();
+  return d;
+}
+
 void BindControllers(py::module_& m, const std::vector<std::string>& search_dirs) {
   m.def("register_python_controller", [](const std::string& name,
                                          const std::vector<std::pair<std::string, double>>& params) {
@@ -177,19 +193,7 @@ void BindControllers(py::module_& m, const std::vector<std::string>& search_dirs
       py::gil_scoped_release release;
       r = MergeSweeps(dirs, out);
     }
-    py::dict d;
-    d["name"] = std::filesystem::path(out).filename().string();
-    d["total"] = r.total;
-    d["selected"] = r.selected;
-    d["skipped"] = r.skipped;
-    d["ran"] = r.ran;
-    d["rows"] = r.rows;
-    d["completed"] = r.completed;
-    d["missing"] = r.missing;
-    d["statuses"] = r.statuses;
-    d["summary_path"] = r.summary_path;
-    d["all_completed"] = r.AllCompleted();
-    return d;
+    return SweepOutcomeDict(std::filesystem::path(out).filename().string(), r);
   }, py::arg("dirs"), py::arg("out"));
   m.def("regress", [search_dirs](const std::vector<std::string>& paths, bool update) {
     return Regress(paths, update, search_dirs);

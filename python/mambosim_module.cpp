@@ -204,19 +204,7 @@ py::dict Sweep(const std::string& path, const std::string& out, int jobs, const 
   o.progress = progress;
   o.search_dirs = SearchDirs();
   const SweepOutcome r = Interruptible([&] { return RunSweep(spec, o); });
-  py::dict d;
-  d["name"] = spec.name;
-  d["total"] = r.total;
-  d["selected"] = r.selected;
-  d["skipped"] = r.skipped;
-  d["ran"] = r.ran;
-  d["rows"] = r.rows;
-  d["completed"] = r.completed;
-  d["missing"] = r.missing;
-  d["statuses"] = r.statuses;
-  d["summary_path"] = r.summary_path;
-  d["all_completed"] = r.AllCompleted();
-  return d;
+  return SweepOutcomeDict(spec.name, r);
 }
 
 }  // namespace
