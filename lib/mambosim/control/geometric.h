@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <mambosim/control/controller.h>
 #include <mambosim/model/vehicle.h>
 #include <mambosim/schema/archive.h>
 
@@ -58,5 +59,24 @@ Vector3d AttitudeError(const Matrix3d& R_d, const Matrix3d& R);
 
 /// vee of a skew matrix: (S(2,1), S(0,2), S(1,0)).
 Vector3d Vee(const Matrix3d& S);
+
+/// The shape every geometric tracking controller shares: the model it flies on, the gains the
+/// gain rule gives it, and the desired frame of its last Step (for tests). Subclasses give Step
+/// and Name; Reset clears nothing unless the subclass keeps state.
+class TrackingController : public Controller {
+ public:
+  const VehicleParams& model() const override { return model_; }
+  void Reset() override {}
+  const GeometricGains& gains() const { return k_; }
+  const DesiredFrame& desired() const { return desired_; }
+
+ protected:
+  TrackingController(const TrackingGains& gains, const VehicleParams& model)
+      : model_(model), k_(GainsFor(gains, model)) {}
+
+  VehicleParams model_;
+  GeometricGains k_;
+  DesiredFrame desired_;
+};
 
 }  // namespace mambosim

@@ -39,7 +39,7 @@ Vector3d LowPass2::Step(const Vector3d& x) {
 }
 
 IndiController::IndiController(const IndiParams& params, const VehicleParams& model)
-    : params_(params), model_(model), k_(GainsFor(params.gains, model)) {
+    : TrackingController(params.gains, model), params_(params) {
   LowPass2(params.filter_frequency, params.filter_damping, 0.005);  // checks the filter's parameters
 }
 

@@ -15,7 +15,6 @@
 
 #include <Eigen/Core>
 
-#include <mambosim/control/controller.h>
 #include <mambosim/control/geometric.h>
 
 namespace mambosim {
@@ -43,19 +42,16 @@ class LowPass2 {
   Vector3d x1_ = Vector3d::Zero(), x2_ = Vector3d::Zero(), y1_ = Vector3d::Zero(), y2_ = Vector3d::Zero();
 };
 
-class IndiController final : public Controller {
+class IndiController final : public TrackingController {
  public:
   IndiController(const IndiParams& params, const VehicleParams& model);
   Wrench Step(double t, const State& x, const FlatOutput& ref) override;
   /// The commands the allocator made (ω_cmd = √(c·cmd)) drive the motor model over the period
   /// until the next Step (whose t gives its length; the filter is discretised at the first).
   void Allocated(const Allocation& allocation) override;
-  const VehicleParams& model() const override { return model_; }
   void Reset() override;
   std::string Name() const override { return "indi"; }
 
-  const GeometricGains& gains() const { return k_; }
-  const DesiredFrame& desired() const { return desired_; }
   /// The motor model's rotor speeds at the last Step (rad/s) and the mean torque they gave over
   /// the period before it (N·m); zero before the second Step.
   const Vector4d& rotor_speed_estimate() const { return w_rotor_; }
@@ -67,9 +63,6 @@ class IndiController final : public Controller {
   void PropagateMotors(double dt);
 
   IndiParams params_;
-  VehicleParams model_;
-  GeometricGains k_;
-  DesiredFrame desired_;
   std::optional<LowPass2> alpha_filter_, tau_filter_;
   bool have_command_ = false;    // a previous Step and its allocation exist
   double t_prev_ = 0.0;

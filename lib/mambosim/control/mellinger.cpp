@@ -9,7 +9,7 @@ void VisitMellingerParams(Archive& a, MellingerParams& p) {
 }
 
 MellingerController::MellingerController(const MellingerParams& params, const VehicleParams& model)
-    : model_(model), k_(GainsFor(params.gains, model)) {}
+    : TrackingController(params.gains, model) {}
 
 Wrench MellingerController::Step(double /*t*/, const State& x, const FlatOutput& ref) {
   const double m = model_.mass;

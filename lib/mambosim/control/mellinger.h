@@ -5,7 +5,6 @@
 /// differential-flatness feed-forward of the body rates (the reference's jerk), and
 /// M = −K_R e_R − K_ω e_ω.
 
-#include <mambosim/control/controller.h>
 #include <mambosim/control/geometric.h>
 
 namespace mambosim {
@@ -17,22 +16,12 @@ struct MellingerParams {
 /// Declares the controller section's keys: `params:` holding the gains (VisitTrackingGains).
 void VisitMellingerParams(Archive& a, MellingerParams& p);
 
-class MellingerController final : public Controller {
+/// desired(): R_des and ω_des of the last Step (w_dot_B unused, zero).
+class MellingerController final : public TrackingController {
  public:
   MellingerController(const MellingerParams& params, const VehicleParams& model);
   Wrench Step(double t, const State& x, const FlatOutput& ref) override;
-  const VehicleParams& model() const override { return model_; }
-  void Reset() override {}
   std::string Name() const override { return "mellinger"; }
-
-  const GeometricGains& gains() const { return k_; }
-  /// R_des and ω_des of the last Step (w_dot_B unused, zero).
-  const DesiredFrame& desired() const { return desired_; }
-
- private:
-  VehicleParams model_;
-  GeometricGains k_;
-  DesiredFrame desired_;
 };
 
 }  // namespace mambosim

@@ -9,7 +9,7 @@ void VisitSe3Params(Archive& a, Se3Params& p) {
 }
 
 Se3Controller::Se3Controller(const Se3Params& params, const VehicleParams& model)
-    : model_(model), k_(GainsFor(params.gains, model)) {}
+    : TrackingController(params.gains, model) {}
 
 Wrench Se3Controller::Step(double /*t*/, const State& x, const FlatOutput& ref) {
   const double m = model_.mass;

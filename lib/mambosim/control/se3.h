@@ -5,7 +5,6 @@
 /// M = −k_R e_R − k_Ω e_Ω + Ω × JΩ − J(Ω̂ Rᵀ R_d Ω_d − Rᵀ R_d Ω̇_d), with Ω_d and Ω̇_d the exact
 /// derivatives of R_d along the closed loop (Ȧ and Ä from the model's acceleration and jerk).
 
-#include <mambosim/control/controller.h>
 #include <mambosim/control/geometric.h>
 
 namespace mambosim {
@@ -17,22 +16,11 @@ struct Se3Params {
 /// Declares the controller section's keys: `params:` holding the gains (VisitTrackingGains).
 void VisitSe3Params(Archive& a, Se3Params& p);
 
-class Se3Controller final : public Controller {
+class Se3Controller final : public TrackingController {
  public:
   Se3Controller(const Se3Params& params, const VehicleParams& model);
   Wrench Step(double t, const State& x, const FlatOutput& ref) override;
-  const VehicleParams& model() const override { return model_; }
-  void Reset() override {}
   std::string Name() const override { return "se3"; }
-
-  const GeometricGains& gains() const { return k_; }
-  /// The desired frame of the last Step (for tests).
-  const DesiredFrame& desired() const { return desired_; }
-
- private:
-  VehicleParams model_;
-  GeometricGains k_;
-  DesiredFrame desired_;
 };
 
 }  // namespace mambosim
