@@ -8,23 +8,8 @@
 #   tests/cli_plugin.sh MAMBOSIM SOURCE_DIR PLUGIN_DIR WORK_DIR
 set -u
 MAMBOSIM=$1 SRC=$2 PLUGINS=$3 WORK=$4
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 rm -rf "$WORK" && mkdir -p "$WORK/ctl/build" && cd "$WORK" || exit 1
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# run_expect CODE PATTERN CMD...: CMD exits with CODE and its stdout+stderr matches the ERE PATTERN.
-run_expect() {
-  local want=$1 pattern=$2
-  shift 2
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$want" ]; then
-    fail "expected exit $want, got $rc: $*"$'\n'"$out"
-  elif [ -n "$pattern" ] && ! grep -Eq -- "$pattern" <<<"$out"; then
-    fail "output of '$*' does not match /$pattern/:"$'\n'"$out"
-  fi
-}
 
 same_file() { cmp -s "$1" "$2" || fail "$1 and $2 differ"; }
 

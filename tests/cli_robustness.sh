@@ -10,22 +10,7 @@ MAMBOSIM=$1 SRC=$2 WORK=$3
 shift 3
 groups=${*:-paths names sizes lock signals stale merge resume io codes lockfile streams baselines partial mixed journal jsonfiles}
 rm -rf "$WORK" && mkdir -p "$WORK"
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# run_expect CODE PATTERN CMD...: CMD exits with CODE and its stdout+stderr matches the ERE PATTERN.
-run_expect() {
-  local want=$1 pattern=$2
-  shift 2
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$want" ]; then
-    fail "expected exit $want, got $rc: $*"$'\n'"$out"
-  elif [ -n "$pattern" ] && ! grep -Eq -- "$pattern" <<<"$out"; then
-    fail "output of '$*' does not match /$pattern/:"$'\n'"$out"
-  fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 
 # in_dir DIR CMD...: CMD run in DIR (run_expect runs its command in a subshell: the cd stays there).
 in_dir() {
