@@ -10,7 +10,8 @@ if(_mambosim_bundled)
   install(FILES ${_mambosim_bundled} DESTINATION ${CMAKE_INSTALL_LIBDIR}/mambosim)
 endif()
 install(TARGETS mambosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY lib/mambosim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mambosim FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY lib/mambosim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mambosim FILES_MATCHING PATTERN "*.h"
+  PATTERN "internal" EXCLUDE)
 install(DIRECTORY configs scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/mambosim)
 install(EXPORT mambosimTargets NAMESPACE mambosim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mambosim)
 configure_package_config_file(cmake/mambosimConfig.cmake.in

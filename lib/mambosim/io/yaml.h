@@ -167,8 +167,9 @@ bool ParseSeed(const Node& n, std::uint64_t& v);
 bool ParseBool(const Node& n, bool& v);
 
 /// A strict reader for one file that is not a scenario (sweep, baseline and tune files; the
-/// scenario's schema reader in lib/mambosim/scenario/config.cpp uses the same rules through the same
-/// functions): every error is a ConfigError naming the file, the key path and the line.
+/// scenario's schema reader, lib/mambosim/scenario/internal/archives.h, uses the same rules
+/// through the same functions): every error is a ConfigError naming the file, the key path and
+/// the line.
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}

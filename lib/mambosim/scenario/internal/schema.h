@@ -1,0 +1,26 @@
+#pragma once
+/// Internal to lib/mambosim/scenario: the scenario schema, one visit function per section that
+/// reads, writes and documents it (schema.cpp), called through these entry points.
+
+#include <utility>
+#include <vector>
+
+#include <mambosim/scenario/config.h>
+#include <mambosim/scenario/internal/archives.h>
+
+namespace mambosim::detail {
+
+void VisitScenario(Reader& a, ScenarioConfig& c);
+void VisitScenario(Writer& a, ScenarioConfig& c);
+void VisitScenario(Documenter& a, ScenarioConfig& c);
+/// The vehicle section alone (controller.model: nominal reads the nominal vehicle with it).
+void VisitVehicle(Reader& a, VehicleConfig& c);
+/// The reference section alone: written for a reference's key, documented type by type.
+void VisitReference(Writer& a, ReferenceConfig& c);
+void VisitReference(Documenter& a, ReferenceConfig& c);
+/// The controller section alone, documented type by type.
+void VisitController(Documenter& a, ControllerConfig& c);
+/// Each reference type's YAML name.
+const std::vector<std::pair<const char*, ReferenceType>>& ReferenceTypeNames();
+
+}  // namespace mambosim::detail

@@ -1,0 +1,456 @@
+// The scenario schema (docs/design.md §7): one visitor per struct serves reading, writing and
+// documenting; the archives are in internal/archives.h.
+#include <mambosim/scenario/internal/schema.h>
+
+#include <cmath>
+#include <optional>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+namespace mambosim {
+namespace detail {
+namespace {
+
+template <class A>
+void VisitVehicle(A& a, VehicleConfig& c) {
+  a.Str("name", c.name, false, {"", "the vehicle's name"});
+  a.Num("mass", c.mass, kPositive, true, {"kg", "mass m"});
+  a.Vec3("inertia", c.inertia_diag, kPositive, true, {"kg·m²", "diagonal of the inertia J (about x_B, y_B, z_B)"});
+  a.Num("arm_length", c.arm_length, kPositive, true, {"m", "hub to rotor; rotors at ±45° (X layout)"});
+  a.Num("rotor_height", c.rotor_height, kAny, true, {"m", "z_B of the rotor plane (negative: above the CoM)"});
+  a.Num("rotor_radius", c.rotor_radius, kPositive, true, {"m", "rotor radius r"});
+  a.Num("air_density", c.air_density, kPositive, true, {"kg/m³", "air density ρ"});
+  a.Num("thrust_coefficient", c.thrust_coefficient, kPositive, true, {"", "Ct: b = Ct ρ A r² (A = π r²)"});
+  a.Num("torque_coefficient", c.torque_coefficient, kPositive, true, {"", "Cq: k = Cq ρ A r³"});
+  a.Array4("spin", c.spin, Range(-1, 1), true, {"", "each rotor's spin, +1 clockwise seen from above, −1 counter-clockwise"});
+  if constexpr (A::kReading) {
+    for (int i = 0; i < 4; ++i)
+      if (c.spin[i] != 1.0 && c.spin[i] != -1.0)
+        a.Fail(fmt::format("vehicle.spin[{}]", i), a.Node("spin"), "expected +1 (clockwise from above) or -1");
+  }
+  a.Num("command_to_speed_sq", c.command_to_speed_sq, kPositive, true,
+        {"(rad/s)²", "rotor speed squared per motor command unit (ω² = c·cmd)"});
+  a.Num("command_min", c.command_min, kNonNegative, true, {"", "least motor command"});
+  a.Num("command_max", c.command_max, kPositive, true, {"", "greatest motor command (above command_min)"});
+  a.Num("motor_time_constant", c.motor_time_constant, Range(0.0, 1.0), true,
+        {"s", "first-order motor lag τ_m; 0 = Simulink's static map (rotor speeds leave the ODE state)"});
+  a.Num("gravity", c.gravity, kPositive, true, {"m/s²", "gravity g"});
+}
+
+const std::vector<std::pair<const char*, TimeseriesFormat>> kTimeseriesFormats = TimeseriesFormatNames();
+const std::vector<std::pair<const char*, AttitudeMode>> kAttitudeModes = {{"heading", AttitudeMode::kHeading}, {"minimum_tilt", AttitudeMode::kMinimumTilt}};
+
+template <class A>
+void VisitModelOverride(A& a, ModelOverride& m) {
+  a.OptNum("mass", m.mass, kPositive, {"kg", "the controller's mass; ~ = the plant's"});
+  a.OptVec3("inertia", m.inertia_diag, kPositive, {"kg·m²", "the controller's inertia diagonal; ~ = the plant's"});
+  a.OptNum("thrust_scale", m.thrust_scale, kPositive, {"", "multiplies the plant's b and k in the controller's model"});
+}
+
+template <class A>
+void VisitController(A& a, ControllerConfig& c) {
+  if constexpr (A::kReading) {
+    a.RegisteredType("type", c.type);
+    c.params = FindRegisteredController(c.type)->defaults;
+  } else {
+    a.Name("type", c.type);
+  }
+  a.Str("name", c.name, false, {"", "names the output directory runs/<scenario>-<name>/; default: the file stem or the type"});
+  const Doc model_doc{"", "the controller's own model of the vehicle (default: the plant's), or `nominal`"};
+  if constexpr (A::kReading) {
+    const yaml::Node& m = a.Node("model");
+    if (m.IsDefined() && m.IsScalar() && !m.IsNull()) {
+      if (m.Scalar() != "nominal")
+        a.Fail("controller.model", m, fmt::format("expected a mapping (mass, inertia, thrust_scale) or nominal, got '{}'",
+                                                  m.Scalar()));
+      a.MarkKnown("model");
+      c.model.nominal = true;
+    } else {
+      a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
+    }
+  } else {
+    a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
+  }
+  // A bound on a step's wall time: written only when given, so resolved.yaml is as before.
+  if constexpr (A::kReading)
+    a.OptNum("timeout", c.timeout, kPositive,
+             {"s", "a control step taking longer (wall time) ends the run controller_failed; ~ = no bound"});
+  else if (c.timeout) a.Num("timeout", *c.timeout);
+  // The type's own keys, declared once with its registration (control/registry.h).
+  const ControllerRegistration* r = FindRegisteredController(c.type);
+  if (!r) throw std::invalid_argument("controller type '" + c.type + "' is not registered");
+  r->visit(a, c.params);
+}
+
+const std::vector<std::pair<const char*, ReferenceType>> kReferenceTypes = {
+    {"hover", ReferenceType::kHover}, {"step", ReferenceType::kStep},
+    {"lemniscate", ReferenceType::kLemniscate}, {"circle", ReferenceType::kCircle},
+    {"waypoints", ReferenceType::kWaypoints}};
+
+template <class A>
+void VisitReference(A& a, ReferenceConfig& c) {
+  a.Enum("type", c.type, kReferenceTypes, true, {"", "the reference trajectory"});
+  switch (c.type) {
+    case ReferenceType::kHover:
+      a.Vec3("position", c.position_I, kAny, true, {"m", "the point held, in I (NED)"});
+      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading"});
+      break;
+    case ReferenceType::kStep:
+      a.Vec3("position", c.position_I, kAny, true, {"m", "the start, in I (NED)"});
+      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading at the start"});
+      a.Vec3("step", c.step_I, kAny, false, {"m", "added to the position at step_time"});
+      a.Deg("step_yaw_deg", c.step_yaw, kAny, false, {"deg", "added to the heading at step_time"});
+      a.Num("step_time", c.step_time, kNonNegative, true, {"s", "when the step is taken"});
+      break;
+    case ReferenceType::kLemniscate: {
+      auto& l = c.lemniscate;
+      a.Vec3("center", l.center_I, kAny, true, {"m", "[cx, cy, z0]: x = cx + A sin ωt, y = cy + A sin ωt cos ωt, z = z0 + Az sin ωz t"});
+      a.Num("amplitude", l.amplitude, kNonNegative, true, {"m", "A"});
+      a.Num("frequency", l.frequency, kNonNegative, true, {"rad/s", "ω"});
+      a.Num("z_amplitude", l.z_amplitude, kNonNegative, true, {"m", "Az"});
+      a.Num("z_frequency", l.z_frequency, kNonNegative, true, {"rad/s", "ωz"});
+      a.Deg("yaw_deg", l.yaw, kAny, false, {"deg", "constant heading"});
+      break;
+    }
+    case ReferenceType::kCircle: {
+      auto& ci = c.circle;
+      a.Vec3("center", ci.center_I, kAny, true, {"m", "centre: x = cx + R cos(ωt + φ), y = cy + R sin(ωt + φ)"});
+      a.Num("radius", ci.radius, kNonNegative, true, {"m", "R"});
+      a.Num("frequency", ci.frequency, kAny, true, {"rad/s", "ω (positive: clockwise seen from above)"});
+      a.Deg("phase_deg", ci.phase, kAny, false, {"deg", "φ"});
+      a.Deg("yaw_deg", ci.yaw, kAny, false, {"deg", "initial heading"});
+      a.Deg("yaw_rate_deg", ci.yaw_rate, kAny, false, {"deg/s", "constant yaw rate"});
+      break;
+    }
+    case ReferenceType::kWaypoints: {
+      auto& w = c.waypoints;
+      a.Vec3List("waypoints", w.waypoints_I, true, {"m", "at least 2 points [x, y, z] in I, no two consecutive equal"});
+      a.List("yaw_deg", w.yaw, kAny, false, kDeg, {"deg", "one heading per waypoint; [] = 0 throughout"});
+      a.List("times", w.times, kNonNegative, false, 1.0,
+             {"s", "arrival times, the first 0, increasing; [] = allocated from max_speed and max_acceleration"});
+      a.Num("max_speed", w.max_speed, kPositive, false, {"m/s", "v_max of the time allocation"});
+      a.Num("max_acceleration", w.max_acceleration, kPositive, false, {"m/s²", "a_max of the time allocation"});
+      a.OptNum("time_factor", w.time_factor, kPositive,
+               {"", "~: stretch the times to meet the binding limit exactly; else a fixed factor on the trapezoid times"});
+      a.Num("min_segment_time", w.min_segment_time, kPositive, false, {"s", "floor on an allocated segment time"});
+      a.Bool("free_end_snap", w.free_end_snap, false, {"", "false: snap 0 at both ends"});
+      break;
+    }
+  }
+}
+
+template <class A>
+void VisitInitialState(A& a, InitialStateConfig& c) {
+  a.Enum("mode", c.mode,
+         std::vector<std::pair<const char*, InitialMode>>{{"on_reference", InitialMode::kOnReference},
+                                                          {"level_hover", InitialMode::kLevelHover},
+                                                          {"on_ground", InitialMode::kOnGround}},
+         false,
+         {"", "on_reference: the reference's full flat state; level_hover: level at its start, rotors at hover "
+              "speed; on_ground: at rest on the feet below it (needs ground)"});
+  a.Vec3("position_offset", c.position_offset, kAny, false, {"m", "added to the position"});
+  a.Vec3("velocity_offset", c.velocity_offset, kAny, false, {"m/s", "added to the velocity"});
+  a.Vec3Deg("attitude_offset_deg", c.attitude_offset, kAny, false,
+            {"deg", "roll, pitch, yaw, applied on the right (body frame)"});
+  a.Vec3("rate_offset", c.rate_offset, kAny, false, {"rad/s", "added to the body rates"});
+}
+
+const std::vector<std::pair<const char*, CvodeMethod>> kMethods = {{"adams", CvodeMethod::kAdams}, {"bdf", CvodeMethod::kBdf}};
+const std::vector<std::pair<const char*, CvodeRestart>> kRestarts = {{"reinit", CvodeRestart::kReinit}, {"continue", CvodeRestart::kContinue}};
+template <class A>
+void VisitIntegrator(A& a, CvodeOptions& c) {
+  a.Enum("method", c.method, kMethods, false, {"", "adams (fixed-point iteration) or bdf (Newton, dense direct solver)"});
+  a.Enum("restart", c.restart, kRestarts, false,
+         {"", "continue: CVODE's history kept across the control instants (stop time); reinit: restarted each period"});
+  a.Num("rtol", c.rtol, Range(1e-14, 1e-1), false, {"", "relative tolerance"});
+  a.Num("atol", c.atol, Bounds{0.0, 1.0, true, false}, false, {"", "absolute tolerance (state units)"});
+  a.Num("max_step", c.max_step, kNonNegative, false, {"s", "largest step; 0 = none"});
+  a.Long("max_steps", c.max_steps, 1, 100000000, false, {"", "steps per control period before the run fails"});
+  a.Int("max_order", c.max_order, 0, 12, false, {"", "0 = CVODE's default (Adams 12, BDF 5)"});
+  a.Bool("initial_step_hint", c.initial_step_hint, false, {"", "reinit: start each period with the last step size"});
+  a.Bool("fast_vector_ops", c.fast_vector_ops, false, {"", "the optimised N_Vector kernels; false = SUNDIALS' own"});
+}
+
+template <class A>
+void VisitTermination(A& a, TerminationBounds& c) {
+  a.Num("max_position", c.max_position, kPositive, false, {"m", "|p_I| beyond it: diverged"});
+  a.Num("max_speed", c.max_speed, kPositive, false, {"m/s", "|v_I| beyond it: diverged"});
+  a.Num("max_rate", c.max_rate, kPositive, false, {"rad/s", "|w_B| beyond it: diverged"});
+  a.OptNum("ground_z", c.ground_z, kAny, {"m", "the ground plane (NED: z > ground_z is a ground strike); ~ = none"});
+}
+
+template <class A>
+void VisitSensor(A& a, SensorOptions& c) {
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods the true state reaches the controller late"});
+  a.Num("position_noise", c.position_noise, kNonNegative, false, {"m", "1σ white noise on the position"});
+  a.Num("velocity_noise", c.velocity_noise, kNonNegative, false, {"m/s", "1σ white noise on the velocity"});
+  a.Num("attitude_noise", c.attitude_noise, kNonNegative, false, {"rad", "1σ white noise on the attitude"});
+  a.Num("rate_noise", c.rate_noise, kNonNegative, false, {"rad/s", "1σ white noise on the body rates"});
+  a.U64("seed", c.seed, false, {"", "seed of the noise"});
+}
+
+// A bound that is absent by default: null (or no key) in YAML is +∞ in the model, and +∞ is
+// written back as null, so resolved.yaml round-trips.
+template <class A>
+void NumOrInfinity(A& a, const char* key, double& v, const Bounds& b, const Doc& doc) {
+  std::optional<double> o;
+  if (std::isfinite(v)) o = v;
+  a.OptNum(key, o, b, doc);
+  v = o ? *o : kInf;
+}
+
+template <class A>
+void VisitInertialSensor(A& a, InertialSensorParams& c) {
+  a.Num("rate", c.rate, kPositive, false, {"Hz", "sample rate (at most the control rate)"});
+  a.Num("noise_density", c.noise_density, kNonNegative, false, {"unit/√Hz", "white noise; 1σ per sample = density·√rate"});
+  a.Vec3("bias", c.bias, kAny, false, {"unit", "constant bias (the residual after start-up calibration)"});
+  a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false, {"unit/√s", "bias random walk"});
+  NumOrInfinity(a, "range", c.range, kPositive, {"unit", "each axis saturates at ±range; ~ = none"});
+  a.Num("resolution", c.resolution, kNonNegative, false, {"unit", "quantisation step; 0 = none"});
+  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  // In-flight vibration (docs/design.md §13.4), written only when on.
+  if (A::kReading || c.vibration.enabled())
+    a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
+      g.Vec3("sigma", v.sigma, kNonNegative, true, {"unit", "1σ per axis at reference_speed"});
+      g.Num("frequency", v.frequency, kPositive, true, {"Hz", "centre of the sampled band (below rate/2)"});
+      g.Num("bandwidth", v.bandwidth, kPositive, true, {"Hz", "the resonance's width"});
+      g.Num("reference_speed", v.reference_speed, kPositive, true, {"rad/s", "mean rotor speed at which sigma holds"});
+    }, false, {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none"});
+}
+
+template <class A>
+void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
+  a.Enum("type", e.type,
+         std::vector<std::pair<const char*, EstimatorType>>{
+             {"truth", EstimatorType::kTruth}, {"simulink", EstimatorType::kSimulink}, {"mocap", EstimatorType::kMocap}},
+         false,
+         {"", "truth: the controller sees the true state (through sensor:); simulink: the Simulink flight software's "
+              "estimator on the sensors below; mocap: motion capture. The keys below need simulink or mocap"});
+  if (e.type == EstimatorType::kTruth && !A::kDocumenting) {
+    if constexpr (A::kReading)
+      a.RejectAllBut("type", "has no effect with estimator.type: truth (the controller sees the true state, "
+                             "through the sensor: section)");
+    return;
+  }
+  a.Num("attitude_time_constant", e.attitude_time_constant, kPositive, false,
+        {"s", "complementary filter: roll and pitch pulled towards the accelerometer's gravity direction"});
+  a.Num("accelerometer_gate", e.accelerometer_gate, kPositive, false,
+        {"", "the accelerometer corrects the attitude only while | |f_B|/g − 1 | is below it"});
+  a.Num("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false,
+        {"s", "yaw pulled towards a fused motion-capture yaw (simulink)"});
+  a.Num("process_noise_density", e.process_noise_density, kNonNegative, false,
+        {"(m/s²)/√Hz", "extra white acceleration noise the Kalman filter allows"});
+  a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false, {"m", "prior 1σ of the barometer bias"});
+  // The near-ground keys are written only when set, so resolved.yaml of a run without them is as before.
+  if (A::kReading || e.ground_z)
+    a.OptNum("ground_z", e.ground_z, kAny, {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z"});
+  if (A::kReading || e.floor_reset_height)
+    a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative,
+             {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset"});
+  if (A::kReading || e.min_height_for_acceleration)
+    a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
+             {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); ~ = always"});
+  if (A::kReading || e.accelerometer_prefilter)
+    a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
+           {"", "the flight software's 6-tap FIR on every accelerometer sample"});
+  a.U64("seed", s.seed, false, {"", "seed of the sensors' noise"});
+  // The start-up calibration (docs/design.md §13.3), written only when on.
+  if (A::kReading || s.calibration.enabled)
+    a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
+      g.Bool("enabled", c.enabled, false, {"", "average the sensors at rest before flight"});
+      g.Int("samples", c.samples, 1, 1000000, false, {"", "readings averaged"});
+      g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false, {"deg", "roll of the floor it rests on"});
+      g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false, {"deg", "pitch of the floor it rests on"});
+    }, false, {"", "the start-up calibration (docs/design.md §13.3)"});
+  a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
+            {"", "the gyroscope (unit: rad/s)"});
+  a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
+            {"", "the accelerometer (unit: m/s²)"});
+  a.Section("sonar", s.sonar, [](auto& g, RangeSensorParams& p) {
+    g.Bool("enabled", p.enabled, false, {"", "the downward range sensor"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+    g.Num("min_range", p.min_range, kNonNegative, false, {"m", "closer is invalid"});
+    NumOrInfinity(g, "max_range", p.max_range, kPositive, {"m", "farther is invalid; ~ = none"});
+    g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false, {"deg", "beyond it the echo is lost"});
+    g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false, {"", "per sample"});
+    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
+      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+  }, false, {"", "the sonar"});
+  a.Section("optical_flow", s.optical_flow, [](auto& g, FlowSensorParams& p) {
+    g.Bool("enabled", p.enabled, false, {"", "the downward camera's optical flow"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"(rad/s)/√Hz", "white noise"});
+    g.Num("min_height", p.min_height, kNonNegative, false, {"m", "below it the image is out of focus (invalid)"});
+    NumOrInfinity(g, "max_flow", p.max_flow, kPositive, {"rad/s", "per axis, beyond it invalid; ~ = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
+      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+  }, false, {"", "the optical flow"});
+  a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
+    g.Bool("enabled", p.enabled, false, {"", "the barometric altimeter"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+    g.Num("bias", p.bias, kAny, false, {"m", "constant bias"});
+    g.Num("bias_random_walk", p.bias_random_walk, kNonNegative, false, {"m/√s", "bias random walk"});
+    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  }, false, {"", "the barometer"});
+  a.Section("mocap", s.mocap, [](auto& g, MocapParams& p) {
+    g.Bool("enabled", p.enabled, false, {"", "a motion-capture pose"});
+    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+    g.Num("position_noise_density", p.position_noise_density, kNonNegative, false, {"m/√Hz", "white noise on the position"});
+    g.Num("attitude_noise_density", p.attitude_noise_density, kNonNegative, false,
+          {"rad/√Hz", "white noise on the attitude (a body-frame rotation vector)"});
+    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  }, false, {"", "motion capture"});
+}
+
+template <class A>
+void VisitDisturbance(A& a, DisturbanceOptions& c) {
+  a.Vec3("force", c.force_I, kAny, false, {"N", "constant force, in I"});
+  a.Vec3("torque", c.torque_B, kAny, false, {"N·m", "constant torque, in B"});
+  a.Vec3("wind", c.wind_I, kAny, false, {"m/s", "constant wind for drag_coefficient, in I"});
+  a.Num("drag_coefficient", c.drag_coefficient, kNonNegative, false, {"N/(m/s)", "f = −c (v − wind)"});
+}
+
+/// A section that may be absent: absent (or null) on reading leaves `v` empty, and the writer
+/// writes it only when `v` holds a value.
+template <class A, class T, class F>
+void OptionalSection(A& a, const char* key, std::optional<T>& v, F&& visit, const Doc& doc) {
+  if constexpr (A::kReading) {
+    if (a.Has(key)) v.emplace();
+  }
+  if (A::kReading || v) {
+    T none{};
+    a.Section(key, v ? *v : none, visit, false, doc);
+  }
+}
+
+template <class A>
+void VisitWind(A& a, WindConfig& w) {
+  a.Vec3("mean", w.mean_I, kAny, false, {"m/s", "constant wind in I (or disturbance.wind, not both)"});
+  a.Num("airspeed_floor", w.airspeed_floor, kPositive, false,
+        {"m/s", "V of the frozen turbulence field = max(|mean|, airspeed_floor)"});
+  OptionalSection(a, "gust", w.gust, [](auto& s, DiscreteGust& g) {
+    s.Num("start_time", g.start_time, kNonNegative, true, {"s", "when the gust starts"});
+    s.Num("length", g.length, kPositive, true, {"m", "d_m: it builds up over x = V (t − start_time) ∈ [0, d_m]"});
+    s.Vec3("amplitude", g.amplitude_I, kAny, true, {"m/s", "V_m, in I"});
+    s.OptNum("hold_time", g.hold_time, kNonNegative, {"s", "at V_m, then the mirror-image ramp down; ~ = stays (the standard)"});
+  }, {"", "a MIL-F-8785C discrete (1 − cos) gust; absent = none"});
+  OptionalSection(a, "dryden", w.dryden, [](auto& s, DrydenConfig& d) {
+    s.OptNum("wind_speed_20ft", d.wind_speed_20ft, kNonNegative,
+             {"m/s", "W20: MIL-F-8785C low-altitude intensities and scales (or sigma and length_scale)"});
+    s.Num("height", d.height, kPositive, false, {"m", "above ground, for the low-altitude forms (clamped to [10, 1000] ft)"});
+    s.OptVec3("sigma", d.sigma, kNonNegative, {"m/s", "[σu, σv, σw], replaces the W20 values"});
+    s.OptVec3("length_scale", d.length_scale, kPositive, {"m", "[Lu, Lv, Lw], replaces the W20 values"});
+    s.U64("seed", d.seed, false, {"", "seed of the turbulence"});
+  }, {"", "Dryden turbulence; absent = none"});
+}
+
+template <class A>
+void VisitPlantMismatch(A& a, PlantMismatch& m) {
+  a.Num("mass", m.mass, kPositive, false, {"", "× m (1.1: the plant is 10 % heavier than the controller believes)"});
+  a.Num("inertia", m.inertia, kPositive, false, {"", "× J, every axis"});
+  a.Num("thrust", m.thrust, kPositive, false, {"", "× b, thrust per ω² (0.9: rotors 10 % weaker)"});
+  a.Num("torque", m.torque, kPositive, false, {"", "× k, reaction torque per ω² (yaw authority)"});
+  a.Num("motor_time_constant", m.motor_time_constant, kPositive, false, {"", "× τ_m"});
+}
+
+template <class A>
+void VisitScenario(A& a, ScenarioConfig& c) {
+  a.Str("name", c.name, false, {"", "names the output directory runs/<name>-<controller>/; default: the file stem"});
+  a.Num("duration", c.sim.duration, Bounds{0.0, kMaxDuration, true, false}, true,
+        {"s", "a whole number of control periods, at most 3600 s and 10⁷ periods"});
+  a.Num("control_period", c.sim.ts, Range(1e-5, 1.0), false, {"s", "the controller's period Ts"});
+  a.Section("vehicle", c.vehicle, [](auto& s, VehicleConfig& v) { VisitVehicle(s, v); }, true,
+            {"", "the vehicle (a file name, a mapping, or a mapping with file: and keys that replace the file's)"});
+  a.Section("controller", c.controller, [](auto& s, ControllerConfig& v) { VisitController(s, v); }, true,
+            {"", "the controller: a registered type and its keys (file, mapping or file: as for vehicle)"});
+  a.Section("reference", c.reference, [](auto& s, ReferenceConfig& v) { VisitReference(s, v); }, true,
+            {"", "the reference trajectory"});
+  a.Enum("reference_attitude", c.sim.reference_attitude, kAttitudeModes, false,
+         {"", "the reference attitude the metrics and the initial state use"});
+  a.Section("initial_state", c.initial_state, [](auto& s, InitialStateConfig& v) { VisitInitialState(s, v); }, false,
+            {"", "where the run starts"});
+  a.Section("integrator", c.sim.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false,
+            {"", "CVODE's options"});
+  a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false,
+        {"", "renormalise (and restart CVODE) when |1 − |q|| exceeds it"});
+  a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false,
+            {"", "a run ends diverged or crashed beyond these"});
+  a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false,
+            {"", "what the controller sees with estimator.type: truth"});
+  // Written only when an estimator is on, so that resolved.yaml of a truth run is as before.
+  if (A::kReading || c.sim.estimator.type != EstimatorType::kTruth)
+    a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false,
+              {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)"});
+  a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false,
+            {"", "constant external loads"});
+  // Hardware-like effects (docs/design.md §11): written to resolved.yaml only when switched on, so
+  // the resolved configuration of a nominal scenario is what it was before they existed.
+  if (A::kReading || !c.plant_mismatch.IsNone())
+    a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false,
+              {"", "the flown plant as factors on the vehicle, which is what the controller believes"});
+  if (A::kReading || c.sim.actuator.delay_steps != 0)
+    a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
+      s.Int("delay_steps", o.delay_steps, 0, 1000, false,
+            {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
+    }, false, {"", "the actuators"});
+  OptionalSection(a, "wind", c.wind, [](auto& s, WindConfig& w) { VisitWind(s, w); },
+                  {"", "a wind model (docs/design.md §11.3); absent = none"});
+  OptionalSection(a, "ground", c.ground, [](auto& s, GroundConfig& g) {
+    s.Num("foot_height", g.foot_height, kPositive, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
+    s.Num("stiffness", g.stiffness, kPositive, false, {"N/m^1.5", "per foot: f_n = k δ^1.5 (1 + d δ̇)"});
+    s.Num("damping", g.damping, kNonNegative, false, {"s/m", "d"});
+    s.Num("friction", g.friction, kNonNegative, false, {"", "μ, Coulomb"});
+    s.Num("slip_speed", g.slip_speed, kPositive, false, {"m/s", "regularisation of the friction's direction"});
+    s.Num("crash_speed", g.crash_speed, kPositive, false, {"m/s", "a foot arriving faster ends the run crashed"});
+    s.Bool("ground_effect", g.ground_effect, false, {"", "the Cheeseman–Bennett thrust gain near the ground"});
+  }, {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
+  OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) {
+    s.Num("duration", t.duration, kPositive, true, {"s", "from rest on the ground to the reference's start"});
+  }, {"", "a vertical take-off segment before the reference (needs initial_state.mode: on_ground); absent = none"});
+  OptionalSection(a, "aerodynamics", c.sim.aerodynamics, [](auto& s, AeroParams& p) {
+    s.Num("rotor_drag", p.rotor_drag, kNonNegative, true, {"kg/rad", "k_d: in-plane H-force −ω_i k_d v_i"});
+    s.Num("inflow_drag", p.inflow_drag, kNonNegative, true, {"kg/rad", "k_z: axial H-force −ω_i k_z v_i,z"});
+    s.Num("flapping", p.flapping, kNonNegative, true, {"kg·m/rad", "k_flap: moment −k_flap ω_i (v_i × e3)"});
+    s.Num("body_drag", p.body_drag, kNonNegative, true, {"kg/m", "c_D: −c_D |v| v"});
+  }, {"", "rotor drag, flapping and body drag (docs/design.md §11.4); absent = none"});
+  a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
+    s.Num("start", w.start, kNonNegative, false, {"s", "the evaluation window's start"});
+    NumOrInfinity(s, "end", w.end, kNonNegative, {"s", "its end; ~ = the end of the run"});
+  }, false, {"", "the window the metrics are computed over"});
+  a.Section("output", c.output, [](auto& s, OutputConfig& o) {
+    s.Int("decimation", o.decimation, 1, 1000000, false, {"", "write every n-th control step to the time series"});
+    // Written only when switched on: resolved.yaml of a CSV run stays what it was before the key.
+    if (std::decay_t<decltype(s)>::kReading || o.format != TimeseriesFormat::kCsv)
+      s.Enum("format", o.format, kTimeseriesFormats, false, {"", "the time series' file format (docs/outputs.md)"});
+  }, false, {"", "the time series written"});
+}
+
+}  // namespace
+
+void VisitScenario(Reader& a, ScenarioConfig& c) { VisitScenario<Reader>(a, c); }
+void VisitScenario(Writer& a, ScenarioConfig& c) { VisitScenario<Writer>(a, c); }
+void VisitScenario(Documenter& a, ScenarioConfig& c) { VisitScenario<Documenter>(a, c); }
+void VisitVehicle(Reader& a, VehicleConfig& c) { VisitVehicle<Reader>(a, c); }
+void VisitReference(Writer& a, ReferenceConfig& c) { VisitReference<Writer>(a, c); }
+void VisitReference(Documenter& a, ReferenceConfig& c) { VisitReference<Documenter>(a, c); }
+void VisitController(Documenter& a, ControllerConfig& c) { VisitController<Documenter>(a, c); }
+const std::vector<std::pair<const char*, ReferenceType>>& ReferenceTypeNames() { return kReferenceTypes; }
+
+}  // namespace detail
+
+std::string ResolvedYaml(const ScenarioConfig& config) {
+  ScenarioConfig c = config;
+  std::string out = "# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n";
+  detail::Writer w(out);
+  detail::VisitScenario(w, c);
+  return out;
+}
+
+}  // namespace mambosim
