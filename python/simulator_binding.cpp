@@ -100,15 +100,19 @@ class PySimulator {
 class PyVecSimulator {
  public:
   PyVecSimulator(std::shared_ptr<const Scenario> scenario, std::size_t n, std::uint64_t seed, const std::string& level,
-                 int threads)
+                 int threads, const std::string& integrator, std::optional<int> substeps)
       : scenario_(std::move(scenario)) {
     const Scenario& s = *scenario_;
-    auto make = [&](std::size_t i) {
-      return std::make_unique<Simulator>(s.plant(), s.model(), s.reference(), Reseeded(s.sim(), seed + i),
-                                         SampleOutput{false, {}});
-    };
-    const State x0 = s.initial_state();
-    vec_ = std::make_unique<VecSimulator>(n, make, x0, Level(level), threads);
+    VecOptions vo;
+    const auto kind = ParseVecIntegrator(integrator);
+    if (!kind) throw py::value_error("integrator: expected one of cvode, rk4, got '" + integrator + "'");
+    vo.integrator = *kind;
+    vo.substeps = substeps.value_or(kDefaultRk4Substeps);
+    vo.threads = threads;
+    if (*kind == VecIntegrator::kCvode && substeps)
+      throw py::value_error("substeps: only with integrator='rk4' (CVODE chooses its own steps)");
+    vec_ = std::make_unique<VecSimulator>(n, s.plant(), s.model(), s.reference(), s.sim(), seed, s.initial_state(),
+                                          Level(level), vo);
   }
 
   py::array_t<double> Reset() {
@@ -143,6 +147,7 @@ class PyVecSimulator {
     return out;
   }
   std::size_t size() const { return vec_->size(); }
+  const char* integrator() const { return ToString(vec_->integrator()); }
 
  private:
   std::shared_ptr<const Scenario> scenario_;
@@ -163,10 +168,14 @@ void BindSimulator(py::module_& m) {
       .def_property_readonly("duration", &PySimulator::duration)
       .def_property_readonly("level", &PySimulator::level);
   py::class_<PyVecSimulator>(m, "VecSimulator")
-      .def(py::init([](const Scenario& s, std::size_t n, std::uint64_t seed, const std::string& level, int threads) {
-             return std::make_unique<PyVecSimulator>(std::make_shared<const Scenario>(s), n, seed, level, threads);
+      .def(py::init([](const Scenario& s, std::size_t n, std::uint64_t seed, const std::string& level, int threads,
+                       const std::string& integrator, std::optional<int> substeps) {
+             return std::make_unique<PyVecSimulator>(std::make_shared<const Scenario>(s), n, seed, level, threads,
+                                                     integrator, substeps);
            }),
-           py::arg("scenario"), py::arg("n"), py::arg("seed") = 0, py::arg("level") = "wrench", py::arg("threads") = 0)
+           py::arg("scenario"), py::arg("n"), py::arg("seed") = 0, py::arg("level") = "wrench", py::arg("threads") = 0,
+           py::arg("integrator") = "cvode", py::arg("substeps") = py::none())
+      .def_property_readonly("integrator", &PyVecSimulator::integrator)
       .def("reset", &PyVecSimulator::Reset)
       .def("step", &PyVecSimulator::Step, py::arg("actions"))
       .def("states", &PyVecSimulator::States)

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 mambosim_add_test(test_so3 SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/math/test/test_so3.cpp DEPS mambosim::math LABELS unit)
 mambosim_add_test(test_model SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/model/test/test_model.cpp DEPS mambosim::model LABELS physics)
+mambosim_add_test(test_batch_plant SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/model/test/test_batch_plant.cpp DEPS mambosim::model LABELS physics)
 mambosim_add_test(test_allocator SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/model/test/test_allocator.cpp DEPS mambosim::sim LABELS physics)
 mambosim_add_test(test_engine SOURCES test_engine.cpp DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_pid SOURCES test_pid.cpp DEPS mambosim::scenario LABELS physics)

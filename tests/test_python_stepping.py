@@ -149,6 +149,43 @@ class Vectorised(unittest.TestCase):
             vec.step(np.zeros((n + 1, 4)))
 
 
+class Batched(unittest.TestCase):
+    """VecSimulator(integrator="rk4"): the batched nominal plant (C++ tests pin its accuracy)."""
+
+    def test_rk4_flies_the_lemniscate_as_cvode_does(self):
+        n = 4
+        runs = {}
+        for integrator in ("cvode", "rk4"):
+            vec = mambosim.VecSimulator(scenario("paper_lemniscate"), n, level="position", threads=2,
+                                        integrator=integrator, overrides={"duration": 2.0})
+            self.assertEqual(vec.integrator, integrator)
+            obs = vec.reset()
+            done = np.zeros(n, bool)
+            while not done.all():
+                obs, reward, terminated, truncated = vec.step(np.column_stack([obs[:, 13:16], obs[:, 22]]))
+                done = terminated | truncated
+            self.assertTrue(truncated.all())
+            self.assertFalse(terminated.any())
+            runs[integrator] = vec.states()
+        # Within 0.1 mm of CVODE at the shipped tolerances after 2 s (CVODE's own error dominates).
+        self.assertLess(np.abs(runs["rk4"][:, :3] - runs["cvode"][:, :3]).max(), 1e-4)
+        self.assertNotEqual(runs["rk4"][0, 0], runs["cvode"][0, 0])  # a different integrator
+
+    def test_what_it_cannot_fly_is_refused(self):
+        with self.assertRaises(ValueError) as e:
+            mambosim.VecSimulator(scenario("hardware_like"), 4, integrator="rk4")
+        self.assertIn("estimator.type", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            mambosim.VecSimulator(scenario("hover"), 4, integrator="euler")
+        self.assertIn("cvode, rk4", str(e.exception))
+        with self.assertRaises(ValueError):
+            mambosim.VecSimulator(scenario("hover"), 4, integrator="rk4", substeps=0)
+        with self.assertRaises(ValueError):
+            mambosim.VecSimulator(scenario("hover"), 4, substeps=2)  # CVODE chooses its own steps
+        vec = mambosim.VecSimulator(scenario("hover"), 4, integrator="rk4", substeps=2)
+        self.assertEqual(vec.reset().shape, (4, mambosim.OBSERVATION_SIZE))
+
+
 class ColumnTable(unittest.TestCase):
     def test_the_table_names_every_written_column(self):
         self.assertEqual(list(mambosim.TIMESERIES_TABLE)[:len(mambosim.TIMESERIES_COLUMNS)],

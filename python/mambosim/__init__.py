@@ -395,12 +395,21 @@ class VecSimulator:
     vec.reset() is an (n, OBSERVATION_SIZE) array; obs, reward, terminated, truncated =
     vec.step(actions) with actions (n, 4) at `level`. Vehicle i is seeded with seed + i. reward is
     -|p - p_ref| (m) of the true position; terminated: the run ended early (crashed, diverged,
-    failed); truncated: it went its full duration. An ended vehicle stays as it is until reset()."""
+    failed); truncated: it went its full duration. An ended vehicle stays as it is until reset().
 
-    def __init__(self, scenario, n, seed=0, level="wrench", threads=0, controller=None, overrides=None):
+    integrator="cvode" (the default): every vehicle its own Simulator, CVODE at the scenario's
+    tolerances, every scenario. integrator="rk4": all plants in one structure-of-arrays batch,
+    classical RK4 with `substeps` fixed steps per control period (default 1), the nominal plant
+    only (no onboard estimator, sensor noise or delay, wind field, aerodynamics or ground contact:
+    a ValueError says which); docs/stepping.md gives its accuracy against CVODE."""
+
+    def __init__(self, scenario, n, seed=0, level="wrench", threads=0, controller=None, overrides=None,
+                 integrator="cvode", substeps=None):
         self.scenario = _scenario(scenario, controller, overrides)
-        self._vec = _mambosim.VecSimulator(self.scenario._config, int(n), int(seed), level, int(threads))
+        self._vec = _mambosim.VecSimulator(self.scenario._config, int(n), int(seed), level, int(threads),
+                                           integrator, None if substeps is None else int(substeps))
         self.level = level
+        self.integrator = self._vec.integrator
 
     def reset(self):
         return self._vec.reset()

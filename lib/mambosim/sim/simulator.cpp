@@ -24,14 +24,13 @@ void PrefaultForWriting(void* data, std::size_t bytes) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
 }
 
-// The FCS's gains at this run's control period.
+}  // namespace
+
 PidParams InnerLoopGains(const SimOptions& o) {
   PidParams p = o.inner_loops;
   p.ts = o.ts;
   return p;
 }
-
-}  // namespace
 
 Simulator::Simulator(const VehicleParams& plant, const VehicleParams& model, const Reference& ref,
                      const SimOptions& options, const SampleOutput& output, const ReferenceSamples* samples)
@@ -207,7 +206,7 @@ bool Simulator::Allocated(const Allocation& a, const Wrench& u) {
   // A NaN command would pass the saturation (clamp keeps NaN) into CVODE and end the run as an
   // integrator failure one period later, with NaN commands in the log: stop at the step that
   // produced it, before it is logged or held.
-  if (!sample_.motor_cmd.allFinite() || !std::isfinite(u.thrust) || !u.tau_B.allFinite()) {
+  if (!Finite(a, u)) {
     const Sample& s = sample_;
     End(RunStatus::kControllerFailed,
         fmt::format("t = {:.4f} s: non-finite controller output (thrust {} N, torque ({}, {}, {}) N·m, "
@@ -218,23 +217,44 @@ bool Simulator::Allocated(const Allocation& a, const Wrench& u) {
   return true;
 }
 
-bool Simulator::ApplyWrench(const Wrench& u) { return Allocated(allocator_.Allocate(u), u); }
+namespace {
 
-bool Simulator::Apply(const Command& c) {
+Actuation Motors(const Allocator& allocator, const Vector4d& motor_cmd) {
+  Actuation a;
+  a.allocation.motor_cmd = allocator.Clamp(motor_cmd);
+  a.allocation.saturated = allocator.Saturated(motor_cmd);
+  // The wrench the flight software's mixer believes the clamped commands make.
+  a.u = allocator.mixer().WrenchFromThrusts(allocator.mixer().ThrustsFromCommands(a.allocation.motor_cmd));
+  return a;
+}
+
+}  // namespace
+
+Actuation Actuate(const Allocator& allocator, InnerLoops& loops, const Command& c, const State& estimate) {
   switch (c.level) {
-    case CommandLevel::kMotors: return ApplyMotors(c.u);
-    case CommandLevel::kRotorSpeeds: return ApplyMotors(allocator_.CommandForRotorSpeed(c.u));
-    case CommandLevel::kWrench: return ApplyWrench(Wrench{c.u[0], c.u.tail<3>()});
-    default: return ApplyWrench(inner_loops_.ToWrench(c, *estimate_));
+    case CommandLevel::kMotors: return Motors(allocator, c.u);
+    case CommandLevel::kRotorSpeeds: return Motors(allocator, allocator.CommandForRotorSpeed(c.u));
+    case CommandLevel::kWrench: {
+      const Wrench u{c.u[0], c.u.tail<3>()};
+      return {allocator.Allocate(u), u};
+    }
+    default: {
+      const Wrench u = loops.ToWrench(c, estimate);
+      return {allocator.Allocate(u), u};
+    }
   }
 }
 
+bool Simulator::ApplyWrench(const Wrench& u) { return Allocated(allocator_.Allocate(u), u); }
+
+bool Simulator::Apply(const Command& c) {
+  const Actuation a = Actuate(allocator_, inner_loops_, c, *estimate_);
+  return Allocated(a.allocation, a.u);
+}
+
 bool Simulator::ApplyMotors(const Vector4d& motor_cmd) {
-  Allocation a;
-  a.motor_cmd = allocator_.Clamp(motor_cmd);
-  a.saturated = allocator_.Saturated(motor_cmd);
-  // The wrench the flight software's mixer believes the clamped commands make.
-  return Allocated(a, allocator_.mixer().WrenchFromThrusts(allocator_.mixer().ThrustsFromCommands(a.motor_cmd)));
+  const Actuation a = Motors(allocator_, motor_cmd);
+  return Allocated(a.allocation, a.u);
 }
 
 bool Simulator::Advance() {

@@ -5,6 +5,7 @@
 /// these steps with a Controller; a stepping caller (Python, a learning environment) gives the
 /// commands itself. One code path: a stepped run equals Simulate's bit for bit.
 
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -18,6 +19,22 @@
 #include <mambosim/sim/termination.h>
 
 namespace mambosim {
+
+/// What a command at any level makes (docs/design.md §3.1): the motor commands within the
+/// hardware's range and the wrench logged (the one asked for; at the motor levels, what the
+/// model's mixer makes of the clamped commands). Simulator::Apply and the batched VecSimulator.
+struct Actuation {
+  Allocation allocation;
+  Wrench u;
+};
+/// The wrench and its motor commands are finite (else the run ends controller_failed).
+inline bool Finite(const Allocation& a, const Wrench& u) {
+  return a.motor_cmd.allFinite() && std::isfinite(u.thrust) && u.tau_B.allFinite();
+}
+/// `loops` flies the levels above the wrench on `estimate` (their integrators step).
+Actuation Actuate(const Allocator& allocator, InnerLoops& loops, const Command& c, const State& estimate);
+/// The gains of the inner loops of a run with `o`: the FCS's, at its control period.
+PidParams InnerLoopGains(const SimOptions& o);
 
 class Simulator final : private PlantProbe {
  public:
