@@ -53,7 +53,7 @@ void ControllerStep(benchmark::State& st, const std::string& controller,
   const ScenarioConfig c = LoadScenarioConfig(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
   const VehicleParams v = BuildVehicle(c.vehicle);
   const auto ref = BuildReference(c.reference);
-  auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts});
+  auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts, OnboardSensors(c.sim)});
   const State x = BuildInitialState(c, v, *ref);
   double t = 0.0;
   for (auto _ : st) {
@@ -100,7 +100,7 @@ void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
   const ScenarioConfig c = Load("paper_lemniscate", controller);
   const VehicleParams v = BuildVehicle(c.vehicle);
   const auto ref = BuildReference(c.reference);
-  auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts});
+  auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts, OnboardSensors(c.sim)});
   const State x0 = BuildInitialState(c, v, *ref);
   const bool with_rotors = v.motor_time_constant > 0.0;
   const Allocator allocator(ctrl->model(), v);

@@ -212,5 +212,26 @@ run_expect 1 "1 completed, 1 controller_failed" "$MAMBOSIM" sweep sleep_sweep.ya
 grep -q '^1,ctl/sleep.yaml,controller_failed,.*over the timeout of 0.1 s' sweeps/sleep/summary.csv ||
   fail "the sleeping plugin's row: $(cat sweeps/sleep/summary.csv)"
 
+# ---- a flight code on the raw sensors (input MAMBOSIM_INPUT_SENSORS) ----
+cp "$PLUGINS/libsensor_probe.so" "$PLUGINS/libhostile_abi1.so" ctl/build/
+broken probe build/libsensor_probe.so sensor_probe $'params: {attitude_omega: 10.0}\n'
+broken abi1 build/libhostile_abi1.so hostile
+# without onboard sensors (step_x flies on the truth): exit 2 at the controller section, nothing written
+run_expect 2 "probe.yaml:1: controller: plugin controller 'sensor_probe' reads the raw sensor readings.*estimator.type is truth" \
+  "$MAMBOSIM" run "$SRC/scenarios/step_x.yaml" --controller ctl/probe.yaml --out out/probe
+[ -e out/probe ] && fail "a refused flight code wrote out/probe"
+run_expect 2 "probe.yaml:1: controller" "$MAMBOSIM" validate "$SRC/scenarios/hover.yaml" --controller ctl/probe.yaml
+# a library of the first ABI (before the sensor suite): exit 2 at controller.library
+run_expect 2 "abi1.yaml:2: controller.library: built for plugin ABI version 1, this mambosim loads version 2" \
+  "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller ctl/abi1.yaml --out out/abi1
+# with them: forwarding the built-in estimate it flies the estimate controller's run, byte for byte
+run_expect 0 "completed" "$MAMBOSIM" run "$SRC/scenarios/hardware_like_indoor.yaml" --controller ctl/probe.yaml \
+  --out runs/probe
+same_file "runs/hardware_like_indoor-c/timeseries.csv" "runs/probe/timeseries.csv"
+# and so behind a --controller-timeout (the bound wraps the controller; the readings still reach it)
+run_expect 0 "completed" "$MAMBOSIM" run "$SRC/scenarios/hardware_like_indoor.yaml" --controller ctl/probe.yaml \
+  --controller-timeout 10 --out runs/probe_timed
+same_file "runs/hardware_like_indoor-c/timeseries.csv" "runs/probe_timed/timeseries.csv"
+
 [ "$failures" -eq 0 ] && echo "cli_plugin: all passed"
 exit $((failures > 0))

@@ -1,9 +1,10 @@
 # ctest example_plugins: `cmake --install` this build into a fresh prefix, build examples/plugins
-# (the C and C++ plugins) against the installed package with no path into this build tree, and fly
+# (the C and C++ plugins and the whole flight code) against the installed package with no path into this build tree, and fly
 # them with the installed CLI: paper_lemniscate and hardware_like_indoor by both plugins (the same
 # arithmetic: byte-identical time series), a 20-seed sweep, stats and compare over it, a regression
-# baseline that passes and fails when the gain changes, and the Python controller example through
-# the installed Python package.
+# baseline that passes and fails when the gain changes, the flight code on the raw sensors
+# (hardware_like_indoor, a hover, 20 seeds against pid and tgelqr with stats --paired), and the
+# Python controller example through the installed Python package.
 #   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK=... -DCC=... -DCXX=... -DPYTHON=... -P example_plugins.cmake
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
@@ -93,6 +94,51 @@ file(READ "${WORK}/geometric_c.yaml" text)
 string(REPLACE "position_omega: 2.0" "position_omega: 2.5" text "${text}")
 file(WRITE "${WORK}/geometric_c.yaml" "${text}")
 expect_failure("regress after the gain changed" 1 "${mambosim}" regress "${WORK}/baselines")
+
+# The whole flight code on the raw sensors (flight_code.c in the shape of Embedded Coder output,
+# flight_code_plugin.c): hardware_like_indoor and a hover on its vehicle, sensors and air, then the
+# 20 seeds against the built-in pid and tgelqr (common random numbers) and stats --paired.
+file(READ "${SOURCE_DIR}/examples/plugins/flight_code.yaml" text)
+file(WRITE "${WORK}/flight_code.yaml" "${text}")
+foreach(case lemniscate hover)
+  set(extra "")
+  if(case STREQUAL "hover")
+    set(extra --set "reference={type: hover, position: [0, 0, -1]}")
+  endif()
+  step("hardware_like_indoor (${case}) with the flight code" "${mambosim}" run "${share}/scenarios/hardware_like_indoor.yaml"
+       --controller "${WORK}/flight_code.yaml" ${extra} --out "${WORK}/runs/flight_code-${case}")
+  file(READ "${WORK}/runs/flight_code-${case}/metrics.json" metrics)
+  string(JSON status GET "${metrics}" status)
+  string(JSON rmse GET "${metrics}" rmse_position_3d_m)
+  if(NOT status STREQUAL "completed" OR rmse GREATER 0.12)
+    message(FATAL_ERROR "the flight code on hardware_like_indoor (${case}): ${status}, RMSE ${rmse} m (bound 0.12 m)")
+  endif()
+  message(STATUS "flight code, ${case}: position RMSE ${rmse} m")
+endforeach()
+file(WRITE "${WORK}/flight_code_seeds.yaml" "name: flight_code_seeds
+scenario: ${share}/scenarios/hardware_like_indoor.yaml
+grid:
+  controller: [${WORK}/flight_code.yaml, ${share}/configs/controllers/pid.yaml, ${share}/configs/controllers/tgelqr.yaml]
+  zip:
+    estimator.seed: [${seeds}]
+    wind.dryden.seed: [${seeds}]
+")
+step("the flight code's 20-seed sweep" "${mambosim}" sweep "${WORK}/flight_code_seeds.yaml" --out "${WORK}/fc_sweep" --jobs 2)
+step("stats" "${mambosim}" stats "${WORK}/fc_sweep" --metric rmse_position_3d_m)
+message(STATUS "${step_output}")
+foreach(other pid tgelqr)
+  step("stats --paired flight_code ${other}" "${mambosim}" stats "${WORK}/fc_sweep" --paired "${WORK}/flight_code.yaml"
+       "${share}/configs/controllers/${other}.yaml")
+  message(STATUS "${step_output}")
+endforeach()
+# Without onboard sensors it is refused at load, naming the controller section.
+expect_failure("the flight code on the truth" 2 "${mambosim}" run "${share}/scenarios/paper_lemniscate.yaml"
+               --controller "${WORK}/flight_code.yaml" --out "${WORK}/runs/fc_truth")
+string(FIND "${step_output}" "flight_code.yaml:" at)
+string(FIND "${step_output}" "estimator.type is truth" why)
+if(at EQUAL -1 OR why EQUAL -1)
+  message(FATAL_ERROR "the refusal does not name flight_code.yaml and why:\n${step_output}")
+endif()
 
 # A broken plugin is a configuration error naming the file and key, before anything flies.
 file(WRITE "${WORK}/missing.yaml" "type: plugin\nlibrary: build/libnothing.so\nname: x\n")

@@ -4,7 +4,10 @@
 // and in C++ built in (geometric_scalar.h, registered) flies bit-identical runs; hostile plugins
 // give clear errors before anything flies, or a run status with their message.
 
+#include <dlfcn.h>
+
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -154,7 +157,7 @@ TEST(Plugin, BrokenLibrariesAreRefusedWithTheLoadersMessage) {
   EXPECT_NE(no_symbol.find("undefined symbol"), std::string::npos) << no_symbol;
   // Another ABI version.
   const std::string abi = LoadError(PluginPath("hostile_abi"));
-  EXPECT_NE(abi.find("ABI version 999, this mambosim loads version 1"), std::string::npos) << abi;
+  EXPECT_NE(abi.find("ABI version 999, this mambosim loads version 2"), std::string::npos) << abi;
   // A controller the library does not have: the ones it has are listed.
   const std::string name = LoadError(PluginPath("geometric_c"), "geometric");
   EXPECT_NE(name.find("no controller 'geometric' in the library (it has: geometric_c)"), std::string::npos) << name;
@@ -359,6 +362,195 @@ TEST_F(PluginYaml, AStepOverTheControllerTimeoutEndsTheRun) {
   // AND a timeout is a positive number
   o.overrides.back() = "controller.timeout=0";
   EXPECT_EQ(testing::ScenarioLoadError(testing::SourcePath("scenarios/hover.yaml"), o).key(), "controller.timeout");
+}
+
+
+// ---- Flight codes on the raw sensors (input MAMBOSIM_INPUT_SENSORS) ----
+
+// The readings the sensor probe (tests/plugins/sensor_probe.cpp) recorded, cleared after.
+std::vector<SensorReadings> TakeProbeRecord(SensorSuiteInfo* suite = nullptr) {
+  void* handle = dlopen(PluginPath("sensor_probe").c_str(), RTLD_NOW | RTLD_NOLOAD);
+  EXPECT_NE(handle, nullptr) << "the probe is not loaded";
+  if (!handle) return {};
+  using Record = const SensorReadings* (*)(std::size_t*, const SensorSuiteInfo**, int);
+  const auto record = reinterpret_cast<Record>(dlsym(handle, "mambosim_test_sensor_record"));
+  EXPECT_NE(record, nullptr);
+  std::size_t n = 0;
+  const SensorSuiteInfo* given = nullptr;
+  const SensorReadings* data = record(&n, &given, 0);
+  std::vector<SensorReadings> out(data, data + n);
+  if (suite) *suite = *given;
+  record(&n, &given, 1);
+  dlclose(handle);
+  return out;
+}
+
+// The same bits (a double's == would call −0 and 0 the same).
+template <class T>
+bool SameBits(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }
+
+TEST(SensorPlugin, ReceivesTheReadingsTheBuiltInEstimatorConsumedToTheBit) {
+  // GIVEN hardware_like_indoor (the Simulink estimator on the Mambo's suite: 200 Hz IMU, 25 Hz
+  // sonar with drop-outs, 60 Hz flow 4 periods late, 50 Hz barometer) and the probe on its sensors
+  const Scenario s = LoadScenarioShipped("hardware_like_indoor", {"duration=6"});
+  const std::optional<SensorSuiteInfo> sensors = OnboardSensors(s.config().sim);
+  ASSERT_TRUE(sensors.has_value());
+  const auto type = PluginControllerType::Load(PluginPath("sensor_probe"), "sensor_probe");
+  EXPECT_TRUE(type->reads_sensors());
+  TakeProbeRecord();
+  const auto probe = type->Make(kGeometricDefaults, s.model(), s.config().sim.ts, &*sensors);
+  EXPECT_TRUE(probe->reads_sensors());
+  // WHEN it flies (the log keeps, per instant, the readings the estimator was given)
+  const SimResult r = Fly(s, *probe);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  SensorSuiteInfo suite;
+  const std::vector<SensorReadings> got = TakeProbeRecord(&suite);
+  // THEN it was given, at every instant, exactly the readings the estimator consumed
+  ASSERT_EQ(got.size(), r.log.size());
+  int sonar_fresh = 0, sonar_invalid = 0, flow_fresh = 0, baro_fresh = 0, gyro_fresh = 0;
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    const SensorReadings& a = got[k];
+    const SensorReadings& b = r.log[k].sensors;
+    ASSERT_TRUE(r.log[k].estimated);
+    const std::string at = "at t = " + std::to_string(r.log[k].t);
+    ASSERT_TRUE(SameBits(a.gyro_B, b.gyro_B)) << at;
+    ASSERT_TRUE(SameBits(a.accel_B, b.accel_B)) << at;
+    ASSERT_TRUE(SameBits(a.sonar_range, b.sonar_range)) << at;
+    ASSERT_TRUE(SameBits(a.flow_B, b.flow_B)) << at;
+    ASSERT_TRUE(SameBits(a.baro_altitude, b.baro_altitude)) << at;
+    ASSERT_TRUE(SameBits(a.mocap_p_I, b.mocap_p_I)) << at;
+    ASSERT_TRUE(SameBits(a.mocap_q_IB.coeffs(), b.mocap_q_IB.coeffs())) << at;
+    const bool flags_a[12] = {a.gyro_valid, a.gyro_fresh, a.accel_valid, a.accel_fresh, a.sonar_valid, a.sonar_fresh,
+                              a.flow_valid, a.flow_fresh, a.baro_valid,  a.baro_fresh,  a.mocap_valid, a.mocap_fresh};
+    const bool flags_b[12] = {b.gyro_valid, b.gyro_fresh, b.accel_valid, b.accel_fresh, b.sonar_valid, b.sonar_fresh,
+                              b.flow_valid, b.flow_fresh, b.baro_valid,  b.baro_fresh,  b.mocap_valid, b.mocap_fresh};
+    for (int i = 0; i < 12; ++i) ASSERT_EQ(flags_a[i], flags_b[i]) << "flag " << i << " " << at;
+    sonar_fresh += a.sonar_fresh;
+    sonar_invalid += a.sonar_fresh && !a.sonar_valid;
+    flow_fresh += a.flow_fresh;
+    baro_fresh += a.baro_fresh;
+    gyro_fresh += a.gyro_fresh;
+  }
+  // AND the readings are the suite's, at its rates (6 s: one reading a tick, the first ones late)
+  EXPECT_NEAR(gyro_fresh, 6 * 200, 2);
+  EXPECT_NEAR(sonar_fresh, 6 * 25, 2);
+  EXPECT_NEAR(flow_fresh, 6 * 60, 2);
+  EXPECT_NEAR(baro_fresh, 6 * 50, 2);
+  EXPECT_GT(sonar_invalid, 0);  // 2 % drop-outs of 150 echoes: the seed gives some
+  // AND create() was told of the suite as configured
+  EXPECT_EQ(suite.gyro_rate, 200.0);
+  EXPECT_EQ(suite.sonar_rate, 25.0);
+  EXPECT_EQ(suite.flow_rate, 60.0);
+  EXPECT_EQ(suite.baro_rate, 50.0);
+  EXPECT_EQ(suite.mocap_rate, 0.0);  // not fitted
+  EXPECT_EQ(suite.ground_z, 0.0);
+}
+
+TEST_F(PluginYaml, AFlightCodeForwardingTheEstimateIsTheBuiltInRunByteForByte) {
+  // GIVEN the geometric controller registered as a controller type of this process (as a built-in
+  // is), and the probe that reads the raw sensors and forwards the built-in estimate into it
+  static const bool registered = [] {
+    ControllerFactory f;
+    f.type = "geometric_registered";
+    f.parameters = {{"position_omega", 2.0, 0.1, 50.0}, {"position_zeta", 0.9, 0.1, 5.0},
+                    {"attitude_omega", 20.0, 1.0, 200.0}, {"attitude_zeta", 0.8, 0.1, 5.0}};
+    f.make = [](const ControllerParameters& p, const VehicleParams& model) -> std::unique_ptr<Controller> {
+      return std::make_unique<example::GeometricScalar>(p.at("position_omega"), p.at("position_zeta"),
+                                                        p.at("attitude_omega"), p.at("attitude_zeta"), model);
+    };
+    RegisterController(std::move(f));
+    return true;
+  }();
+  ASSERT_TRUE(registered);
+  const std::string builtin = (dir_ / "builtin.yaml").string();
+  std::ofstream(builtin) << "type: geometric_registered\nname: geometric\nparams: {attitude_omega: 10}\n";
+  const std::string probe = ControllerFile(PluginPath("sensor_probe"), "sensor_probe", "params: {attitude_omega: 10}\n");
+  for (const char* scenario : {"hardware_like_indoor", "hover"}) {
+    std::vector<std::string> overrides = {"duration=8"};
+    if (std::string(scenario) == "hover") overrides.push_back("estimator=../configs/estimators/simulink.yaml");
+    // WHEN each flies the scenario through the CLI's path (timeseries.csv written as it flies)
+    std::string csv[2];
+    for (int i = 0; i < 2; ++i) {
+      LoadOptions o;
+      o.controller = i == 0 ? builtin : probe;
+      o.overrides = overrides;
+      const Scenario s = LoadScenario(testing::SourcePath(std::string("scenarios/") + scenario + ".yaml"), o);
+      const fs::path out = dir_ / (std::string(scenario) + std::to_string(i));
+      const RunResult r = RunToDirectory(out.string(), s);
+      ASSERT_EQ(r.sim.status, RunStatus::kCompleted) << scenario << ": " << r.sim.message;
+      csv[i] = testing::ReadFile((out / "timeseries.csv").string());
+    }
+    // THEN the time series (true state, commands, estimate and sensor columns) are the same bytes
+    ASSERT_GT(csv[0].size(), 100000u) << scenario;
+    EXPECT_NE(csv[0].find("sonar_range"), std::string::npos) << scenario << ": no sensor columns";
+    EXPECT_TRUE(csv[0] == csv[1]) << scenario << ": the flight code forwarding the estimate flew another flight";
+  }
+  TakeProbeRecord();
+}
+
+TEST_F(PluginYaml, AFlightCodeInAScenarioWithoutSensorsIsRefusedAtTheController) {
+  for (const char* library : {"sensor_probe", "hostile_sensors"}) {
+    // GIVEN a plugin on the raw sensors and step_x, which flies on the truth (no estimator)
+    const std::string name = std::string(library) == "sensor_probe" ? "sensor_probe" : "hostile";
+    const ConfigError e = Error(ControllerFile(PluginPath(library), name));
+    // THEN it is refused at load, at the controller, saying why and what to give it
+    EXPECT_EQ(e.key(), "controller") << e.what();
+    EXPECT_NE(std::string(e.file()).find("plugin.yaml"), std::string::npos) << e.what();  // the section's file
+    EXPECT_GT(e.line(), 0) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reads the raw sensor readings"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("estimator.type is truth"), std::string::npos) << e.what();
+  }
+  // AND with an onboard estimator the same file loads
+  LoadOptions o;
+  o.controller = ControllerFile(PluginPath("hostile_sensors"), "hostile");
+  o.overrides = {"estimator=../configs/estimators/simulink.yaml"};
+  EXPECT_NO_THROW(LoadScenario(testing::SourcePath("scenarios/step_x.yaml"), o));
+  // AND flown from code without a suite, it ends its run saying why rather than flying blind
+  const Scenario truth = LoadScenarioShipped("step_x", {"duration=1"});
+  const auto type = PluginControllerType::Load(PluginPath("hostile_sensors"), "hostile");
+  EXPECT_THROW(type->Make({1.0}, truth.model(), 0.005), PluginError);
+  SensorSuiteInfo suite;
+  const auto c = type->Make({1.0}, truth.model(), 0.005, &suite);
+  const SimResult r = Fly(truth, *c);
+  EXPECT_EQ(r.status, RunStatus::kControllerFailed);
+  EXPECT_NE(r.message.find("no onboard estimator"), std::string::npos) << r.message;
+}
+
+TEST_F(PluginYaml, TheWholeFlightCodeExampleHoldsHoverOnTheHardwareLikeSensorsAcrossSeeds) {
+  // GIVEN examples/plugins/flight_code (its own estimator and controller on the raw sensors) and
+  // hardware_like_indoor's vehicle, sensors, air and mismatch (10 % heavier, 10 % weaker rotors)
+  // holding a point 1 m up
+  const std::string file = ControllerFile(PluginPath("flight_code"), "flight_code");
+  // The bound: the first second's sag while the altitude integrator learns the missing 22 % of
+  // thrust (≈ 0.17 m at worst), then centimetres; 5 seeds measured 0.054 … 0.064 m RMSE.
+  constexpr double kHoverRmseM = 0.08, kHoverMaxM = 0.25;
+  for (int seed = 1; seed <= 5; ++seed) {
+    LoadOptions o;
+    o.controller = file;
+    o.overrides = {"reference={type: hover, position: [0, 0, -1]}", "estimator.seed=" + std::to_string(seed),
+                   "wind.dryden.seed=" + std::to_string(seed)};
+    o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+    const Scenario s = LoadScenario(testing::SourcePath("scenarios/hardware_like_indoor.yaml"), o);
+    const auto c = s.MakeController();
+    ASSERT_TRUE(c->reads_sensors());
+    // WHEN it flies the 25 s
+    const SimResult r = Fly(s, *c);
+    ASSERT_EQ(r.status, RunStatus::kCompleted) << "seed " << seed << ": " << r.message;
+    double sum = 0.0, worst = 0.0;
+    for (const Sample& k : r.log) {
+      const double e = (k.x.p_I - k.ref.p_I).norm();
+      sum += e * e;
+      worst = std::max(worst, e);
+    }
+    // THEN the true position stays within the bounds of the point
+    EXPECT_LT(std::sqrt(sum / static_cast<double>(r.log.size())), kHoverRmseM) << "seed " << seed;
+    EXPECT_LT(worst, kHoverMaxM) << "seed " << seed;
+  }
+}
+
+TEST(SensorPlugin, APluginBuiltForTheFirstAbiIsRefused) {
+  const std::string abi = LoadError(PluginPath("hostile_abi1"));
+  EXPECT_NE(abi.find("built for plugin ABI version 1, this mambosim loads version 2"), std::string::npos) << abi;
 }
 
 }  // namespace

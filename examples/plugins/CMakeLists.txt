@@ -15,3 +15,8 @@ add_library(geometric_cpp MODULE geometric.cpp)
 target_link_libraries(geometric_cpp PRIVATE mambosim::plugin)
 # Only mambosim_plugin is exported (MAMBOSIM_PLUGIN_EXPORT).
 set_target_properties(geometric_c geometric_cpp PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
+# A whole flight code on the raw sensors in the shape of Simulink Embedded Coder output
+# (flight_code.c/.h, rtU/rtY, flight_code_initialize/flight_code_step) and its plugin wrapper.
+add_library(flight_code MODULE flight_code.c flight_code_plugin.c)
+target_link_libraries(flight_code PRIVATE mambosim::plugin m)
+set_target_properties(flight_code PROPERTIES C_VISIBILITY_PRESET hidden)

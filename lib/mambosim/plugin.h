@@ -33,13 +33,14 @@ extern "C" {
 #endif
 
 /* The version of this header's structs and calls. A library built against another version is
- * refused at load (its mambosim_plugin_table.abi_version differs). */
-#define MAMBOSIM_PLUGIN_ABI_VERSION 1u
+ * refused at load (its mambosim_plugin_table.abi_version differs). Version 2 added
+ * mambosim_sensor_suite (create_args.sensors) when MAMBOSIM_INPUT_SENSORS became flyable. */
+#define MAMBOSIM_PLUGIN_ABI_VERSION 2u
 
 /* What step() reads. */
 enum mambosim_input {
   MAMBOSIM_INPUT_ESTIMATE = 0, /* the estimate and the reference */
-  MAMBOSIM_INPUT_SENSORS = 1   /* the raw sensor readings as well (needs an estimator) */
+  MAMBOSIM_INPUT_SENSORS = 1   /* the raw sensor readings as well (needs an onboard estimator) */
 };
 
 /* The level of the command step() returns, and what its four numbers u[0..3] are: the engine's
@@ -70,26 +71,47 @@ typedef struct mambosim_reference {
   double yaw, yaw_rate, yaw_accel;               /* rad, rad/s, rad/s² */
 } mambosim_reference;
 
-/* The raw sensor readings held at t. `valid`: the sensor has a reading (the range sensor in
- * range, the flow camera seeing the ground); `fresh`: it was taken in this control period. */
+/* The raw sensor readings at t, as the flight software holds them (input MAMBOSIM_INPUT_SENSORS):
+ * the latest reading of every sensor, after its delay, the same readings the onboard estimator
+ * consumes at this instant. `valid`: the sensor has a good reading (the range sensor in range and
+ * its echo not lost, the flow camera high enough and matching, a reading has arrived at all);
+ * `fresh`: it arrived at this control instant (a sensor slower than the control rate holds its
+ * last reading in between, not fresh). An invalid reading's numbers are 0. B is FRD (x forward,
+ * y right, z down), I NED. Rates: mambosim_sensor_suite. */
 typedef struct mambosim_sensors {
-  double gyro_B[3];  /* rad/s */
-  double accel_B[3]; /* m/s², specific force */
-  double sonar_range; /* m */
-  double flow_B[2];  /* rad/s, optical flow */
-  double baro_altitude; /* m */
-  double mocap_p_I[3]; /* m */
-  double mocap_q_IB[4]; /* w, x, y, z */
+  double gyro_B[3];     /* rad/s: w_B, the body's angular velocity in B (p, q, r), with bias and noise */
+  double accel_B[3];    /* m/s²: specific force in B, f_B = R_IBᵀ (a_I − g e3): (0, 0, −g) level at
+                           rest, 0 in free fall (the thrust of hover reads −z_B) */
+  double sonar_range;   /* m: distance from the range sensor to the ground along z_B (slant range
+                           through the tilt: the height is range · cos(tilt)) */
+  double flow_B[2];     /* rad/s: optical flow, the angular rate of the line of sight to the ground
+                           point under the camera, in B: (v_B,y / d − p, −v_B,x / d − q), d = the
+                           distance along z_B; the rotation part is removed with the gyro */
+  double baro_altitude; /* m: barometric altitude above the start-up level, positive up (−z plus
+                           a drifting bias) */
+  double mocap_p_I[3];  /* m: motion-capture position in I (lab set-ups; else not valid) */
+  double mocap_q_IB[4]; /* w, x, y, z: motion-capture attitude */
   int32_t gyro_valid, gyro_fresh, accel_valid, accel_fresh, sonar_valid, sonar_fresh;
   int32_t flow_valid, flow_fresh, baro_valid, baro_fresh, mocap_valid, mocap_fresh;
 } mambosim_sensors;
+
+/* What a flight code on the raw sensors is told of them at create() (create_args.sensors): the
+ * scenario's sensor suite. A rate 0 is a sensor not fitted (never valid). The sensors are read on
+ * the control grid: a sensor of rate f gives a reading at the first control instant at or after
+ * each of its ticks n/f, `delay` control periods later. */
+typedef struct mambosim_sensor_suite {
+  double gyro_rate, accel_rate, sonar_rate, flow_rate, baro_rate, mocap_rate; /* Hz */
+  double sonar_position_B[3]; /* m: where the range is measured from, in B */
+  double flow_position_B[3];  /* m: the flow camera, in B */
+  double ground_z;            /* m: the floor in I (NED z) the flight software measures altitude from */
+} mambosim_sensor_suite;
 
 /* What step() reads at one control instant. */
 typedef struct mambosim_step_input {
   double t;                     /* s */
   mambosim_state estimate;      /* what the estimator (or the truth sensor) gives */
   mambosim_reference reference; /* the reference at t */
-  int32_t has_sensors;          /* 1: `sensors` holds this period's readings (an estimator flies) */
+  int32_t has_sensors;          /* 1: `sensors` holds this instant's readings (input SENSORS) */
   int32_t reserved;
   mambosim_sensors sensors;
 } mambosim_step_input;
@@ -139,6 +161,8 @@ typedef struct mambosim_create_args {
   const char* const* param_names; /* their names, the same order */
   uint32_t param_count;
   uint32_t reserved;
+  /* The sensor suite (input MAMBOSIM_INPUT_SENSORS; NULL for a controller on the estimate). */
+  const mambosim_sensor_suite* sensors;
 } mambosim_create_args;
 
 /* One controller of a library. `error` is a buffer of `error_size` bytes for a message

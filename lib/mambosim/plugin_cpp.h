@@ -9,6 +9,11 @@
 ///   static const mambosim_param kMineParams[] = {{"kp", 4.0, 0.0, 100.0}};
 ///   MAMBOSIM_PLUGIN_CONTROLLERS(mambosim::plugin::Describe<MakeMine>("mine", kMineParams));
 ///
+/// A whole flight code on the raw sensors is a Controller whose reads_sensors() is true and whose
+/// ReadSensors(readings) takes each instant's readings before its Step; it is exported with
+/// DescribeFlightCode<MakeMine>(...) instead (input MAMBOSIM_INPUT_SENSORS; Args::sensors holds the
+/// sensor suite).
+///
 /// Every call into the controller is guarded: an exception becomes the call's error (create: a
 /// configuration error; step: the run ends controller_failed with its what()), never crossing the
 /// C boundary.
@@ -17,6 +22,7 @@
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +37,8 @@ struct Args {
   std::vector<double> values;
   VehicleParams model;
   double control_period = 0.0;  // s
+  /// The sensor suite, for a flight code on the raw sensors (DescribeFlightCode); else none.
+  std::optional<SensorSuiteInfo> sensors;
   /// The value of parameter `name` (std::out_of_range if it was not declared).
   double param(const std::string& name) const {
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -82,6 +90,45 @@ inline FlatOutput ToFlatOutput(const mambosim_reference& r) {
   return f;
 }
 
+inline SensorSuiteInfo ToSensorSuite(const mambosim_sensor_suite& s) {
+  SensorSuiteInfo out;
+  out.gyro_rate = s.gyro_rate;
+  out.accel_rate = s.accel_rate;
+  out.sonar_rate = s.sonar_rate;
+  out.flow_rate = s.flow_rate;
+  out.baro_rate = s.baro_rate;
+  out.mocap_rate = s.mocap_rate;
+  out.sonar_position_B = Vector3d(s.sonar_position_B[0], s.sonar_position_B[1], s.sonar_position_B[2]);
+  out.flow_position_B = Vector3d(s.flow_position_B[0], s.flow_position_B[1], s.flow_position_B[2]);
+  out.ground_z = s.ground_z;
+  return out;
+}
+
+/// The readings as the engine's SensorReadings (model/sensor_readings.h), bit for bit.
+inline SensorReadings ToSensorReadings(const mambosim_sensors& s) {
+  SensorReadings r;
+  r.gyro_B = Vector3d(s.gyro_B[0], s.gyro_B[1], s.gyro_B[2]);
+  r.accel_B = Vector3d(s.accel_B[0], s.accel_B[1], s.accel_B[2]);
+  r.sonar_range = s.sonar_range;
+  r.flow_B = Vector2d(s.flow_B[0], s.flow_B[1]);
+  r.baro_altitude = s.baro_altitude;
+  r.mocap_p_I = Vector3d(s.mocap_p_I[0], s.mocap_p_I[1], s.mocap_p_I[2]);
+  r.mocap_q_IB = Quaterniond(s.mocap_q_IB[0], s.mocap_q_IB[1], s.mocap_q_IB[2], s.mocap_q_IB[3]);
+  r.gyro_valid = s.gyro_valid != 0;
+  r.gyro_fresh = s.gyro_fresh != 0;
+  r.accel_valid = s.accel_valid != 0;
+  r.accel_fresh = s.accel_fresh != 0;
+  r.sonar_valid = s.sonar_valid != 0;
+  r.sonar_fresh = s.sonar_fresh != 0;
+  r.flow_valid = s.flow_valid != 0;
+  r.flow_fresh = s.flow_fresh != 0;
+  r.baro_valid = s.baro_valid != 0;
+  r.baro_fresh = s.baro_fresh != 0;
+  r.mocap_valid = s.mocap_valid != 0;
+  r.mocap_fresh = s.mocap_fresh != 0;
+  return r;
+}
+
 namespace detail {
 
 inline void CopyError(const char* what, char* error, std::size_t size) {
@@ -100,6 +147,7 @@ struct Thunks {
       }
       args.model = ToVehicle(*a->model);
       args.control_period = a->control_period;
+      if (a->sensors) args.sensors = ToSensorSuite(*a->sensors);
       std::unique_ptr<Controller> controller = make(args);
       if (!controller) {
         CopyError("the factory made no controller", error, size);
@@ -122,7 +170,9 @@ struct Thunks {
   }
   static int Step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, std::size_t size) {
     try {
-      const Wrench w = static_cast<Controller*>(self)->Step(in->t, ToState(in->estimate), ToFlatOutput(in->reference));
+      Controller* c = static_cast<Controller*>(self);
+      if (in->has_sensors) c->ReadSensors(ToSensorReadings(in->sensors));
+      const Wrench w = c->Step(in->t, ToState(in->estimate), ToFlatOutput(in->reference));
       out->u[0] = w.thrust;
       out->u[1] = w.tau_B.x();
       out->u[2] = w.tau_B.y();
@@ -164,6 +214,16 @@ mambosim_controller Describe(const char* name, const mambosim_param (&params)[N]
   c.step = &detail::Thunks<make>::Step;
   c.allocated = &detail::Thunks<make>::Allocated;
   c.destroy = &detail::Thunks<make>::Destroy;
+  return c;
+}
+
+/// The same for a whole flight code on the raw sensors (input MAMBOSIM_INPUT_SENSORS): its
+/// ReadSensors gets each instant's readings before its Step (which returns the wrench); the
+/// scenario must fly an onboard estimator, whose estimate Step still gets.
+template <Maker make, std::size_t N>
+mambosim_controller DescribeFlightCode(const char* name, const mambosim_param (&params)[N]) {
+  mambosim_controller c = Describe<make>(name, params);
+  c.input = MAMBOSIM_INPUT_SENSORS;
   return c;
 }
 

@@ -1,6 +1,6 @@
 /* Plugins that misbehave, one kind per library (HOSTILE_* defined by tests/plugins/CMakeLists.txt),
  * for test_plugin: each must end in a clear error before anything flies, or in a run status with
- * its message, never a crash. The controller itself holds a hover: thrust m g, no torque (or, at
+ * its message, never a crash (HOSTILE_SENSORS: one on the raw sensors, for a scenario without them). The controller itself holds a hover: thrust m g, no torque (or, at
  * the attitude level, HOSTILE_ATTITUDE, thrust m g and a level attitude). */
 #ifdef HOSTILE_SLEEP
 #define _POSIX_C_SOURCE 199309L /* nanosleep */
@@ -75,11 +75,19 @@ static void destroy(void* self) { free(self); }
 #define LEVEL MAMBOSIM_COMMAND_WRENCH
 #endif
 
-static const mambosim_controller kControllers[] = {
-    {"hostile", MAMBOSIM_INPUT_ESTIMATE, LEVEL, kParams, 1, 0, create, reset, step, NULL, destroy}};
+#ifdef HOSTILE_SENSORS
+#define INPUT MAMBOSIM_INPUT_SENSORS /* a flight code on the raw sensors (hovering on nothing) */
+#else
+#define INPUT MAMBOSIM_INPUT_ESTIMATE
+#endif
 
-#ifdef HOSTILE_ABI
+static const mambosim_controller kControllers[] = {
+    {"hostile", INPUT, LEVEL, kParams, 1, 0, create, reset, step, NULL, destroy}};
+
+#if defined(HOSTILE_ABI)
 static const mambosim_plugin_table kTable = {999, 1, kControllers};
+#elif defined(HOSTILE_ABI1)
+static const mambosim_plugin_table kTable = {1, 1, kControllers}; /* built before the sensor suite */
 #else
 static const mambosim_plugin_table kTable = {MAMBOSIM_PLUGIN_ABI_VERSION, 1, kControllers};
 #endif

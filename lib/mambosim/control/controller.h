@@ -8,6 +8,7 @@
 #include <mambosim/control/command.h>
 #include <mambosim/control/flatness.h>
 #include <mambosim/model/allocator.h>
+#include <mambosim/model/sensor_readings.h>
 #include <mambosim/model/vehicle.h>
 #include <mambosim/trajectory/reference.h>
 
@@ -45,6 +46,16 @@ class Controller {
   /// they saturated), before the next Step: the input of an anti-windup that needs to know. The
   /// default ignores it.
   virtual void Allocated(const Allocation& /*allocation*/) {}
+  /// Whether this controller reads the raw sensor readings itself (a whole flight code: its own
+  /// estimator and controller). The engine then calls ReadSensors before every step with the
+  /// readings the onboard estimator received at that instant; the estimate Step is given is still
+  /// the built-in estimator's (to pass on, compare or log). Such a controller needs an onboard
+  /// estimator in the loop (a scenario with `estimator.type: truth` is refused at load).
+  virtual bool reads_sensors() const { return false; }
+  /// The readings the onboard estimator received at this control instant (sense/sensors.h: the
+  /// latest reading of every sensor, with valid and fresh flags), before the step at that instant.
+  /// Called only when reads_sensors(); valid until the step returns.
+  virtual void ReadSensors(const SensorReadings& /*readings*/) {}
   /// The vehicle this controller believes it flies (mass, inertia, rotor geometry and maps): the
   /// allocator mixes its wrench with this model, never with the plant's true coefficients.
   virtual const VehicleParams& model() const = 0;

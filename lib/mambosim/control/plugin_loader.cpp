@@ -97,6 +97,11 @@ class PluginController final : public Controller {
     a.saturated = allocation.saturated ? 1 : 0;
     c_->allocated(self_, &a);
   }
+  bool reads_sensors() const override { return c_->input == MAMBOSIM_INPUT_SENSORS; }
+  void ReadSensors(const SensorReadings& readings) override {
+    ToPluginSensors(readings, in_.sensors);
+    in_.has_sensors = 1;
+  }
   const VehicleParams& model() const override { return model_; }
   void Reset() override { c_->reset(self_); }
   std::string Name() const override { return type_->name(); }
@@ -159,6 +164,46 @@ mambosim_vehicle ToPluginVehicle(const VehicleParams& v) {
   return out;
 }
 
+mambosim_sensor_suite ToPluginSensorSuite(const SensorSuiteInfo& s) {
+  mambosim_sensor_suite out{};
+  out.gyro_rate = s.gyro_rate;
+  out.accel_rate = s.accel_rate;
+  out.sonar_rate = s.sonar_rate;
+  out.flow_rate = s.flow_rate;
+  out.baro_rate = s.baro_rate;
+  out.mocap_rate = s.mocap_rate;
+  Put(s.sonar_position_B, out.sonar_position_B);
+  Put(s.flow_position_B, out.flow_position_B);
+  out.ground_z = s.ground_z;
+  return out;
+}
+
+void ToPluginSensors(const SensorReadings& r, mambosim_sensors& out) {
+  Put(r.gyro_B, out.gyro_B);
+  Put(r.accel_B, out.accel_B);
+  out.sonar_range = r.sonar_range;
+  out.flow_B[0] = r.flow_B.x();
+  out.flow_B[1] = r.flow_B.y();
+  out.baro_altitude = r.baro_altitude;
+  Put(r.mocap_p_I, out.mocap_p_I);
+  out.mocap_q_IB[0] = r.mocap_q_IB.w();
+  out.mocap_q_IB[1] = r.mocap_q_IB.x();
+  out.mocap_q_IB[2] = r.mocap_q_IB.y();
+  out.mocap_q_IB[3] = r.mocap_q_IB.z();
+  out.gyro_valid = r.gyro_valid;
+  out.gyro_fresh = r.gyro_fresh;
+  out.accel_valid = r.accel_valid;
+  out.accel_fresh = r.accel_fresh;
+  out.sonar_valid = r.sonar_valid;
+  out.sonar_fresh = r.sonar_fresh;
+  out.flow_valid = r.flow_valid;
+  out.flow_fresh = r.flow_fresh;
+  out.baro_valid = r.baro_valid;
+  out.baro_fresh = r.baro_fresh;
+  out.mocap_valid = r.mocap_valid;
+  out.mocap_fresh = r.mocap_fresh;
+}
+
 std::shared_ptr<const PluginControllerType> PluginControllerType::Load(const std::string& library,
                                                                        const std::string& name) {
   void* handle = OpenLibrary(library);
@@ -191,11 +236,11 @@ std::shared_ptr<const PluginControllerType> PluginControllerType::Load(const std
   if (c.command_level > MAMBOSIM_COMMAND_POSITION)
     throw PluginError(fmt::format("controller '{}' declares command level {}, not one of 0 (motors) … 6 (position) "
                                   "of this mambosim's <mambosim/plugin.h>", name, c.command_level));
-  if (c.input != MAMBOSIM_INPUT_ESTIMATE)
-    throw PluginError(fmt::format("controller '{}' reads input {} ({}); this mambosim gives plugins the estimate "
-                                  "(input {})", name, c.input, c.input == MAMBOSIM_INPUT_SENSORS ? "raw sensors"
-                                                                                                  : "unknown",
-                                  static_cast<unsigned>(MAMBOSIM_INPUT_ESTIMATE)));
+  if (c.input != MAMBOSIM_INPUT_ESTIMATE && c.input != MAMBOSIM_INPUT_SENSORS)
+    throw PluginError(fmt::format("controller '{}' reads input {}, not one of {} (the estimate) or {} (the raw "
+                                  "sensors) of this mambosim's <mambosim/plugin.h>", name, c.input,
+                                  static_cast<unsigned>(MAMBOSIM_INPUT_ESTIMATE),
+                                  static_cast<unsigned>(MAMBOSIM_INPUT_SENSORS)));
   const std::pair<const char*, bool> functions[] = {
       {"create", c.create != nullptr}, {"reset", c.reset != nullptr}, {"step", c.step != nullptr},
       {"destroy", c.destroy != nullptr}};
@@ -218,7 +263,7 @@ std::shared_ptr<const PluginControllerType> PluginControllerType::Load(const std
 }
 
 std::unique_ptr<Controller> PluginControllerType::Make(const std::vector<double>& params, const VehicleParams& model,
-                                                       double control_period) const {
+                                                       double control_period, const SensorSuiteInfo* sensors) const {
   if (params.size() != parameters_.size())
     throw PluginError(fmt::format("controller '{}': {} parameter values for {} parameters", name_, params.size(),
                                   parameters_.size()));
@@ -231,6 +276,13 @@ std::unique_ptr<Controller> PluginControllerType::Make(const std::vector<double>
   for (const PluginParameter& p : parameters_) names.push_back(p.name.c_str());
   args.param_names = names.data();
   args.param_count = static_cast<std::uint32_t>(params.size());
+  mambosim_sensor_suite suite{};
+  if (reads_sensors()) {
+    if (!sensors)
+      throw PluginError(fmt::format("controller '{}' reads the raw sensors, and no sensor suite was given", name_));
+    suite = ToPluginSensorSuite(*sensors);
+    args.sensors = &suite;
+  }
   char error[kErrorSize] = {};
   void* self = c_->create(&args, error, kErrorSize);
   if (!self)
@@ -290,8 +342,17 @@ ControllerRegistration PluginControllerRegistration() {
         values.clear();
         for (const PluginParameter& d : type->parameters()) values.push_back(d.default_value);
       }
-      type->Make(values, context.model, context.control_period);  // create() refusing is a configuration error
-      return [type, values, context] { return type->Make(values, context.model, context.control_period); };
+      if (type->reads_sensors() && !context.sensors)
+        throw SensorsUnavailable(fmt::format(
+            "plugin controller '{}' reads the raw sensor readings (input MAMBOSIM_INPUT_SENSORS: a flight code with its "
+            "own estimator), and this scenario has no onboard sensors: estimator.type is truth (give it an onboard "
+            "estimator, e.g. estimator: configs/estimators/simulink.yaml)", p.name));
+      const SensorSuiteInfo* sensors = context.sensors ? &*context.sensors : nullptr;
+      // create() refusing is a configuration error.
+      type->Make(values, context.model, context.control_period, sensors);
+      return [type, values, context] {
+        return type->Make(values, context.model, context.control_period, context.sensors ? &*context.sensors : nullptr);
+      };
     } catch (const PluginError& e) {
       throw std::invalid_argument(e.what());
     }

@@ -42,11 +42,15 @@ class PluginControllerType {
   const std::string& name() const { return name_; }
   const std::vector<PluginParameter>& parameters() const { return parameters_; }
 
+  /// Whether the controller reads the raw sensors (input MAMBOSIM_INPUT_SENSORS: a flight code).
+  bool reads_sensors() const { return c_->input == MAMBOSIM_INPUT_SENSORS; }
+
   /// A new instance for one run (create()), with one value per declared parameter in declaration
-  /// order, the controller's vehicle model and the control period. PluginError with create()'s
-  /// message when it returns none.
+  /// order, the controller's vehicle model, the control period and, for a controller on the raw
+  /// sensors, the sensor suite (ControllerContext::sensors). PluginError with create()'s message
+  /// when it returns none, or when a controller on the sensors is given none.
   std::unique_ptr<Controller> Make(const std::vector<double>& params, const VehicleParams& model,
-                                   double control_period) const;
+                                   double control_period, const SensorSuiteInfo* sensors = nullptr) const;
 
   PluginControllerType(std::string library, std::string name, const mambosim_controller* c,
                        std::vector<PluginParameter> parameters)
@@ -60,6 +64,10 @@ class PluginControllerType {
 
 /// The C ABI's vehicle for `v`.
 mambosim_vehicle ToPluginVehicle(const VehicleParams& v);
+
+/// The C ABI's sensor suite for `s`, and readings for `r` (has_sensors aside).
+mambosim_sensor_suite ToPluginSensorSuite(const SensorSuiteInfo& s);
+void ToPluginSensors(const SensorReadings& r, mambosim_sensors& out);
 
 /// `controller: {type: plugin, library: FILE, name: NAME, params: {...}}` as read: the parameters
 /// of the registered type `plugin` (ControllerConfig::params holds one).

@@ -129,10 +129,20 @@ ControllerRegistration FromFactory(ControllerFactory factory) {
   r.design = [make = std::move(factory.make), type = factory.type](const std::any& p,
                                                                    const ControllerContext& context) -> ControllerMaker {
     const auto& params = std::any_cast<const ControllerParameters&>(p);
-    if (!make(params, context.model)) throw std::invalid_argument("controller type '" + type + "': its factory made none");
+    const std::unique_ptr<Controller> one = make(params, context.model);
+    if (!one) throw std::invalid_argument("controller type '" + type + "': its factory made none");
+    CheckSensorInput(*one, context);
     return [make, params, model = context.model] { return make(params, model); };
   };
   return r;
+}
+
+void CheckSensorInput(const Controller& controller, const ControllerContext& context) {
+  if (controller.reads_sensors() && !context.sensors)
+    throw SensorsUnavailable("controller '" + controller.Name() +
+                             "' reads the raw sensor readings (a flight code with its own estimator), and this scenario "
+                             "has no onboard sensors: estimator.type is truth (give it an onboard estimator, e.g. "
+                             "estimator: configs/estimators/simulink.yaml)");
 }
 
 const ControllerRegistration* FindRegisteredController(const std::string& type) {

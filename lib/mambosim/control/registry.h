@@ -35,6 +35,8 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,7 +51,22 @@ namespace mambosim {
 struct ControllerContext {
   VehicleParams model;
   double control_period = 0.005;  // s
+  /// The onboard sensors when an estimator other than the truth flies (estimator.type ≠ truth),
+  /// else none: a controller that reads the raw sensors (Controller::reads_sensors) cannot be
+  /// designed without them (std::invalid_argument, a configuration error).
+  std::optional<SensorSuiteInfo> sensors;
 };
+
+/// A controller that reads the raw sensors (Controller::reads_sensors) designed for a scenario
+/// without them (ControllerContext::sensors empty): a configuration error naming estimator.type.
+class SensorsUnavailable : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Throws SensorsUnavailable when `controller` reads the raw sensors and `context` has none. Every
+/// design calls it on the one controller it makes at load.
+void CheckSensorInput(const Controller& controller, const ControllerContext& context);
 
 /// Makes a fresh controller for one run (one instance per run, so runs on several threads share
 /// nothing mutable). Called from several threads at once: it must not change what it captured.
@@ -86,7 +103,9 @@ ControllerRegistration MakeControllerRegistration(
   if (make) {
     r.design = [make, type = r.type](const std::any& p, const ControllerContext& context) -> ControllerMaker {
       const P params = std::any_cast<const P&>(p);
-      if (!make(params, context)) throw std::invalid_argument("controller type '" + type + "': its factory made none");
+      const std::unique_ptr<Controller> one = make(params, context);
+      if (!one) throw std::invalid_argument("controller type '" + type + "': its factory made none");
+      CheckSensorInput(*one, context);
       return [make, params, context] { return make(params, context); };
     };
   }

@@ -23,6 +23,8 @@ class TimedController final : public Controller {
     return Timed(t, [&] { return inner_->StepCommand(t, x, ref); });
   }
   void Allocated(const Allocation& allocation) override { inner_->Allocated(allocation); }
+  bool reads_sensors() const override { return inner_->reads_sensors(); }
+  void ReadSensors(const SensorReadings& readings) override { inner_->ReadSensors(readings); }
   const VehicleParams& model() const override { return inner_->model(); }
   void Reset() override { inner_->Reset(); }
   std::string Name() const override { return inner_->Name(); }

@@ -126,7 +126,9 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
   // `validate` and as config_error in sweeps. One hover CARE solve, microseconds.
   ControllerMaker controller;
   try {
-    controller = DesignController(c.controller, ControllerContext{model, c.sim.ts});
+    controller = DesignController(c.controller, ControllerContext{model, c.sim.ts, OnboardSensors(c.sim)});
+  } catch (const SensorsUnavailable& e) {
+    reader.FailRelation({"controller", "estimator.type"}, root["controller"], e.what());
   } catch (const std::invalid_argument& e) {
     // Blame the one override that can have caused it, if there is one; else the section.
     std::vector<std::string> suspects;

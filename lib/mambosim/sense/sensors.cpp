@@ -27,6 +27,20 @@ constexpr double kTickTolerance = 1e-9;  // s
 
 }  // namespace
 
+SensorSuiteInfo DescribeSensors(const SensorSuiteParams& p, double ground_z) {
+  SensorSuiteInfo info;
+  info.gyro_rate = p.gyro.rate;
+  info.accel_rate = p.accelerometer.rate;
+  info.sonar_rate = p.sonar.enabled ? p.sonar.rate : 0.0;
+  info.flow_rate = p.optical_flow.enabled ? p.optical_flow.rate : 0.0;
+  info.baro_rate = p.barometer.enabled ? p.barometer.rate : 0.0;
+  info.mocap_rate = p.mocap.enabled ? p.mocap.rate : 0.0;
+  info.sonar_position_B = p.sonar.position_B;
+  info.flow_position_B = p.optical_flow.position_B;
+  info.ground_z = ground_z;
+  return info;
+}
+
 Vector3d SpecificForce(const Quaterniond& q_IB, const Vector3d& a_I, double gravity) {
   // The accelerometer measures every force but gravity, per unit mass, in B (docs/design.md §11).
   return q_IB.conjugate() * (a_I - gravity * Vector3d::UnitZ());

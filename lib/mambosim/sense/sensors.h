@@ -12,11 +12,10 @@
 #include <Eigen/Core>
 
 #include <mambosim/math/random.h>
+#include <mambosim/model/sensor_readings.h>
 #include <mambosim/model/vehicle.h>
 
 namespace mambosim {
-
-using Eigen::Vector2d;
 
 /// In-flight vibration of an inertial sensor (docs/design.md §13.4): on each axis a narrow band of
 /// noise, the sampled second-order resonance x_k = 2 r cos θ x_{k−1} − r² x_{k−2} + g n_k with
@@ -116,24 +115,10 @@ struct SensorSuiteParams {
   std::uint64_t seed = 1;
 };
 
-/// What the flight software holds at a control instant: the latest (delayed) reading of every
-/// sensor. `fresh` marks a reading that arrived at this instant; `valid` one the sensor reported
-/// as good (a dropped echo, a camera too close to the ground, no reading yet: invalid).
-struct SensorReadings {
-  Vector3d gyro_B = Vector3d::Zero();      // rad/s
-  bool gyro_valid = false, gyro_fresh = false;
-  Vector3d accel_B = Vector3d::Zero();     // m/s², specific force
-  bool accel_valid = false, accel_fresh = false;
-  double sonar_range = 0.0;                // m
-  bool sonar_valid = false, sonar_fresh = false;
-  Vector2d flow_B = Vector2d::Zero();      // rad/s
-  bool flow_valid = false, flow_fresh = false;
-  double baro_altitude = 0.0;              // m
-  bool baro_valid = false, baro_fresh = false;
-  Vector3d mocap_p_I = Vector3d::Zero();   // m
-  Quaterniond mocap_q_IB = Quaterniond::Identity();
-  bool mocap_valid = false, mocap_fresh = false;
-};
+/// What a flight code reading these sensors is told of them (SensorSuiteInfo): the rates of the
+/// fitted sensors (0 for one switched off), their mounts, and `ground_z`, the floor the flight
+/// software measures altitude from.
+SensorSuiteInfo DescribeSensors(const SensorSuiteParams& params, double ground_z);
 
 /// Specific force in B, f_B = R_IBᵀ (a_I − g e3): (0, 0, −g) level at rest, 0 in free fall.
 Vector3d SpecificForce(const Quaterniond& q_IB, const Vector3d& a_I, double gravity);

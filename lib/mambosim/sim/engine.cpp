@@ -34,6 +34,12 @@ void PackDerivative(const StateDerivative& d, bool with_rotors, double* ydot) {
   if (with_rotors) Eigen::Map<Vector4d>(ydot + layout::kRotor) = d.rotor_speed_dot;
 }
 
+std::optional<SensorSuiteInfo> OnboardSensors(const SimOptions& options) {
+  if (options.estimator.type == EstimatorType::kTruth) return std::nullopt;
+  // The floor the onboard estimator measures altitude from (Simulator::Reset, OnboardEstimator).
+  return DescribeSensors(options.sensors, options.estimator.ground_z.value_or(options.bounds.ground_z.value_or(0.0)));
+}
+
 State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,
                               AttitudeMode mode) {
   const FlatState fs = FlatToState(ref.Evaluate(t), plant.mass, plant.gravity, mode);
@@ -63,10 +69,20 @@ SimResult Simulate(const VehicleParams& plant, Controller& controller, const Ref
   Simulator sim(plant, controller.model(), ref, options, output, samples);
   controller.Reset();
   const bool wrench = controller.level() == CommandLevel::kWrench;
+  const bool sensors = controller.reads_sensors();
   if (!sim.Reset(x0)) return sim.TakeResult();
+  if (sensors && !sim.readings()) {
+    // The configuration refuses it (CheckSensorInput); a caller in code may not have asked.
+    sim.Fail(RunStatus::kControllerFailed, "controller '" + controller.Name() +
+                                               "' reads the raw sensors, and this run has no onboard estimator "
+                                               "(estimator.type truth)");
+    return sim.TakeResult();
+  }
   while (sim.Observe()) {
     bool applied = false;
     try {
+      // A flight code reads what the onboard estimator received at this instant, then steps.
+      if (sensors) controller.ReadSensors(*sim.readings());
       // A wrench controller's step as it always was; another level's through Apply.
       if (wrench) {
         const Wrench u = controller.StepWithFlatState(sim.time(), sim.estimate(), sim.reference());

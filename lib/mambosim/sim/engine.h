@@ -74,6 +74,10 @@ struct SimResult {
   CvodeStats cvode;
 };
 
+/// The onboard sensors a controller that reads them is told of (ControllerContext::sensors): none
+/// with estimator.type truth, else the suite's rates and mounts and the estimator's floor.
+std::optional<SensorSuiteInfo> OnboardSensors(const SimOptions& options);
+
 /// Initial state on the reference at time t: the full flat state, rotors spinning at the speeds
 /// that produce the reference thrust and torque (τ = J ẇ + w × J w).
 State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,

@@ -74,6 +74,9 @@ class Simulator final : private PlantProbe {
   const State& state() const { return x_; }
   /// What the controller sees at t_k (after Observe).
   const State& estimate() const { return *estimate_; }
+  /// The sensor readings the onboard estimator received at t_k (after Observe); nullptr when the
+  /// estimator reads no sensors (estimator.type truth).
+  const SensorReadings* readings() const { return readings_; }
   /// The reference and its unit-mass flat state at t_k (after Observe).
   const FlatReference& reference() const { return *reference_; }
   /// The instant being made: state, reference, wind, estimate, command.
