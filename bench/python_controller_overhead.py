@@ -14,6 +14,11 @@ MODE
   py, c   RUNS runs of one kind and nothing else, for timing whole processes against each other
           (the difference of the two processes' CPU times / (RUNS * 2001) is the cost per call).
   own     the step's own cost called from Python (timeit, best of 5).
+  sensors RUNS pairs on hover.yaml with the onboard estimator (configs/estimators/simulink.yaml): the
+          trivial controller on the raw sensors (inputs = "sensors", step(t, estimate, reference,
+          sensors)) then on the estimate, process CPU time of each; prints the median difference
+          per call: what reading the sensors adds to a call (the readings written into the views'
+          buffer, one more argument). The two flights are asserted equal.
 """
 import os
 import statistics
@@ -40,6 +45,39 @@ class Trivial:
         return self.command
 
 
+class TrivialSensors(Trivial):
+    """The same, declared on the raw sensors (it reads none of them)."""
+
+    name = "trivial_sensors_py"
+    inputs = "sensors"
+
+    def step(self, t, estimate, reference, sensors):
+        return self.command
+
+
+def sensors_paired(runs):
+    over = {"estimator": os.path.join(HERE, "..", "configs", "estimators", "simulink.yaml")}
+    est = mambosim.load(SCENARIO, controller=Trivial, overrides=over)
+    sen = mambosim.load(SCENARIO, controller=TrivialSensors, overrides=over)
+    calls = int(round(est.duration / est.control_period)) + 1
+    a, b = mambosim.run(sen), mambosim.run(est)
+    assert a.metrics["rmse_position_3d_m"] == b.metrics["rmse_position_3d_m"], "the two flights differ"
+    diffs, s_times, e_times = [], [], []
+    for _ in range(runs):
+        t0 = time.process_time()
+        mambosim.run(sen)
+        t1 = time.process_time()
+        mambosim.run(est)
+        t2 = time.process_time()
+        s_times.append(t1 - t0)
+        e_times.append(t2 - t1)
+        diffs.append((t1 - t0) - (t2 - t1))
+    print(f"hover.yaml with the Simulink estimator, {calls} control calls a run, {runs} pairs (process CPU time)")
+    print(f"  on the sensors:  median {statistics.median(s_times) * 1e3:.2f} ms")
+    print(f"  on the estimate: median {statistics.median(e_times) * 1e3:.2f} ms")
+    print(f"  what the sensors add per call: median {statistics.median(diffs) / calls * 1e6:.3f} us")
+
+
 def own_cost():
     """Seconds per call of Trivial.step called from Python with the same argument kinds."""
     ctl = Trivial(mambosim.VehicleModel(mass=0.063, gravity=9.81), 0.005)
@@ -60,6 +98,9 @@ def scenarios(library):
 
 
 def main(library, mode, runs):
+    if mode == "sensors":
+        sensors_paired(runs)
+        return
     if mode == "own":
         print(f"the step's own work, called from Python: {own_cost() * 1e6:.3f} us")
         return
@@ -92,6 +133,6 @@ def main(library, mode, runs):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 3 or sys.argv[2] not in ("paired", "py", "c", "own"):
+    if len(sys.argv) < 3 or sys.argv[2] not in ("paired", "py", "c", "own", "sensors"):
         sys.exit(__doc__)
     main(sys.argv[1], sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 15)

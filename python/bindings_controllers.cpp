@@ -144,14 +144,16 @@ void RegisterPythonController(const std::string& name, const std::vector<std::pa
         py::dict kwargs;
         for (const auto& [k, v] : values) kwargs[py::str(k)] = v;
         const py::object object = py::module_::import("mambosim._controllers")
-                                      .attr("_make")(name, VehicleModelObject(context.model), context.control_period,
-                                                     kwargs);
+                                      .attr("_make")(name, VehicleModelObject(context.model, context.sensors),
+                                                     context.control_period, kwargs);
         return std::make_unique<PyController>(object, context.model);
       } catch (py::error_already_set& e) {
         throw std::invalid_argument("Python controller '" + name + "' could not be made:\n" + FormatPythonError(e));
       }
     };
-    make();  // a factory that raises is a configuration error, found at load
+    // A factory that raises is a configuration error, found at load; so is a controller on the raw
+    // sensors in a scenario without them.
+    CheckSensorInput(*make(), context);
     return make;
   };
   RegisterController(std::move(r));

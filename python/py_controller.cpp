@@ -13,11 +13,27 @@ namespace {
 constexpr int kP = 0, kV = 3, kQ = 6, kW = 10;                             // the estimate: 13
 constexpr int kRefP = 13, kRefV = 16, kRefA = 19, kRefJ = 22, kRefS = 25;  // the reference: 15
 constexpr int kMotor = 28;                                                 // the allocation: 4
-constexpr int kBufferSize = 32;
+// The raw sensor readings (inputs = "sensors"): 17 doubles, then 12 flags as NumPy bools.
+constexpr int kGyro = 32, kAccel = 35, kSonar = 38, kFlow = 39, kBaro = 41, kMocapP = 42, kMocapQ = 45;
+constexpr int kFlags = 49;     // the flags' bytes start here (2 doubles hold 12 bools)
+constexpr int kBufferSize = 51;
+// The flags' names in their byte order, as mambosim_sensors (<mambosim/plugin.h>) orders them.
+constexpr const char* kFlagNames[12] = {"gyro_valid", "gyro_fresh", "accel_valid", "accel_fresh",
+                                        "sonar_valid", "sonar_fresh", "flow_valid", "flow_fresh",
+                                        "baro_valid", "baro_fresh", "mocap_valid", "mocap_fresh"};
 
 // A read-only view of n doubles at `data`, keeping `owner` (the buffer's capsule) alive.
 py::array View(double* data, py::ssize_t n, const py::capsule& owner) {
   py::array_t<double> a({n}, {static_cast<py::ssize_t>(sizeof(double))}, data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return std::move(a);
+}
+
+// A read-only 0-d view of one value at `data` (a scalar refilled in place: float(x) or bool(x)
+// keeps its value).
+template <class T>
+py::array Scalar(T* data, const py::capsule& owner) {
+  py::array_t<T> a(std::vector<py::ssize_t>{}, std::vector<py::ssize_t>{}, data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return std::move(a);
 }
@@ -72,6 +88,19 @@ bool SetFloat(PyObject* obj, PyObject* key, double v) {
   return rc == 0;
 }
 
+// inputs = "sensors" (a flight code on the raw readings) or "estimate" (the default).
+bool ReadsSensors(const py::object& object) {
+  const py::object inputs = py::getattr(object, "inputs", py::none());
+  if (inputs.is_none()) return false;
+  if (py::isinstance<py::str>(inputs)) {
+    const std::string s = inputs.cast<std::string>();
+    if (s == "estimate") return false;
+    if (s == "sensors") return true;
+  }
+  throw std::invalid_argument("inputs: expected \"estimate\" or \"sensors\", got " +
+                              py::repr(inputs).cast<std::string>());
+}
+
 CommandLevel LevelOf(const py::object& object) {
   const py::object level = py::getattr(object, "command_level", py::none());
   if (level.is_none()) return CommandLevel::kWrench;
@@ -89,7 +118,7 @@ struct PyController::Views {
   py::object object, step, reset, allocated;
   double* buffer = nullptr;  // owned by `owner`, which every view keeps
   py::capsule owner;
-  py::object estimate, reference, allocation;
+  py::object estimate, reference, allocation, sensors;
   py::object yaw_key, yaw_rate_key, yaw_accel_key, saturated_key;
 };
 
@@ -105,7 +134,7 @@ std::string FormatPythonError(py::error_already_set& e) {
   }
 }
 
-py::object VehicleModelObject(const VehicleParams& v) {
+py::object VehicleModelObject(const VehicleParams& v, const std::optional<SensorSuiteInfo>& sensors) {
   py::array_t<double> inertia({3, 3});
   py::array_t<double> rotors({4, 3});
   for (int r = 0; r < 3; ++r)
@@ -114,8 +143,23 @@ py::object VehicleModelObject(const VehicleParams& v) {
     for (int c = 0; c < 3; ++c) rotors.mutable_at(i, c) = v.rotor_position_B[static_cast<std::size_t>(i)][c];
   py::list spin;
   for (double s : v.spin) spin.append(s);
-  return py::module_::import("mambosim._controllers")
-      .attr("VehicleModel")(py::arg("mass") = v.mass, py::arg("inertia") = inertia, py::arg("gravity") = v.gravity,
+  const py::module_ m = py::module_::import("mambosim._controllers");
+  py::object suite = py::none();
+  if (sensors) {
+    const SensorSuiteInfo& s = *sensors;
+    auto vec = [](const Vector3d& x) {
+      py::array_t<double> a(3);
+      for (int i = 0; i < 3; ++i) a.mutable_at(i) = x[i];
+      return a;
+    };
+    suite = m.attr("SensorSuite")(py::arg("gyro_rate") = s.gyro_rate, py::arg("accel_rate") = s.accel_rate,
+                                  py::arg("sonar_rate") = s.sonar_rate, py::arg("flow_rate") = s.flow_rate,
+                                  py::arg("baro_rate") = s.baro_rate, py::arg("mocap_rate") = s.mocap_rate,
+                                  py::arg("sonar_position_B") = vec(s.sonar_position_B),
+                                  py::arg("flow_position_B") = vec(s.flow_position_B),
+                                  py::arg("ground_z") = s.ground_z);
+  }
+  return m.attr("VehicleModel")(py::arg("sensors") = suite, py::arg("mass") = v.mass, py::arg("inertia") = inertia, py::arg("gravity") = v.gravity,
                             py::arg("rotor_position_B") = rotors, py::arg("spin") = spin,
                             py::arg("thrust_coefficient") = v.thrust_coefficient,
                             py::arg("torque_coefficient") = v.torque_coefficient,
@@ -132,6 +176,7 @@ PyController::PyController(py::object object, const VehicleParams& model) : mode
     throw std::invalid_argument("a Python controller needs a step(t, estimate, reference) method, and " +
                                 py::repr(w.object).cast<std::string>() + " has none");
   level_ = LevelOf(w.object);
+  sensors_ = ReadsSensors(w.object);
   w.step = w.object.attr("step");
   w.reset = py::getattr(w.object, "reset", py::none());
   w.allocated = py::getattr(w.object, "allocated", py::none());
@@ -154,6 +199,18 @@ PyController::PyController(py::object object, const VehicleParams& model) : mode
   w.reference.attr("s_I") = View(w.buffer + kRefS, 3, w.owner);
   w.allocation = m.attr("Allocation")();
   w.allocation.attr("motor_cmd") = View(w.buffer + kMotor, 4, w.owner);
+  if (sensors_) {
+    w.sensors = m.attr("Sensors")();
+    w.sensors.attr("gyro_B") = View(w.buffer + kGyro, 3, w.owner);
+    w.sensors.attr("accel_B") = View(w.buffer + kAccel, 3, w.owner);
+    w.sensors.attr("sonar_range") = Scalar(w.buffer + kSonar, w.owner);
+    w.sensors.attr("flow_B") = View(w.buffer + kFlow, 2, w.owner);
+    w.sensors.attr("baro_altitude") = Scalar(w.buffer + kBaro, w.owner);
+    w.sensors.attr("mocap_p_I") = View(w.buffer + kMocapP, 3, w.owner);
+    w.sensors.attr("mocap_q_IB") = View(w.buffer + kMocapQ, 4, w.owner);
+    bool* flags = reinterpret_cast<bool*>(w.buffer + kFlags);
+    for (int i = 0; i < 12; ++i) w.sensors.attr(kFlagNames[i]) = Scalar(flags + i, w.owner);
+  }
   w.yaw_key = py::str("yaw");
   w.yaw_rate_key = py::str("yaw_rate");
   w.yaw_accel_key = py::str("yaw_accel");
@@ -186,12 +243,18 @@ Vector4d PyController::Call(double t, const State& x, const FlatOutput& ref) {
   Put3(b + kRefA, ref.a_I);
   Put3(b + kRefJ, ref.j_I);
   Put3(b + kRefS, ref.s_I);
+  if (sensors_) {
+    if (!readings_) throw std::runtime_error("Python controller '" + name_ + "' reads the raw sensors, and none were given");
+    FillSensors(*readings_);
+    readings_ = nullptr;
+  }
   PyObject* r = w.reference.ptr();
   PyObject* result = nullptr;
   if (SetFloat(r, w.yaw_key.ptr(), ref.yaw) && SetFloat(r, w.yaw_rate_key.ptr(), ref.yaw_rate) &&
       SetFloat(r, w.yaw_accel_key.ptr(), ref.yaw_accel)) {
     if (PyObject* time = PyFloat_FromDouble(t)) {
-      result = PyObject_CallFunctionObjArgs(w.step.ptr(), time, w.estimate.ptr(), r, nullptr);
+      result = sensors_ ? PyObject_CallFunctionObjArgs(w.step.ptr(), time, w.estimate.ptr(), r, w.sensors.ptr(), nullptr)
+                        : PyObject_CallFunctionObjArgs(w.step.ptr(), time, w.estimate.ptr(), r, nullptr);
       Py_DECREF(time);
     }
   }
@@ -262,6 +325,27 @@ void PyController::Allocated(const Allocation& allocation) {
   // Allocated has no error channel: the error fails the next step instead.
   py::error_already_set e;
   pending_error_ = "Python controller '" + name_ + "': allocated() raised:\n" + FormatPythonError(e);
+}
+
+void PyController::ReadSensors(const SensorReadings& readings) { readings_ = &readings; }
+
+void PyController::FillSensors(const SensorReadings& r) {
+  double* b = views_->buffer;
+  Put3(b + kGyro, r.gyro_B);
+  Put3(b + kAccel, r.accel_B);
+  b[kSonar] = r.sonar_range;
+  b[kFlow] = r.flow_B.x();
+  b[kFlow + 1] = r.flow_B.y();
+  b[kBaro] = r.baro_altitude;
+  Put3(b + kMocapP, r.mocap_p_I);
+  b[kMocapQ] = r.mocap_q_IB.w();
+  b[kMocapQ + 1] = r.mocap_q_IB.x();
+  b[kMocapQ + 2] = r.mocap_q_IB.y();
+  b[kMocapQ + 3] = r.mocap_q_IB.z();
+  bool* f = reinterpret_cast<bool*>(b + kFlags);
+  const bool flags[12] = {r.gyro_valid,  r.gyro_fresh,  r.accel_valid, r.accel_fresh, r.sonar_valid, r.sonar_fresh,
+                          r.flow_valid,  r.flow_fresh,  r.baro_valid,  r.baro_fresh,  r.mocap_valid, r.mocap_fresh};
+  for (int i = 0; i < 12; ++i) f[i] = flags[i];
 }
 
 void PyController::Reset() {

@@ -125,6 +125,29 @@ class Recording:
         assert allocation.motor_cmd.shape == (4,)
 
 
+class SensorRecording:
+    """A flight code in name only (inputs = "sensors"): copies every reading it is given and flies
+    the geometric controller on the built-in estimate, as the estimate controller would."""
+
+    inputs = "sensors"
+    name = "sensor_recording"
+
+    def __init__(self, model, control_period, attitude_omega=20.0):
+        self.suite = model.sensors
+        self.geometric = Geometric(model, control_period, attitude_omega=attitude_omega)
+        self.rows = []
+        self.view = None
+
+    def step(self, t, estimate, reference, sensors):
+        if self.view is None:
+            self.view = sensors.gyro_B
+        self.rows.append(np.concatenate([sensors.gyro_B, sensors.accel_B, [float(sensors.sonar_range)],
+                                         [float(bool(sensors.sonar_valid))], sensors.flow_B,
+                                         [float(bool(sensors.flow_valid))], [float(sensors.baro_altitude)],
+                                         [float(bool(sensors.gyro_fresh)), float(bool(sensors.sonar_fresh))]]))
+        return self.geometric.step(t, estimate, reference)
+
+
 class PythonControllerTest(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="mambosim_pyctl_")
@@ -174,6 +197,63 @@ class PythonControllerTest(unittest.TestCase):
         again = mambosim.run(scenario("paper_lemniscate"), controller=Geometric,
                              overrides={"duration": 5, "controller.params.position_omega": 1.0})
         self.assertEqual(again.metrics["rmse_position_3d_m"], slow.metrics["rmse_position_3d_m"])
+
+    def test_a_flight_code_gets_the_readings_the_estimator_consumed_and_flies_the_estimate_run(self):
+        # GIVEN hardware_like_indoor (onboard sensors and the Simulink estimator) and a Python
+        # controller on the raw sensors that records them and forwards the built-in estimate into
+        # the geometric controller
+        holder = {}
+
+        def factory(model, control_period, **params):
+            holder["c"] = SensorRecording(model, control_period, **params)
+            return holder["c"]
+        over = {"duration": 6}
+        r = mambosim.run(scenario("hardware_like_indoor"), controller=factory, overrides=over,
+                         out=os.path.join(self.dir, "sensors"))
+        self.assertEqual(r.status, "completed", r.message)
+        c = holder["c"]
+        # THEN it was told of the suite
+        self.assertEqual((c.suite.gyro_rate, c.suite.sonar_rate, c.suite.flow_rate, c.suite.baro_rate,
+                          c.suite.mocap_rate), (200.0, 25.0, 60.0, 50.0, 0.0))
+        # AND it got, at every instant, the bits of the readings the engine logged as consumed
+        ts = mambosim.read_timeseries(r.out)
+        got = np.array(c.rows)
+        logged = np.column_stack([ts[k] for k in ("gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z",
+                                                  "sonar_range", "sonar_valid", "flow_x", "flow_y", "flow_valid",
+                                                  "baro_alt")])
+        self.assertEqual(got.shape[0], logged.shape[0])
+        self.assertTrue(np.array_equal(got[:, :12].view(np.uint64), logged.view(np.uint64)))
+        self.assertGreater(got[:, 12].sum(), 1000)          # the gyro, fresh at 200 Hz
+        self.assertLess(abs(got[:, 13].sum() - 150), 3)     # the sonar, fresh at 25 Hz
+        self.assertGreater((got[:, 7] == 0).sum(), 0)       # a lost echo among them
+        # AND its views are read-only and refilled in place
+        self.assertFalse(c.view.flags.writeable)
+        self.assertTrue(np.array_equal(c.view, got[-1, :3]))
+        # AND forwarding the estimate, it flew the estimate controller's run, byte for byte
+        e = mambosim.run(scenario("hardware_like_indoor"), controller=Geometric, overrides=over,
+                         out=os.path.join(self.dir, "estimate"))
+        with open(os.path.join(r.out, "timeseries.csv"), "rb") as f, \
+                open(os.path.join(e.out, "timeseries.csv"), "rb") as g:
+            self.assertEqual(f.read(), g.read())
+
+    def test_a_flight_code_without_onboard_sensors_is_refused_naming_the_key(self):
+        # GIVEN step_x, which flies on the truth THEN a controller on the raw sensors is refused
+        with self.assertRaises(mambosim.ConfigError) as e:
+            mambosim.run(scenario("step_x"), controller=SensorRecording)
+        self.assertIn("controller", str(e.exception))
+        self.assertIn("estimator.type is truth", str(e.exception))
+
+        class Bogus:
+            inputs = "raw"
+
+            def __init__(self, model, control_period):
+                pass
+
+            def step(self, t, estimate, reference):
+                return (0.0, 0.0, 0.0, 0.0)
+        with self.assertRaises(mambosim.ConfigError) as e:
+            mambosim.run(scenario("hardware_like_indoor"), controller=Bogus)
+        self.assertIn('inputs: expected "estimate" or "sensors"', str(e.exception))
 
     def test_inputs_are_read_only_views_and_reset_allocated_are_called(self):
         holder = {}

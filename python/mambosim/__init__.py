@@ -27,12 +27,12 @@ import shutil
 
 from . import _mambosim
 from . import _controllers
-from ._controllers import Allocation, Estimate, Reference, VehicleModel, register_controller
+from ._controllers import Allocation, Estimate, Reference, SensorSuite, Sensors, VehicleModel, register_controller
 
 __all__ = ["ConfigError", "Scenario", "RunResult", "SweepResult", "load", "validate", "run", "sweep",
            "read_timeseries", "TIMESERIES_COLUMNS", "TIMESERIES_TABLE",
            "Simulator", "VecSimulator", "COMMAND_LEVELS", "regress", "tune", "register_controller",
-           "Estimate", "Reference", "Allocation", "VehicleModel"]
+           "Estimate", "Reference", "Allocation", "VehicleModel", "Sensors", "SensorSuite"]
 
 
 class ConfigError(ValueError):

@@ -31,12 +31,39 @@ class Allocation:
     __slots__ = ("motor_cmd", "saturated")
 
 
+class Sensors:
+    """The raw sensor readings at t, for a controller with inputs = "sensors" (a whole flight code):
+    the readings the onboard estimator received at this control instant (docs/plugins.md, "Sensor
+    input"). gyro_B (rad/s), accel_B (m/s^2, specific force: (0, 0, -g) level at rest), flow_B
+    (rad/s, line-of-sight rate), mocap_p_I (m), mocap_q_IB (w, x, y, z) are read-only NumPy views;
+    sonar_range (m, along z_B), baro_altitude (m, up) and the flags gyro_valid, gyro_fresh,
+    accel_valid, ..., mocap_fresh are read-only 0-d views (float(x), bool(x) keep a value). All are
+    refilled in place before each call: copy what you keep."""
+    __slots__ = ("gyro_B", "accel_B", "sonar_range", "flow_B", "baro_altitude", "mocap_p_I", "mocap_q_IB",
+                 "gyro_valid", "gyro_fresh", "accel_valid", "accel_fresh", "sonar_valid", "sonar_fresh",
+                 "flow_valid", "flow_fresh", "baro_valid", "baro_fresh", "mocap_valid", "mocap_fresh")
+
+
+class SensorSuite:
+    """What a flight code is told of its sensors (model.sensors): gyro_rate, accel_rate, sonar_rate,
+    flow_rate, baro_rate, mocap_rate (Hz; 0 = not fitted), sonar_position_B and flow_position_B (m,
+    in B), ground_z (m, NED: the floor the flight software measures altitude from)."""
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+
+    def __repr__(self):
+        return f"SensorSuite(gyro_rate={self.gyro_rate}, sonar_rate={self.sonar_rate}, flow_rate={self.flow_rate})"
+
+
 class VehicleModel:
     """The vehicle the controller believes it flies (the scenario's controller.model): mass (kg),
     inertia (3x3, kg m^2), gravity (m/s^2), rotor_position_B (4x3, m), spin, thrust_coefficient,
-    torque_coefficient, command_to_speed_sq, command_min, command_max, motor_time_constant."""
+    torque_coefficient, command_to_speed_sq, command_min, command_max, motor_time_constant, and
+    sensors: the SensorSuite when the scenario flies onboard sensors, else None."""
 
     def __init__(self, **fields):
+        self.sensors = None
         self.__dict__.update(fields)
 
     def __repr__(self):
