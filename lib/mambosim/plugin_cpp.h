@@ -171,12 +171,13 @@ struct Thunks {
   static int Step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, std::size_t size) {
     try {
       Controller* c = static_cast<Controller*>(self);
-      if (in->has_sensors) c->ReadSensors(ToSensorReadings(in->sensors));
-      const Wrench w = c->Step(in->t, ToState(in->estimate), ToFlatOutput(in->reference));
-      out->u[0] = w.thrust;
-      out->u[1] = w.tau_B.x();
-      out->u[2] = w.tau_B.y();
-      out->u[3] = w.tau_B.z();
+      if (in->has_sensors) {
+        const SensorReadings readings = ToSensorReadings(in->sensors);  // valid until Step returns
+        c->ReadSensors(readings);
+        Put(c->Step(in->t, ToState(in->estimate), ToFlatOutput(in->reference)), out);
+      } else {
+        Put(c->Step(in->t, ToState(in->estimate), ToFlatOutput(in->reference)), out);
+      }
       return 0;
     } catch (const std::exception& e) {
       CopyError(e.what(), error, size);
@@ -184,6 +185,12 @@ struct Thunks {
       CopyError("an exception that is not a std::exception", error, size);
     }
     return 1;
+  }
+  static void Put(const Wrench& w, mambosim_command* out) {
+    out->u[0] = w.thrust;
+    out->u[1] = w.tau_B.x();
+    out->u[2] = w.tau_B.y();
+    out->u[3] = w.tau_B.z();
   }
   static void Allocated(void* self, const mambosim_allocation* a) {
     Allocation allocation;
