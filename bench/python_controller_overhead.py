@@ -19,6 +19,9 @@ MODE
           sensors)) then on the estimate, process CPU time of each; prints the median difference
           per call: what reading the sensors adds to a call (the readings written into the views'
           buffer, one more argument). The two flights are asserted equal.
+  spy, epy RUNS runs of the trivial controller on the sensors (spy) or on the estimate (epy), on
+          hover.yaml with the onboard estimator, and nothing else: for timing whole processes
+          against each other (farm-bench --vs).
 """
 import os
 import statistics
@@ -55,10 +58,13 @@ class TrivialSensors(Trivial):
         return self.command
 
 
-def sensors_paired(runs):
+def onboard(controller):
     over = {"estimator": os.path.join(HERE, "..", "configs", "estimators", "simulink.yaml")}
-    est = mambosim.load(SCENARIO, controller=Trivial, overrides=over)
-    sen = mambosim.load(SCENARIO, controller=TrivialSensors, overrides=over)
+    return mambosim.load(SCENARIO, controller=controller, overrides=over)
+
+
+def sensors_paired(runs):
+    est, sen = onboard(Trivial), onboard(TrivialSensors)
     calls = int(round(est.duration / est.control_period)) + 1
     a, b = mambosim.run(sen), mambosim.run(est)
     assert a.metrics["rmse_position_3d_m"] == b.metrics["rmse_position_3d_m"], "the two flights differ"
@@ -101,6 +107,11 @@ def main(library, mode, runs):
     if mode == "sensors":
         sensors_paired(runs)
         return
+    if mode in ("spy", "epy"):
+        s = onboard(TrivialSensors if mode == "spy" else Trivial)
+        for _ in range(runs):
+            mambosim.run(s)
+        return
     if mode == "own":
         print(f"the step's own work, called from Python: {own_cost() * 1e6:.3f} us")
         return
@@ -133,6 +144,6 @@ def main(library, mode, runs):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 3 or sys.argv[2] not in ("paired", "py", "c", "own", "sensors"):
+    if len(sys.argv) < 3 or sys.argv[2] not in ("paired", "py", "c", "own", "sensors", "spy", "epy"):
         sys.exit(__doc__)
     main(sys.argv[1], sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 15)
