@@ -25,7 +25,7 @@ const std::string kGround = "ground={}";
 struct GroundCase {
   ScenarioConfig config;
   VehicleParams plant;
-  GroundParams ground;
+  GroundPlane ground;
 };
 GroundCase Case(std::vector<std::string> sets = {}) {
   sets.push_back(kGround);

@@ -18,8 +18,8 @@ using testing::LoadShipped;
 
 TEST(Wind, LowAltitudeDrydenScalesAndIntensitiesOfMilF8785C) {
   // GIVEN W20 = 5 m/s at the model's lowest height (10 ft) and at 100 m
-  const DrydenParams low = DrydenLowAltitude(5.0, 1.0, 7);  // 1 m is below 10 ft: clamped
-  const DrydenParams high = DrydenLowAltitude(5.0, 100.0, 7);
+  const DrydenScales low = DrydenLowAltitude(5.0, 1.0);  // 1 m is below 10 ft: clamped
+  const DrydenScales high = DrydenLowAltitude(5.0, 100.0);
   // THEN L_w = h, L_u = L_v = h/(0.177 + 0.000823 h)^1.2, σ_w = 0.1 W20, σ_u/σ_w = (…)^−0.4, with
   // values worked by hand (h in ft): at 10 ft, L_u = 75.64 ft = 23.055 m, σ_u/σ_w = 1.96298; at
   // 328.08 ft, L_u = 262.79 m, σ_u/σ_w = 1.37998.
@@ -33,7 +33,6 @@ TEST(Wind, LowAltitudeDrydenScalesAndIntensitiesOfMilF8785C) {
   EXPECT_NEAR(high.length_scale.z(), 100.0, 100.0 * kHandTol);
   EXPECT_NEAR(high.length_scale.x(), 262.794, 262.794 * kHandTol);
   EXPECT_NEAR(high.sigma.x() / high.sigma.z(), 1.379977, 1.379977 * kHandTol);
-  EXPECT_EQ(low.seed, 7u);
 }
 
 TEST(Wind, DiscreteGustIsTheOneMinusCosineRampOfMilF8785C) {
@@ -73,7 +72,7 @@ TEST(Wind, DrydenVarianceAndCorrelationMatchTheSpectrum) {
   p.seed = 12345;
   const double V = 10.0, h = 0.005;
   const long n = 1000000;
-  const Vector3d T = p.length_scale / V;
+  const Vector3d T = *p.length_scale / V;
   DrydenTurbulence turb(p, V, h, Matrix3d::Identity());
   const std::vector<int> lag_steps = {1, 40, 200, 400};  // 5 ms .. 2 s
   const int max_lag = 400;
@@ -98,7 +97,7 @@ TEST(Wind, DrydenVarianceAndCorrelationMatchTheSpectrum) {
   // normalised autocorrelation estimates by the same; se = √(2T/T_total) bounds both (u: 2 %).
   const double total = static_cast<double>(n) * h;
   for (int axis = 0; axis < 3; ++axis) {
-    const double sigma2 = p.sigma[axis] * p.sigma[axis];
+    const double sigma2 = (*p.sigma)[axis] * (*p.sigma)[axis];
     const double se = std::sqrt(2.0 * T[axis] / total);
     EXPECT_NEAR(sum_sq[axis] / n / sigma2, 1.0, 4.0 * se) << "axis " << axis;
     for (std::size_t j = 0; j < lag_steps.size(); ++j) {

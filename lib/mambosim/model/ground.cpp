@@ -5,7 +5,17 @@
 
 namespace mambosim {
 
-FootState CalcFoot(const GroundParams& g, const State& x, int foot) {
+void VisitGroundParams(Archive& a, GroundParams& g) {
+  a.Number("foot_height", g.foot_height, kPositive, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
+  a.Number("stiffness", g.stiffness, kPositive, false, {"N/m^1.5", "per foot: f_n = k δ^1.5 (1 + d δ̇)"});
+  a.Number("damping", g.damping, kNonNegative, false, {"s/m", "d"});
+  a.Number("friction", g.friction, kNonNegative, false, {"", "μ, Coulomb"});
+  a.Number("slip_speed", g.slip_speed, kPositive, false, {"m/s", "regularisation of the friction's direction"});
+  a.Number("crash_speed", g.crash_speed, kPositive, false, {"m/s", "a foot arriving faster ends the run crashed"});
+  a.Bool("ground_effect", g.ground_effect, false, {"", "the Cheeseman–Bennett thrust gain near the ground"});
+}
+
+FootState CalcFoot(const GroundPlane& g, const State& x, int foot) {
   const Matrix3d R_IB = x.q_IB.normalized().toRotationMatrix();
   const Vector3d& D = g.feet_B[foot];
   FootState f;
@@ -14,7 +24,7 @@ FootState CalcFoot(const GroundParams& g, const State& x, int foot) {
   return f;
 }
 
-ContactWrench CalcGroundContact(const GroundParams& g, const State& x) {
+ContactWrench CalcGroundContact(const GroundPlane& g, const State& x) {
   ContactWrench out;
   const Matrix3d R_IB = x.q_IB.normalized().toRotationMatrix();
   for (int i = 0; i < 4; ++i) {
@@ -44,7 +54,7 @@ double GroundEffectGain(double rotor_radius, double height) {
   return 1.0 / (1.0 - r * r);
 }
 
-GroundEffectWrench CalcGroundEffect(const VehicleParams& v, const GroundParams& g,
+GroundEffectWrench CalcGroundEffect(const VehicleParams& v, const GroundPlane& g,
                                     const State& x, const Vector4d& omega) {
   GroundEffectWrench out;
   const Matrix3d R_IB = x.q_IB.normalized().toRotationMatrix();
@@ -59,7 +69,7 @@ GroundEffectWrench CalcGroundEffect(const VehicleParams& v, const GroundParams& 
   return out;
 }
 
-double RestingPenetration(const GroundParams& g, double weight) {
+double RestingPenetration(const GroundPlane& g, double weight) {
   // Four feet share m g at rest: k δ^{3/2} = m g / 4.
   return std::pow(weight / (4.0 * g.stiffness), 2.0 / 3.0);
 }

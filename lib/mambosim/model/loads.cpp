@@ -22,7 +22,7 @@ void ContactLoad::AddTo(const LoadContext& c, Disturbance& d) const {
 }
 
 std::vector<std::unique_ptr<LoadElement>> MakeLoadElements(const VehicleParams& plant, const AeroParams* aero,
-                                                           const GroundParams* ground) {
+                                                           const GroundPlane* ground) {
   std::vector<std::unique_ptr<LoadElement>> elements;
   if (aero) elements.push_back(std::make_unique<AerodynamicLoad>(plant, *aero));
   if (ground && ground->ground_effect) elements.push_back(std::make_unique<GroundEffectLoad>(plant, *ground));

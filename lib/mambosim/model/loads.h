@@ -47,29 +47,29 @@ class AerodynamicLoad final : public LoadElement {
 /// The Cheeseman–Bennett thrust gain near the ground (CalcGroundEffect).
 class GroundEffectLoad final : public LoadElement {
  public:
-  GroundEffectLoad(const VehicleParams& plant, const GroundParams& ground) : plant_(plant), ground_(ground) {}
+  GroundEffectLoad(const VehicleParams& plant, const GroundPlane& ground) : plant_(plant), ground_(ground) {}
   void AddTo(const LoadContext& c, Disturbance& d) const override;
   bool uses_attitude() const override { return true; }
 
  private:
   VehicleParams plant_;
-  GroundParams ground_;
+  GroundPlane ground_;
 };
 
 /// Hunt–Crossley contact of the four feet with the ground plane (CalcGroundContact).
 class ContactLoad final : public LoadElement {
  public:
-  explicit ContactLoad(const GroundParams& ground) : ground_(ground) {}
+  explicit ContactLoad(const GroundPlane& ground) : ground_(ground) {}
   void AddTo(const LoadContext& c, Disturbance& d) const override;
   bool uses_attitude() const override { return false; }
 
  private:
-  GroundParams ground_;
+  GroundPlane ground_;
 };
 
 /// The elements `aero` and `ground` switch on, in the order their loads are summed
 /// (aerodynamics, ground effect, contact).
 std::vector<std::unique_ptr<LoadElement>> MakeLoadElements(const VehicleParams& plant, const AeroParams* aero,
-                                                           const GroundParams* ground);
+                                                           const GroundPlane* ground);
 
 }  // namespace mambosim

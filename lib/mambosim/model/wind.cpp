@@ -9,18 +9,55 @@ namespace {
 constexpr double kFoot = 0.3048;  // m
 }  // namespace
 
-DrydenParams DrydenLowAltitude(double wind_speed_20ft, double height, std::uint64_t seed) {
+DrydenScales DrydenLowAltitude(double wind_speed_20ft, double height) {
   // MIL-F-8785C §3.7.2.3 low-altitude model (h < 1000 ft), h and L in ft.
   const double h_ft = std::clamp(height / kFoot, 10.0, 1000.0);
   const double d = 0.177 + 0.000823 * h_ft;
-  DrydenParams p;
+  DrydenScales p;
   const double L_uv = h_ft / std::pow(d, 1.2) * kFoot;
   p.length_scale = Vector3d(L_uv, L_uv, h_ft * kFoot);
   const double sigma_w = 0.1 * wind_speed_20ft;
   const double sigma_uv = sigma_w / std::pow(d, 0.4);
   p.sigma = Vector3d(sigma_uv, sigma_uv, sigma_w);
-  p.seed = seed;
   return p;
+}
+
+DrydenScales ResolveDrydenScales(const DrydenParams& d) {
+  DrydenScales p = DrydenLowAltitude(d.wind_speed_20ft.value_or(0.0), d.height);
+  if (d.sigma) p.sigma = *d.sigma;
+  if (d.length_scale) p.length_scale = *d.length_scale;
+  return p;
+}
+
+std::string DrydenProblem(const DrydenParams& d) {
+  if (d.wind_speed_20ft || (d.sigma && d.length_scale)) return "";
+  return "give wind_speed_20ft (the MIL-F-8785C low-altitude intensities and scale lengths) or both sigma and "
+         "length_scale";
+}
+
+void VisitDiscreteGust(Archive& s, DiscreteGust& g) {
+  s.Number("start_time", g.start_time, kNonNegative, true, {"s", "when the gust starts"});
+  s.Number("length", g.length, kPositive, true, {"m", "d_m: it builds up over x = V (t − start_time) ∈ [0, d_m]"});
+  s.Vec3("amplitude", g.amplitude_I, kAnyNumber, true, {"m/s", "V_m, in I"});
+  s.OptionalNumber("hold_time", g.hold_time, kNonNegative,
+                   {"s", "at V_m, then the mirror-image ramp down; ~ = stays (the standard)"});
+}
+
+void VisitDrydenParams(Archive& s, DrydenParams& d) {
+  s.OptionalNumber("wind_speed_20ft", d.wind_speed_20ft, kNonNegative,
+                   {"m/s", "W20: MIL-F-8785C low-altitude intensities and scales (or sigma and length_scale)"});
+  s.Number("height", d.height, kPositive, false, {"m", "above ground, for the low-altitude forms (clamped to [10, 1000] ft)"});
+  s.OptionalVec3("sigma", d.sigma, kNonNegative, {"m/s", "[σu, σv, σw], replaces the W20 values"});
+  s.OptionalVec3("length_scale", d.length_scale, kPositive, {"m", "[Lu, Lv, Lw], replaces the W20 values"});
+  s.UInt64("seed", d.seed, false, {"", "seed of the turbulence"});
+}
+
+void VisitWindParams(Archive& a, WindParams& w) {
+  a.Vec3("mean", w.mean_I, kAnyNumber, false, {"m/s", "constant wind in I (or disturbance.wind, not both)"});
+  a.Number("airspeed_floor", w.airspeed_floor, kPositive, false,
+           {"m/s", "V of the frozen turbulence field = max(|mean|, airspeed_floor)"});
+  a.OptionalSection("gust", w.gust, VisitDiscreteGust, {"", "a MIL-F-8785C discrete (1 − cos) gust; absent = none"});
+  a.OptionalSection("dryden", w.dryden, VisitDrydenParams, {"", "Dryden turbulence; absent = none"});
 }
 
 double FrozenFieldAirspeed(const WindParams& w) { return std::max(w.mean_I.norm(), w.airspeed_floor); }
@@ -84,12 +121,13 @@ DrydenTurbulence::SecondOrder DrydenTurbulence::MakeSecondOrder(double sigma, do
 DrydenTurbulence::DrydenTurbulence(const DrydenParams& p, double airspeed, double sample_period,
                                    const Matrix3d& R_I_turb)
     : noise_(p.seed), R_I_turb_(R_I_turb) {
-  const Vector3d T = p.length_scale / airspeed;  // s, time constants of the frozen field
+  const DrydenScales scales = ResolveDrydenScales(p);
+  const Vector3d T = scales.length_scale / airspeed;  // s, time constants of the frozen field
   u_phi_ = std::exp(-sample_period / T.x());
-  u_noise_ = p.sigma.x() * std::sqrt(-std::expm1(-2.0 * sample_period / T.x()));
-  sigma_u_ = p.sigma.x();
-  v_ = MakeSecondOrder(p.sigma.y(), T.y(), sample_period);
-  w_ = MakeSecondOrder(p.sigma.z(), T.z(), sample_period);
+  u_noise_ = scales.sigma.x() * std::sqrt(-std::expm1(-2.0 * sample_period / T.x()));
+  sigma_u_ = scales.sigma.x();
+  v_ = MakeSecondOrder(scales.sigma.y(), T.y(), sample_period);
+  w_ = MakeSecondOrder(scales.sigma.z(), T.z(), sample_period);
   // Start in the stationary distribution: u ~ N(0, σ_u²), x ~ N(0, diag(T³/4, T/4)).
   u_ = sigma_u_ * noise_.Normal();
   for (auto* f : {&v_, &w_}) {

@@ -5,10 +5,12 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <Eigen/Dense>
 
 #include <mambosim/math/random.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -26,20 +28,43 @@ struct DiscreteGust {
   std::optional<double> hold_time;
 };
 
-/// Dryden turbulence: intensities and scale lengths of the longitudinal (u, along the mean wind),
-/// lateral (v, horizontal, 90° to the right of u) and vertical (w, down) components.
+/// DiscreteGust's keys: name, bounds, unit and doc line, once (schema/archive.h).
+void VisitDiscreteGust(Archive& a, DiscreteGust& g);
+
+/// Dryden turbulence as configured: MIL-F-8785C low-altitude intensities and scale lengths from W20
+/// and the height, or explicit ones (each replaces the W20 value), of the longitudinal (u, along
+/// the mean wind), lateral (v, horizontal, 90° to the right of u) and vertical (w, down) components.
 struct DrydenParams {
-  Vector3d sigma = Vector3d::Zero();          // m/s, σ_u σ_v σ_w
-  Vector3d length_scale = Vector3d::Ones();   // m, L_u L_v L_w
+  std::optional<double> wind_speed_20ft;  // m/s, W20
+  double height = 3.048;                  // m above ground for the low-altitude forms (≥ 10 ft used)
+  std::optional<Vector3d> sigma;          // m/s, σ_u σ_v σ_w
+  std::optional<Vector3d> length_scale;   // m, L_u L_v L_w
   std::uint64_t seed = 1;
+};
+
+/// DrydenParams' keys, once.
+void VisitDrydenParams(Archive& a, DrydenParams& d);
+
+/// Why `d` describes no turbulence ("" if it does): it needs W20 or both sigma and length_scale.
+std::string DrydenProblem(const DrydenParams& d);
+
+/// The intensities and scale lengths a DrydenParams gives.
+struct DrydenScales {
+  Vector3d sigma = Vector3d::Zero();         // m/s, σ_u σ_v σ_w
+  Vector3d length_scale = Vector3d::Ones();  // m, L_u L_v L_w
 };
 
 /// MIL-F-8785C low-altitude intensities and scales for the wind speed W20 at 20 ft (6.1 m) and the
 /// height h above ground. With h in ft: L_w = h, L_u = L_v = h/(0.177 + 0.000823 h)^1.2,
 /// σ_w = 0.1 W20, σ_u = σ_v = σ_w/(0.177 + 0.000823 h)^0.4. h is clamped to [10, 1000] ft, the
 /// range of the low-altitude model (below 10 ft L_w = h would vanish at the ground).
-DrydenParams DrydenLowAltitude(double wind_speed_20ft, double height, std::uint64_t seed);
+DrydenScales DrydenLowAltitude(double wind_speed_20ft, double height);
 
+/// `d`'s scales: DrydenLowAltitude of its W20 (0 without) and height, then sigma and length_scale
+/// where given.
+DrydenScales ResolveDrydenScales(const DrydenParams& d);
+
+/// The `wind` section (docs/design.md §11): a constant mean, a gust and turbulence, each optional.
 struct WindParams {
   Vector3d mean_I = Vector3d::Zero();  // m/s, constant
   /// m/s: V of the frozen field is max(|mean|, floor). A hovering multirotor has no airspeed of its
@@ -48,6 +73,9 @@ struct WindParams {
   std::optional<DiscreteGust> gust;
   std::optional<DrydenParams> dryden;
 };
+
+/// WindParams' keys, once.
+void VisitWindParams(Archive& a, WindParams& w);
 
 /// V of the frozen turbulence field, m/s.
 double FrozenFieldAirspeed(const WindParams& w);

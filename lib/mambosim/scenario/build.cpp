@@ -34,21 +34,6 @@ VehicleParams BuildVehicle(const VehicleConfig& c) {
   return v;
 }
 
-WindParams BuildWind(const WindConfig& c) {
-  WindParams w;
-  w.mean_I = c.mean_I;
-  w.airspeed_floor = c.airspeed_floor;
-  w.gust = c.gust;
-  if (c.dryden) {
-    const DrydenConfig& d = *c.dryden;
-    DrydenParams p = DrydenLowAltitude(d.wind_speed_20ft.value_or(0.0), d.height, d.seed);
-    if (d.sigma) p.sigma = *d.sigma;
-    if (d.length_scale) p.length_scale = *d.length_scale;
-    w.dryden = p;
-  }
-  return w;
-}
-
 VehicleParams BuildPlant(const ScenarioConfig& c) { return ApplyMismatch(BuildVehicle(c.vehicle), c.plant_mismatch); }
 
 VehicleParams BuildControllerModel(const VehicleParams& vehicle, const ModelOverride& o) {
@@ -74,34 +59,28 @@ std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
   throw std::invalid_argument("unknown reference type");
 }
 
-GroundParams BuildGround(const ScenarioConfig& c) {
+GroundPlane BuildGround(const ScenarioConfig& c) {
   if (!c.ground) throw std::invalid_argument("BuildGround: no ground section");
   if (!c.sim.bounds.ground_z) throw std::invalid_argument("ground contact needs the plane: termination.ground_z is null");
-  const GroundConfig& g = *c.ground;
-  GroundParams p;
+  GroundPlane p;
+  static_cast<GroundParams&>(p) = *c.ground;
   p.z = *c.sim.bounds.ground_z;
   const double xy = c.vehicle.arm_length * std::sqrt(0.5);
-  p.feet_B = {Vector3d(xy, -xy, g.foot_height), Vector3d(xy, xy, g.foot_height), Vector3d(-xy, xy, g.foot_height),
-              Vector3d(-xy, -xy, g.foot_height)};
-  p.stiffness = g.stiffness;
-  p.damping = g.damping;
-  p.friction = g.friction;
-  p.slip_speed = g.slip_speed;
-  p.crash_speed = g.crash_speed;
-  p.ground_effect = g.ground_effect;
+  const double h = c.ground->foot_height;
+  p.feet_B = {Vector3d(xy, -xy, h), Vector3d(xy, xy, h), Vector3d(-xy, xy, h), Vector3d(-xy, -xy, h)};
   p.rotor_radius = c.vehicle.rotor_radius;
   return p;
 }
 
 SimOptions BuildSimOptions(const ScenarioConfig& c) {
   SimOptions o = c.sim;
-  if (c.wind) o.wind = BuildWind(*c.wind);
+  o.wind = c.wind;
   if (c.ground) o.ground = BuildGround(c);
   return o;
 }
 
 Vector3d GroundStartPosition(const ScenarioConfig& c, const VehicleParams& plant, const Reference& flight) {
-  const GroundParams g = BuildGround(c);
+  const GroundPlane g = BuildGround(c);
   const Vector3d p0 = flight.Evaluate(0.0).p_I;
   const double foot_height = g.feet_B[0].z();
   return Vector3d(p0.x(), p0.y(), g.z - foot_height + RestingPenetration(g, plant.mass * plant.gravity));

@@ -114,38 +114,6 @@ struct ControllerConfig {
   const P& Params() const { return std::any_cast<const P&>(params); }
 };
 
-/// Dryden turbulence as configured: MIL-F-8785C low-altitude values from W20 and the height, or
-/// explicit intensities and scale lengths (each replaces the W20 value).
-struct DrydenConfig {
-  std::optional<double> wind_speed_20ft;  // m/s, W20
-  double height = 3.048;                  // m above ground for the low-altitude forms (≥ 10 ft used)
-  std::optional<Vector3d> sigma;          // m/s, σ_u σ_v σ_w
-  std::optional<Vector3d> length_scale;   // m, L_u L_v L_w
-  std::uint64_t seed = 1;
-};
-
-/// The `wind` section (docs/design.md §11): present = a wind model is on.
-struct WindConfig {
-  Vector3d mean_I = Vector3d::Zero();  // m/s, in I
-  double airspeed_floor = 1.0;         // m/s, least V of the frozen turbulence field
-  std::optional<DiscreteGust> gust;
-  std::optional<DrydenConfig> dryden;
-};
-
-/// The engine's wind field for the configured one.
-WindParams BuildWind(const WindConfig& c);
-
-/// The `ground` section: contact with the plane termination.ground_z (present = on).
-struct GroundConfig {
-  double foot_height = 0.02;   // m, the feet's z_B (below the CoM), at the rotors' x, y
-  double stiffness = 4900.0;   // N/m^1.5 per foot
-  double damping = 25.0;       // s/m
-  double friction = 0.5;       // μ
-  double slip_speed = 0.05;    // m/s
-  double crash_speed = 2.0;    // m/s
-  bool ground_effect = false;
-};
-
 /// The `takeoff` section: a vertical take-off segment before the reference (needs a ground start).
 struct TakeoffConfig {
   double duration = 3.0;  // s, from rest on the ground to the reference's start
@@ -167,11 +135,12 @@ struct ScenarioConfig {
   ReferenceConfig reference;
   InitialStateConfig initial_state;
   PlantMismatch plant_mismatch;  // the flown plant relative to `vehicle` (what the controller believes)
-  std::optional<WindConfig> wind;
-  std::optional<GroundConfig> ground;
+  std::optional<WindParams> wind;      // the `wind` section (model/wind.h)
+  std::optional<GroundParams> ground;  // the `ground` section (model/ground.h)
   std::optional<TakeoffConfig> takeoff;
-  /// The engine's options as configured. sim.wind and sim.ground stay empty: they are built from
-  /// `wind` and `ground` (BuildSimOptions), and a Scenario refuses a configuration that sets them.
+  /// The engine's options as configured. sim.wind and sim.ground stay empty: they are `wind` and
+  /// the ground built from `ground` (BuildSimOptions), and a Scenario refuses a configuration that
+  /// sets them.
   SimOptions sim;
   MetricsWindow metrics;
   OutputConfig output;
@@ -227,7 +196,7 @@ std::shared_ptr<const Reference> BuildScenarioReference(const ScenarioConfig& c)
 
 /// The engine's ground contact for the `ground` section (which must be present): the plane
 /// termination.ground_z, the feet under the rotors at foot_height.
-GroundParams BuildGround(const ScenarioConfig& c);
+GroundPlane BuildGround(const ScenarioConfig& c);
 
 /// The engine's options: `sim` with the wind field and the ground contact built from `wind` and
 /// `ground`.

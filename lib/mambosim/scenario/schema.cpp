@@ -331,27 +331,6 @@ void OptionalSection(A& a, const char* key, std::optional<T>& v, F&& visit, cons
 }
 
 template <class A>
-void VisitWind(A& a, WindConfig& w) {
-  a.Vec3("mean", w.mean_I, kAny, false, {"m/s", "constant wind in I (or disturbance.wind, not both)"});
-  a.Num("airspeed_floor", w.airspeed_floor, kPositive, false,
-        {"m/s", "V of the frozen turbulence field = max(|mean|, airspeed_floor)"});
-  OptionalSection(a, "gust", w.gust, [](auto& s, DiscreteGust& g) {
-    s.Num("start_time", g.start_time, kNonNegative, true, {"s", "when the gust starts"});
-    s.Num("length", g.length, kPositive, true, {"m", "d_m: it builds up over x = V (t − start_time) ∈ [0, d_m]"});
-    s.Vec3("amplitude", g.amplitude_I, kAny, true, {"m/s", "V_m, in I"});
-    s.OptNum("hold_time", g.hold_time, kNonNegative, {"s", "at V_m, then the mirror-image ramp down; ~ = stays (the standard)"});
-  }, {"", "a MIL-F-8785C discrete (1 − cos) gust; absent = none"});
-  OptionalSection(a, "dryden", w.dryden, [](auto& s, DrydenConfig& d) {
-    s.OptNum("wind_speed_20ft", d.wind_speed_20ft, kNonNegative,
-             {"m/s", "W20: MIL-F-8785C low-altitude intensities and scales (or sigma and length_scale)"});
-    s.Num("height", d.height, kPositive, false, {"m", "above ground, for the low-altitude forms (clamped to [10, 1000] ft)"});
-    s.OptVec3("sigma", d.sigma, kNonNegative, {"m/s", "[σu, σv, σw], replaces the W20 values"});
-    s.OptVec3("length_scale", d.length_scale, kPositive, {"m", "[Lu, Lv, Lw], replaces the W20 values"});
-    s.U64("seed", d.seed, false, {"", "seed of the turbulence"});
-  }, {"", "Dryden turbulence; absent = none"});
-}
-
-template <class A>
 void VisitPlantMismatch(A& a, PlantMismatch& m) {
   a.Num("mass", m.mass, kPositive, false, {"", "× m (1.1: the plant is 10 % heavier than the controller believes)"});
   a.Num("inertia", m.inertia, kPositive, false, {"", "× J, every axis"});
@@ -400,17 +379,9 @@ void VisitScenario(A& a, ScenarioConfig& c) {
       s.Int("delay_steps", o.delay_steps, 0, 1000, false,
             {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
     }, false, {"", "the actuators"});
-  OptionalSection(a, "wind", c.wind, [](auto& s, WindConfig& w) { VisitWind(s, w); },
-                  {"", "a wind model (docs/design.md §11.3); absent = none"});
-  OptionalSection(a, "ground", c.ground, [](auto& s, GroundConfig& g) {
-    s.Num("foot_height", g.foot_height, kPositive, false, {"m", "z_B of the four feet (at the rotors' x, y)"});
-    s.Num("stiffness", g.stiffness, kPositive, false, {"N/m^1.5", "per foot: f_n = k δ^1.5 (1 + d δ̇)"});
-    s.Num("damping", g.damping, kNonNegative, false, {"s/m", "d"});
-    s.Num("friction", g.friction, kNonNegative, false, {"", "μ, Coulomb"});
-    s.Num("slip_speed", g.slip_speed, kPositive, false, {"m/s", "regularisation of the friction's direction"});
-    s.Num("crash_speed", g.crash_speed, kPositive, false, {"m/s", "a foot arriving faster ends the run crashed"});
-    s.Bool("ground_effect", g.ground_effect, false, {"", "the Cheeseman–Bennett thrust gain near the ground"});
-  }, {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
+  a.OptionalSection("wind", c.wind, VisitWindParams, {"", "a wind model (docs/design.md §11.3); absent = none"});
+  a.OptionalSection("ground", c.ground, VisitGroundParams,
+                    {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
   OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) {
     s.Num("duration", t.duration, kPositive, true, {"s", "from rest on the ground to the reference's start"});
   }, {"", "a vertical take-off segment before the reference (needs initial_state.mode: on_ground); absent = none"});

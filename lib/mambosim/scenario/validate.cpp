@@ -140,11 +140,10 @@ void ValidatePlant(const ScenarioConfig& c, const Reader& reader, const yaml::No
                         root["plant_mismatch"]["motor_time_constant"], "the vehicle has no motor lag (vehicle.motor_time_constant: 0, the static map): a factor cannot "
                 "give the plant one; set vehicle.motor_time_constant instead");
   if (c.wind) {
-    const WindConfig& w = *c.wind;
-    if (w.dryden && !w.dryden->wind_speed_20ft && !(w.dryden->sigma && w.dryden->length_scale))
-      reader.FailRelation({"wind.dryden"}, root["wind"]["dryden"],
-                          "give wind_speed_20ft (the MIL-F-8785C low-altitude intensities and scale lengths) or "
-                          "both sigma and length_scale");
+    const WindParams& w = *c.wind;
+    if (w.dryden)
+      if (const std::string why = DrydenProblem(*w.dryden); !why.empty())
+        reader.FailRelation({"wind.dryden"}, root["wind"]["dryden"], why);
     if (w.mean_I != Vector3d::Zero() && c.sim.disturbance.wind_I != Vector3d::Zero())
       reader.FailRelation({"wind.mean", "disturbance.wind"}, root["wind"]["mean"],
                           "wind.mean and disturbance.wind are both set: give the constant wind once");

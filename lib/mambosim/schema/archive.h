@@ -18,8 +18,10 @@
 /// it is stored; Check is the place for relations between keys (only a reader acts on it).
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -77,11 +79,31 @@ class Archive {
   /// `params:`; every key is accepted.
   virtual void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds& b = kAnyNumber,
                          bool required = false, const Doc& doc = {}) = 0;
+  /// A number or null (`~`): null, or no key, is none.
+  virtual void OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b = kAnyNumber,
+                              const Doc& doc = {}) = 0;
+  /// Three numbers or null.
+  virtual void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAnyNumber,
+                            const Doc& doc = {}) = 0;
+  /// A non-negative integer of up to 64 bits (a seed): decimal digits.
+  virtual void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) = 0;
   /// A nested mapping whose keys `visit` declares (an unknown key in it is an error).
   virtual void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                        const Doc& doc = {}) = 0;
+  /// Whether the optional section `key` is visited: a reader, when the file holds it (not null);
+  /// a writer, when `present` (the member holds a value); a documentation writer, always.
+  virtual bool Visits(const char* key, bool present) = 0;
   /// An invariant: when reading and !ok, an error at `key` of this section saying `message`.
   virtual void Check(bool ok, const char* key, const std::string& message) = 0;
+
+  /// A section that may be absent: `v` is empty without it (read: the file has no `key`, or null),
+  /// and the writer writes it only when `v` holds a value. `visit(Archive&, T&)` declares its keys.
+  template <class T, class F>
+  void OptionalSection(const char* key, std::optional<T>& v, F&& visit, const Doc& doc = {}) {
+    if (!Visits(key, v.has_value())) return;
+    if (!v) v.emplace();
+    Section(key, [&](Archive& s) { visit(s, *v); }, false, doc);
+  }
 
   /// Choice for an enumeration: `names` pairs each YAML name with its value.
   template <class E>

@@ -59,7 +59,7 @@ struct SimOptions {
   // Rotor drag, induced inflow, blade flapping and quadratic body drag; none = off.
   std::optional<AeroParams> aerodynamics;
   // Ground contact at bounds.ground_z (which then no longer ends a run at first touch); none = off.
-  std::optional<GroundParams> ground;
+  std::optional<GroundPlane> ground;
   AttitudeMode reference_attitude = AttitudeMode::kHeading;  // for the logged q_ref
   // The gains of the inner loops that fly command levels above the wrench (control/inner_loops.h):
   // the Simulink FCS's (configs/controllers/pid.yaml); ts is the control period above.

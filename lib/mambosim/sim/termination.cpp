@@ -27,7 +27,7 @@ std::optional<RunEnd> CheckBounds(const State& x, const TerminationBounds& b) {
 
 }  // namespace
 
-TerminationMonitor::TerminationMonitor(const TerminationBounds& bounds, const GroundParams* ground)
+TerminationMonitor::TerminationMonitor(const TerminationBounds& bounds, const GroundPlane* ground)
     : bounds_(bounds) {
   if (ground) {
     ground_ = *ground;

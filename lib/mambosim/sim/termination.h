@@ -32,7 +32,7 @@ struct RunEnd {
 class TerminationMonitor {
  public:
   /// `ground`: the contact model, or nullptr (contact off).
-  TerminationMonitor(const TerminationBounds& bounds, const GroundParams* ground);
+  TerminationMonitor(const TerminationBounds& bounds, const GroundPlane* ground);
   /// Why the state at t_s ends the run, if it does; tracks the feet's contacts (call in time order).
   std::optional<RunEnd> Check(const State& x, double t_s);
   /// At the end of the full duration: kLanded, saying when it touched down, if a foot is on the ground.
@@ -40,7 +40,7 @@ class TerminationMonitor {
 
  private:
   TerminationBounds bounds_;
-  std::optional<GroundParams> ground_;
+  std::optional<GroundPlane> ground_;
   std::array<bool, 4> foot_contact_{};
   std::array<double, 4> foot_rate_{};
   bool feet_known_ = false;

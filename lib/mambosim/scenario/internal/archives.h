@@ -210,6 +210,15 @@ class Reader final : public Archive {
       v[k] = ParseNumber(kv.value, [&path, &k] { return Join(path, k); }, b);
     }
   }
+  void OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b, const Doc&) override { OptNum(key, v, b); }
+  void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b, const Doc&) override {
+    OptVec3(key, v, b);
+  }
+  void UInt64(const char* key, std::uint64_t& v, bool required, const Doc&) override { U64(key, v, required); }
+  bool Visits(const char* key, bool) override {
+    MarkKnown(key);
+    return Has(key);
+  }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc&) override {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
@@ -476,6 +485,10 @@ class Writer final : public Archive {
     Line(std::string(key) + ":");
     for (const auto& [k, x] : v) Line("  " + k + ": " + Fmt(x));
   }
+  void OptionalNumber(const char* key, std::optional<double>& v, const Bounds&, const Doc&) override { OptNum(key, v); }
+  void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds&, const Doc&) override { OptVec3(key, v); }
+  void UInt64(const char* key, std::uint64_t& v, bool, const Doc&) override { U64(key, v); }
+  bool Visits(const char*, bool present) override { return present; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc&) override {
     Line(std::string(key) + ":");
     const std::size_t header_end = out_.size();
@@ -645,6 +658,14 @@ class Documenter final : public Archive {
                  const Doc& doc) override {
     Add(key, "name: number, …", required ? "required" : "{}", Allowed(b), doc);
   }
+  void OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b, const Doc& doc) override {
+    OptNum(key, v, b, doc);
+  }
+  void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b, const Doc& doc) override {
+    OptVec3(key, v, b, doc);
+  }
+  void UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) override { U64(key, v, required, doc); }
+  bool Visits(const char*, bool) override { return true; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc& doc) override {
     AddSection(key, required, doc);
     Documenter sub(rows_, Join(path_, key));
