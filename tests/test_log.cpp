@@ -150,12 +150,118 @@ TEST_F(FlightLogErrors, AMatV73FileIsRefused) {
 }
 
 TEST_F(FlightLogErrors, ADamagedStructureIsRefusedNotACrash) {
-  // A fuzz finding (fuzz/inputs/log/damaged_struct.mat, from the example flight): libmatio reads a
+  // A fuzz finding (fuzz/inputs/log/damaged_struct.mat, from the example flight): libmatio read a
   // struct whose field pointers are missing without complaint, and its field accessors then read
-  // through a null pointer (the CLI died with SIGSEGV).
+  // through a null pointer (the CLI died with SIGSEGV). The damage is a size: the first variable
+  // declares more data than it holds, and the file is refused there, before libmatio reads it.
   const std::string e = ErrorOf([] { ReadMatLog(SourcePath("fuzz/inputs/log/damaged_struct.mat")); });
   EXPECT_NE(e.find("damaged_struct.mat"), std::string::npos) << e;
-  EXPECT_NE(e.find("a structure whose fields hold no data (a damaged file)"), std::string::npos) << e;
+  EXPECT_NE(e.find("variable 'rt_tout' (byte 128): data: declares 4244664448 bytes where its container holds 28800"),
+            std::string::npos) << e;
+}
+
+// MAT v5 bytes written by hand (MATLAB's "MAT-File Format"), to say exactly what is damaged.
+namespace mat {
+std::string U32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+// A data element: tag and bytes, padded to 8.
+std::string Element(std::uint32_t type, const std::string& bytes) {
+  std::string e = U32(type) + U32(static_cast<std::uint32_t>(bytes.size())) + bytes;
+  e.resize((e.size() + 7) / 8 * 8, '\0');
+  return e;
+}
+std::string Doubles(std::size_t n) { return Element(9, std::string(8 * n, '\0')); }
+// An miMATRIX of `array_class` with these dimensions and name, then `body`.
+std::string Matrix(int array_class, std::vector<std::int32_t> dims, const std::string& name, const std::string& body) {
+  std::string d;
+  for (std::int32_t x : dims) d += U32(static_cast<std::uint32_t>(x));
+  return Element(14, Element(6, U32(static_cast<std::uint32_t>(array_class)) + U32(0)) + Element(5, d) + Element(1, name) + body);
+}
+std::string Numeric(const std::string& name, std::int32_t rows, std::size_t stored) {
+  return Matrix(6, {rows, 1}, name, Doubles(stored));
+}
+// The 128-byte header; `subsystem` is the offset of the subsystem data (0: none).
+std::string File(const std::string& variables, std::uint64_t subsystem = 0) {
+  std::string h = "MATLAB 5.0 MAT-file, written by test_log";
+  h.resize(116, ' ');
+  h += std::string(reinterpret_cast<const char*>(&subsystem), 8);
+  h += std::string("\x00\x01IM", 4);
+  return h + variables;
+}
+}  // namespace mat
+
+TEST_F(FlightLogErrors, SizesTheFileDoesNotHoldAreRefusedNamingTheVariable) {
+  // libmatio allocates what a variable's dimensions declare before reading it: the 1.3 KB fuzz
+  // finding asked for 4.98 GB. Each size is checked against its parent and the file first.
+  const std::string ok = mat::Numeric("t", 3, 3);
+  auto error = [&](const std::string& file, const std::string& vars) { return ErrorOf([&] { ReadMatLog(WriteText(file, mat::File(vars))); }); };
+  std::string e = error("dims.mat", ok + mat::Numeric("big", 1 << 30, 1) + mat::Numeric("after", 3, 3));
+  EXPECT_NE(e.find("dims.mat: malformed MAT v5 data: variable 'big' (byte 216): data: 8 bytes of data for 1073741824 values of 8 bytes"),
+            std::string::npos) << e;
+  // A struct of 2^20 elements × 2 fields in a few bytes.
+  const std::string fields = mat::U32(5 | (4u << 16)) + mat::U32(2) + mat::Element(1, std::string("a\0b\0", 4));
+  e = error("struct.mat", ok + mat::Matrix(2, {1 << 20, 1}, "s", fields + mat::Numeric("", 1, 1)));
+  EXPECT_NE(e.find("variable 's' (byte 216): declares 2097152 fields in 64 bytes"), std::string::npos) << e;
+  // An element longer than the file (the name's size is a lie).
+  std::string lie = mat::Numeric("x", 3, 3);
+  lie.replace(44, 4, mat::U32(0xfffffff0u));
+  e = error("name.mat", ok + lie);
+  EXPECT_NE(e.find("the variable at byte 216: name: declares 4294967280 bytes where its container holds"), std::string::npos) << e;
+}
+
+TEST_F(FlightLogErrors, AVariableLibmatioStopsAtIsAnErrorNotTheEndOfTheFile) {
+  // An element of another type between two variables: libmatio stops reading there, and every
+  // later variable used to be dropped without a word.
+  const std::string vars = mat::Numeric("t", 3, 3) + mat::Element(99, std::string(8, 'x')) + mat::Numeric("gyro", 3, 3);
+  const std::string e = ErrorOf([&] { ReadMatLog(WriteText("stop.mat", mat::File(vars))); });
+  EXPECT_NE(e.find("stop.mat: malformed MAT v5 data: the variable at byte 216: an element of type 99"), std::string::npos) << e;
+  // The same file without it reads both.
+  const SignalTable both = ReadMatLog(WriteText("both.mat", mat::File(mat::Numeric("t", 3, 3) + mat::Numeric("gyro", 3, 3))));
+  EXPECT_EQ(both.Names(), "t, gyro");
+}
+
+TEST_F(FlightLogErrors, EveryKindOfVariableLibmatioWritesPassesTheChecks) {
+  // The checks refuse only what is malformed: a file of every class libmatio writes (numeric of
+  // several types, logical, char, cell, struct, sparse), compressed or not, reads, and
+  // its real numeric variables are its signals.
+  for (const matio_compression compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    const std::string path = (dir_ / (compression == MAT_COMPRESSION_NONE ? "plain.mat" : "zlib.mat")).string();
+    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    auto write = [&](matvar_t* v) {
+      ASSERT_NE(v, nullptr);
+      Mat_VarWrite(mat, v, compression);
+      Mat_VarFree(v);
+    };
+    double t[5] = {0, 0.005, 0.01, 0.015, 0.02};
+    std::int8_t small[3] = {1, -2, 3};
+    std::uint8_t flags[2] = {1, 0};
+    char text[6] = "hello";
+    std::size_t col[2] = {5, 1}, row3[2] = {1, 3}, row2[2] = {1, 2}, row5[2] = {1, 5}, one[2] = {1, 1};
+    write(Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, col, t, MAT_F_DONT_COPY_DATA));
+    write(Mat_VarCreate("i8", MAT_C_INT8, MAT_T_INT8, 2, row3, small, MAT_F_DONT_COPY_DATA));
+    write(Mat_VarCreate("flag", MAT_C_UINT8, MAT_T_UINT8, 2, row2, flags, MAT_F_DONT_COPY_DATA | MAT_F_LOGICAL));
+    write(Mat_VarCreate("label", MAT_C_CHAR, MAT_T_UINT8, 2, row5, text, MAT_F_DONT_COPY_DATA));
+    matvar_t* cell = Mat_VarCreate("c", MAT_C_CELL, MAT_T_CELL, 2, row2, nullptr, 0);
+    Mat_VarSetCell(cell, 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, col, t, 0));
+    Mat_VarSetCell(cell, 1, Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, row5, text, 0));
+    write(cell);
+    const char* names[2] = {"a", "b"};
+    matvar_t* st = Mat_VarCreateStruct("s", 2, one, names, 2);
+    Mat_VarSetStructFieldByName(st, "a", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, col, t, 0));
+    Mat_VarSetStructFieldByName(st, "b", 0, Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, row5, text, 0));
+    write(st);
+    mat_uint32_t ir[3] = {0, 1, 2}, jc[4] = {0, 1, 2, 3};
+    double values[3] = {1, 1, 1};
+    mat_sparse_t sparse = {3, ir, 3, jc, 4, 3, values};
+    std::size_t square[2] = {3, 3};
+    write(Mat_VarCreate("sp", MAT_C_SPARSE, MAT_T_DOUBLE, 2, square, &sparse, MAT_F_DONT_COPY_DATA));
+    Mat_Close(mat);
+    const SignalTable table = ReadMatLog(path);
+    EXPECT_EQ(table.Names(), "t, i8, flag") << path;
+    ASSERT_NE(table.Find("t"), nullptr);
+    EXPECT_EQ(table.Find("t")->values(4, 0), 0.02);
+    EXPECT_EQ(table.Find("i8")->values(1, 0), -2);
+  }
 }
 
 TEST_F(FlightLogErrors, MappingErrorsNameFileLineAndKey) {

@@ -1,11 +1,15 @@
 #pragma once
-/// A small reader of MAT v5 data elements for what libmatio 1.5 cannot read (docs/design.md §13.1):
-/// struct arrays whose fields carry array names. Simulink's MAT-file logging (rt_logging) writes
-/// the fields of its "structure with time" (`signals`, and inside it `values`, `blockName`, ...)
-/// with names; libmatio's reader of an uncompressed struct field takes the field's name tag to be
-/// always empty (8 bytes) and loses every field from there on. The format is MATLAB's "MAT-File
-/// Format" (version 5): 8-byte-aligned data elements, small ones packed into their tag,
-/// miCOMPRESSED ones deflated.
+/// A small reader and checker of MAT v5 data elements (docs/design.md §13.1), for what libmatio 1.5
+/// cannot be trusted with:
+/// - struct arrays whose fields carry array names. Simulink's MAT-file logging (rt_logging) writes
+///   the fields of its "structure with time" (`signals`, and inside it `values`, `blockName`, ...)
+///   with names; libmatio's reader of an uncompressed struct field takes the field's name tag to be
+///   always empty (8 bytes) and loses every field from there on.
+/// - sizes. libmatio allocates what a file's dimensions, names and field lists declare before it
+///   reads them (a 1.3 KB file can ask for 5 GB) and stops without an error at what it cannot
+///   read. `ListVariables` checks every element of the file against its parent and the file first.
+/// The format is MATLAB's "MAT-File Format" (version 5): 8-byte-aligned data elements, small ones
+/// packed into their tag, miCOMPRESSED ones deflated.
 
 #include <string>
 #include <vector>
@@ -28,6 +32,24 @@ struct Array {
   /// Field `name` of element `e`, else nullptr.
   const Array* Field(const std::string& field, std::size_t e = 0) const;
 };
+
+/// A top-level variable of a MAT v5 file as the file declares it.
+struct Variable {
+  std::string name;        // up to its first NUL, as libmatio reads it
+  int array_class = 0;     // 0 for an empty element
+  std::size_t offset = 0;  // of its tag in the file
+  bool subsystem = false;  // the header's subsystem data (MATLAB's object store), not a variable
+};
+
+/// Every top-level variable of the MAT v5 file held in `bytes` (header included), in file order,
+/// after checking the whole file: each element lies inside its parent and the file; every array's
+/// flags, dimensions and name are well formed; a numeric or char array's data holds exactly the
+/// values its dimensions declare; a struct holds its field names and one field per element and
+/// name, a cell one array per element; a compressed variable inflates to one array; no nesting
+/// deeper than 32. MATLAB objects and function handles (classes 16, 17), which libmatio cannot
+/// read, are refused. Throws std::runtime_error naming the variable (or its byte offset) and what
+/// is malformed.
+std::vector<Variable> ListVariables(const std::string& bytes);
 
 /// The top-level variable `name` of the MAT v5 file held in `bytes` (header included). Throws
 /// std::runtime_error saying what is malformed.

@@ -227,17 +227,34 @@ bool WalkStructureWithTime(const std::string& path, const std::string& var, cons
 
 SignalTable ReadMatLog(const std::string& path) {
   const std::string bytes = CheckMatHeader(path);
+  // The whole file is checked before libmatio reads any of it: libmatio allocates what the file
+  // declares, and stops at what it cannot read without saying so (mat5_walker.h).
+  std::vector<mat5::Variable> variables;
+  try {
+    variables = mat5::ListVariables(bytes);
+  } catch (const std::runtime_error& e) {
+    Fail(path, e.what());
+  }
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) Fail(path, "libmatio cannot open it as a MAT file");
+  {
+    std::size_t listed = 0;
+    for (VarPtr info(Mat_VarReadNextInfo(mat.get())); info && listed < variables.size(); info.reset(Mat_VarReadNextInfo(mat.get()))) {
+      if (variables[listed].name != (info->name != nullptr ? info->name : "")) break;  // it lost its place
+      ++listed;
+    }
+    if (listed < variables.size())
+      Fail(path, "libmatio cannot read variable '" + variables[listed].name + "' (variable " + std::to_string(listed + 1) +
+                     " of " + std::to_string(variables.size()) + "): a damaged file");
+  }
   SignalTable table;
   table.file = path;
-  std::vector<std::string> names;
-  {
-    for (VarPtr info(Mat_VarReadNextInfo(mat.get())); info; info.reset(Mat_VarReadNextInfo(mat.get())))
-      if (info->name != nullptr) names.emplace_back(info->name);
-  }
   bool have_struct_time = false;
-  for (const std::string& name : names) {
+  for (const mat5::Variable& var : variables) {
+    // Only structs and numeric arrays hold signals; nothing else is handed to libmatio to read.
+    const bool numeric = var.array_class >= 6 && var.array_class <= 15;
+    if (var.subsystem || (var.array_class != 2 && !numeric)) continue;
+    const std::string& name = var.name;
     VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
     if (!v) Fail(path, "libmatio cannot read variable '" + name + "' (a damaged or truncated file)");
     if (v->class_type == MAT_C_STRUCT) {
