@@ -264,6 +264,19 @@ TEST_F(FlightLogErrors, EveryKindOfVariableLibmatioWritesPassesTheChecks) {
   }
 }
 
+TEST_F(FlightLogErrors, AVariableWithoutANameIsRefused) {
+  // A fuzz finding: a variable named "" (or "\0") became a signal with an empty name.
+  const std::string t = mat::Numeric("t", 3, 3);
+  std::string e = ErrorOf([&] { ReadMatLog(WriteText("noname.mat", mat::File(t + mat::Numeric(std::string("\0", 1), 3, 3)))); });
+  EXPECT_NE(e.find("noname.mat: the variable at byte 216 has no name"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadMatLog(WriteText("twice.mat", mat::File(t + t))); });
+  EXPECT_NE(e.find("twice.mat: two variables named 't'"), std::string::npos) << e;
+  // MATLAB's subsystem data (the header's offset points at it) is an unnamed uint8 array: not a signal.
+  const std::string subsystem = mat::Matrix(9, {8, 1}, "", mat::Element(2, std::string(8, '\0')));
+  const SignalTable table = ReadMatLog(WriteText("subsystem.mat", mat::File(t + subsystem, 128 + t.size())));
+  EXPECT_EQ(table.Names(), "t");
+}
+
 TEST_F(FlightLogErrors, MappingErrorsNameFileLineAndKey) {
   const std::string base = testing::ReadFile(kMapping);
   auto with = [&](const std::string& from, const std::string& to) {

@@ -235,6 +235,13 @@ SignalTable ReadMatLog(const std::string& path) {
   } catch (const std::runtime_error& e) {
     Fail(path, e.what());
   }
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    const mat5::Variable& v = variables[i];
+    if (v.subsystem) continue;
+    if (v.name.empty()) Fail(path, "the variable at byte " + std::to_string(v.offset) + " has no name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (variables[j].name == v.name) Fail(path, "two variables named '" + v.name + "'");
+  }
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) Fail(path, "libmatio cannot open it as a MAT file");
   {
