@@ -403,6 +403,21 @@ for group in $groups; do
       run_expect 2 "js/sweep.json: (format: expected|expected a JSON object)" "$MAMBOSIM" merge "$WORK/js" --out "$WORK/js-m"
       rm -rf "${WORK:?}/js" "${WORK:?}/js-m"
     done
+    # Fields of the wrong type in a real sweep.json: the file and the key, not the JSON library's
+    # type_error (stats printed "[json.exception.type_error.302] type must be string").
+    "$MAMBOSIM" sweep "$WORK/js.yaml" --out "$WORK/js" --quiet
+    cp "$WORK/js/sweep.json" "$WORK/js-sweep.json"
+    sed -i 's/"name": "js"/"name": 1/' "$WORK/js/sweep.json"
+    run_expect 2 "js/sweep.json: name: expected a string, got number" "$MAMBOSIM" stats "$WORK/js"
+    run_expect 2 "js/sweep.json: name: expected a string" "$MAMBOSIM" sweep "$WORK/js.yaml" --out "$WORK/js" --resume --quiet
+    run_expect 2 "js/sweep.json: name: expected a string" "$MAMBOSIM" merge "$WORK/js" --out "$WORK/js-m"
+    sed 's/"grid_parameters": \[/"grid_parameters": [1, /' "$WORK/js-sweep.json" >"$WORK/js/sweep.json"
+    run_expect 2 "js/sweep.json: grid_parameters: expected a list of strings, got array" "$MAMBOSIM" stats "$WORK/js"
+    rm -rf "${WORK:?}/js" "${WORK:?}/js-m"
+    # metrics.json fields of the wrong type in view: the file and the key.
+    "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --set duration=1 --out "$WORK/jv" >/dev/null
+    sed -i 's/"scenario": "[^"]*"/"scenario": 1/' "$WORK/jv/metrics.json"
+    run_expect 2 "jv/metrics.json: scenario: expected a string, got number" "$MAMBOSIM" view "$WORK/jv" --out "$WORK/jv.html"
     # A symbolic link loop as journal.csv: the file and its reason, exit 2.
     "$MAMBOSIM" sweep "$WORK/js.yaml" --out "$WORK/js" --quiet
     rm "$WORK/js/journal.csv" && ln -s journal.csv "$WORK/js/journal.csv"
@@ -416,6 +431,9 @@ for group in $groups; do
       "held_out: {seed: 99, samples: 1}" >"$WORK/js-tune.yaml"
     mkdir -p "$WORK/js-tune" && echo null >"$WORK/js-tune/tune.json"
     run_expect 2 "js-tune/tune.json: expected a JSON object" "$MAMBOSIM" tune "$WORK/js-tune.yaml" --out "$WORK/js-tune" --resume --quiet
+    echo '{"fingerprint": 1}' >"$WORK/js-tune/tune.json"
+    run_expect 2 "js-tune/tune.json: fingerprint: expected a string, got number" \
+      "$MAMBOSIM" tune "$WORK/js-tune.yaml" --out "$WORK/js-tune" --resume --quiet
     ;;
   *) fail "unknown group $group" ;;
   esac

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "run_labels.h"
 #include <mambosim/scenario/output.h>
+#include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
 
@@ -73,14 +74,7 @@ ComparedRun ReadMetrics(const std::string& dir) {
   const std::string p = (fs::path(dir) / "metrics.json").string();
   if (!fs::exists(fs::symlink_status(p)))
     throw ConfigError(p, 0, "", fmt::format("no such file (is {} a run directory?)", dir));
-  const std::string text = ReadInputFile(p);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(p, 0, "", fmt::format("not valid JSON: {}", e.what()));
-  }
-  if (!j.is_object()) throw ConfigError(p, 0, "", fmt::format("expected a JSON object, got {}", JsonType(j)));
+  const nlohmann::json j = json::ReadFile(p, /*object=*/true);
   // A run of an older version nests or abbreviates some names: say so rather than show blanks.
   for (const auto& [k, v] : j.items()) {
     std::string old = k;
@@ -93,10 +87,7 @@ ComparedRun ReadMetrics(const std::string& dir) {
   ComparedRun r;
   for (const char* key : {"scenario", "controller", "status"}) {
     std::string& out = std::string(key) == "scenario" ? r.scenario : std::string(key) == "controller" ? r.controller : r.status;
-    out = "?";
-    if (!j.contains(key) || j[key].is_null()) continue;
-    if (!j[key].is_string()) throw ConfigError(p, 0, key, fmt::format("expected a string, got {}", JsonType(j[key])));
-    out = j[key].get<std::string>();
+    out = j.contains(key) && j[key].is_null() ? "?" : json::Value(p, j, key, std::string("?"));
   }
   for (const auto& row : CompareRows()) {
     double v = std::nan("");

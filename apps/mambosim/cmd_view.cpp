@@ -20,6 +20,7 @@
 #include "run_labels.h"
 #include "viewer_assets.h"
 #include <mambosim/io/atomic_file.h>
+#include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
 #include <mambosim/metrics/metric_table.h>
@@ -106,14 +107,6 @@ Series ReadNpy(const std::string& path) {
     for (std::size_t c = 0; c < cols; ++c) std::memcpy(&s.columns[c][r], bytes.data() + data + 8 * (r * cols + c), 8);
   if (rows == 0) throw ConfigError(path, 0, "", "no rows");
   return s;
-}
-
-nlohmann::json ReadJson(const std::string& path) {
-  try {
-    return nlohmann::json::parse(ReadInputFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, 0, "", fmt::format("not valid JSON: {}", e.what()));
-  }
 }
 
 /// The columns the page draws, with the significant digits each keeps (position and time finely,
@@ -232,8 +225,11 @@ void View(const std::vector<std::string>& dirs, std::vector<std::string> labels,
   for (const auto& d : dirs) {
     const std::string p = (fs::path(d) / "metrics.json").string();
     if (!fs::exists(fs::symlink_status(p))) throw ConfigError(p, 0, "", fmt::format("no such file (is {} a run directory?)", d));
-    nlohmann::json j = ReadJson(p);
-    if (!j.is_object()) throw ConfigError(p, 0, "", "expected a JSON object");
+    nlohmann::json j = json::ReadFile(p, /*object=*/true);
+    // Checked here, once: RunJson reads them again.
+    for (const char* k : {"scenario", "controller", "status"})
+      if (j.contains(k) && j[k].is_null()) j.erase(k);
+      else json::Value(p, j, k, std::string());
     named.push_back({d, j.value("scenario", std::string("?")), j.value("controller", std::string("?"))});
     metrics.push_back(std::move(j));
   }

@@ -14,6 +14,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/io/number_format.h>
+#include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/sweep/summary.h>
 
@@ -183,16 +184,10 @@ SummaryTable ReadSummaryTable(const std::string& dir) {
   const std::string json_path = (fs::path(dir) / "sweep.json").string();
   SummaryTable t;
   t.path = (fs::path(dir) / "summary.csv").string();
-  nlohmann::json meta;
-  try {
-    meta = nlohmann::json::parse(ReadText(json_path));
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(json_path, 0, "", fmt::format("not valid JSON: {}", e.what()));
-  }
-  if (!meta.is_object()) throw ConfigError(json_path, 0, "", "expected a JSON object (a sweep.json)");
-  t.name = meta.value("name", fs::path(dir).filename().string());
+  const nlohmann::json meta = json::ReadFile(json_path, /*object=*/true);
+  t.name = json::Value(json_path, meta, "name", fs::path(dir).filename().string());
   if (meta.contains("grid_parameters")) {
-    t.grid_parameters = meta["grid_parameters"].get<std::vector<std::string>>();
+    t.grid_parameters = json::Value(json_path, meta, "grid_parameters", std::vector<std::string>());
     t.has_grid_parameters = true;
   }
   const std::string text = ReadText(t.path);

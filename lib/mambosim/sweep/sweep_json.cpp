@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/sweep/summary.h>
 
@@ -19,11 +20,7 @@ constexpr const char* kFormat = "mambosim-sweep 1";
 
 nlohmann::ordered_json ParseSweepJson(const std::string& path) {
   if (!PathPresent(path)) throw ConfigError(path, 0, "", "not a sweep directory (no sweep.json)");
-  try {
-    return nlohmann::ordered_json::parse(ReadInputFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, 0, "", fmt::format("not valid JSON: {}", e.what()));
-  }
+  return json::ReadFile<nlohmann::ordered_json>(path);
 }
 
 bool IsStringArray(const nlohmann::ordered_json& j) {

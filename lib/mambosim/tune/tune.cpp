@@ -21,6 +21,7 @@
 #include <mambosim/io/dir_lock.h>
 #include <mambosim/io/io_error.h>
 #include <mambosim/io/number_format.h>
+#include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
 #include <mambosim/sweep/stats.h>
@@ -474,18 +475,13 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     if (!options.resume)
       throw std::runtime_error(fmt::format("{} already holds tune results; pass --resume to continue that tune, "
                                            "or choose another --out", out.string()));
-    nlohmann::json was;
-    try {
-      was = nlohmann::json::parse(ReadInputFile(json_path));
-    } catch (const nlohmann::json::exception& e) {
-      throw ConfigError(json_path, 0, "", fmt::format("not valid JSON: {}", e.what()));
-    }
-    if (!was.is_object()) throw ConfigError(json_path, 0, "", "expected a JSON object (a tune.json)");
-    if (was.value("fingerprint", "") != fingerprint)
+    const nlohmann::json was = json::ReadFile(json_path, /*object=*/true);
+    const std::string was_fingerprint = json::Value(json_path, was, "fingerprint", std::string("?"));
+    if (was_fingerprint != fingerprint)
       throw std::runtime_error(fmt::format("{} holds a different tune ({}, fingerprint {}; this one is {}): the tune "
                                            "file, its sweep or their configurations changed; choose another --out",
-                                           out.string(), was.value("tune_file", "?"), was.value("fingerprint", "?"),
-                                           fingerprint));
+                                           out.string(), json::Value(json_path, was, "tune_file", std::string("?")),
+                                           was_fingerprint, fingerprint));
     journal = ReadHistory(history_path, spec);
   }
 
