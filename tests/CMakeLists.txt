@@ -94,6 +94,11 @@ foreach(group paths names sizes lock signals stale merge resume io codes lockfil
   set_tests_properties(cli_robustness_${group} PROPERTIES LABELS cli TIMEOUT 120)
 endforeach()
 
+# scripts/build fails when a target fails to compile, whatever binaries are left from before.
+add_test(NAME build_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_script.sh ${PROJECT_SOURCE_DIR}
+                                   ${CMAKE_CURRENT_BINARY_DIR}/build_script)
+set_tests_properties(build_script PROPERTIES LABELS cli TIMEOUT 60)
+
 # Bad input: errors name where they are, nothing half-runs (docs/cli.md "Exit codes").
 mambosim_add_test(test_input_errors SOURCES test_input_errors.cpp DEPS mambosim::sweep LABELS config)
 # yaml-cpp directly: the archive's tree is checked against an independent YAML::Load of every shipped file.
