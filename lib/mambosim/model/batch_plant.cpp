@@ -81,11 +81,12 @@ namespace {
 // code (a branch in it stops GCC vectorising the loop over vehicles).
 // The blocks do not overlap (__restrict) and the coefficients are a local copy: without these GCC
 // cannot prove the stores to dy leave y and the coefficients alone, and does not vectorise.
-template <bool kWithRotors, class C>
+// The first kLanes lanes of the block are computed (fewer than kBlock for a last, short block).
+template <bool kWithRotors, int kLanes, class C>
 void BlockRhs(const C& coefficients, const double (*__restrict y)[kB], const double (*__restrict w_cmd)[kB],
               double (*__restrict dy)[kB]) {
   const C c = coefficients;
-  for (int i = 0; i < kB; ++i) {
+  for (int i = 0; i < kLanes; ++i) {
     double w[4];
     for (int r = 0; r < 4; ++r) w[r] = kWithRotors ? y[kR + r][i] : w_cmd[r][i];
     double t[4];
@@ -130,12 +131,46 @@ void BlockRhs(const C& coefficients, const double (*__restrict y)[kB], const dou
   }
 }
 
+// `substeps` classical RK4 steps of h (the 1-2-2-1 weights, as bench/rk4_floor.cpp) of the first
+// kLanes lanes of y under the held commands.
+template <bool kWithRotors, int kLanes, class C>
+void Rk4Block(const C& c, double (*y)[kB], const double (*w_cmd)[kB], int substeps, double h) {
+  const double half = 0.5 * h, sixth = h / 6.0;
+  alignas(64) double stage[kN][kB], k[kN][kB], k1[kN][kB], k23[kN][kB];
+  for (int s = 0; s < substeps; ++s) {
+    BlockRhs<kWithRotors, kLanes>(c, y, w_cmd, k1);
+    for (int j = 0; j < kN; ++j)
+      for (int l = 0; l < kLanes; ++l) stage[j][l] = y[j][l] + half * k1[j][l];
+    BlockRhs<kWithRotors, kLanes>(c, stage, w_cmd, k23);
+    for (int j = 0; j < kN; ++j)
+      for (int l = 0; l < kLanes; ++l) stage[j][l] = y[j][l] + half * k23[j][l];
+    BlockRhs<kWithRotors, kLanes>(c, stage, w_cmd, k);
+    for (int j = 0; j < kN; ++j)
+      for (int l = 0; l < kLanes; ++l) {
+        stage[j][l] = y[j][l] + h * k[j][l];
+        k23[j][l] += k[j][l];
+      }
+    BlockRhs<kWithRotors, kLanes>(c, stage, w_cmd, k);
+    for (int j = 0; j < kN; ++j)
+      for (int l = 0; l < kLanes; ++l) y[j][l] += sixth * ((k1[j][l] + 2.0 * k23[j][l]) + k[j][l]);
+  }
+}
+
+template <bool kWithRotors, class C>
+void Rk4Lanes(std::size_t m, const C& c, double (*y)[kB], const double (*w_cmd)[kB], int substeps, double h) {
+  // A short block (a small batch, the last of a range) computes 2, 4 or 8 lanes, not 16.
+  if (m <= 2) Rk4Block<kWithRotors, 2>(c, y, w_cmd, substeps, h);
+  else if (m <= 4) Rk4Block<kWithRotors, 4>(c, y, w_cmd, substeps, h);
+  else if (m <= 8) Rk4Block<kWithRotors, 8>(c, y, w_cmd, substeps, h);
+  else Rk4Block<kWithRotors, kB>(c, y, w_cmd, substeps, h);
+}
+
 }  // namespace
 
 void BatchPlant::Rhs(const Coefficients& c, bool with_rotors, const Block& y, const double (&w_cmd)[4][kBlock],
                      Block& dy) {
-  if (with_rotors) BlockRhs<true>(c, y, w_cmd, dy);
-  else BlockRhs<false>(c, y, w_cmd, dy);
+  if (with_rotors) BlockRhs<true, kB>(c, y, w_cmd, dy);
+  else BlockRhs<false, kB>(c, y, w_cmd, dy);
 }
 
 void BatchPlant::Load(std::size_t begin, std::size_t m, Block& y, double (&w_cmd)[4][kBlock]) const {
@@ -163,31 +198,15 @@ std::array<double, BatchPlant::kComponents> BatchPlant::Derivative(std::size_t i
 
 void BatchPlant::Advance(std::size_t begin, std::size_t end, double period, int substeps, const unsigned char* active) {
   MAMBOSIM_CHECK(substeps >= 1 && begin <= end && end <= n_, "BatchPlant::Advance: bad range or substeps");
-  const double h = period / substeps, half = 0.5 * h, sixth = h / 6.0;
-  alignas(64) Block y, stage, k, k1, k23;
+  const double h = period / substeps;
+  alignas(64) Block y;
   alignas(64) double w_cmd[4][kB];
   for (std::size_t b = begin; b < end; b += kB) {
     const std::size_t m = std::min<std::size_t>(kB, end - b);
     if (active && std::none_of(active + b, active + b + m, [](unsigned char a) { return a != 0; })) continue;
     Load(b, m, y, w_cmd);
-    for (int s = 0; s < substeps; ++s) {
-      // Classical RK4 (the 1-2-2-1 weights) under the held command, as bench/rk4_floor.cpp.
-      Rhs(k_, with_rotors_, y, w_cmd, k1);
-      for (int j = 0; j < kN; ++j)
-        for (int l = 0; l < kB; ++l) stage[j][l] = y[j][l] + half * k1[j][l];
-      Rhs(k_, with_rotors_, stage, w_cmd, k23);
-      for (int j = 0; j < kN; ++j)
-        for (int l = 0; l < kB; ++l) stage[j][l] = y[j][l] + half * k23[j][l];
-      Rhs(k_, with_rotors_, stage, w_cmd, k);
-      for (int j = 0; j < kN; ++j)
-        for (int l = 0; l < kB; ++l) {
-          stage[j][l] = y[j][l] + h * k[j][l];
-          k23[j][l] += k[j][l];
-        }
-      Rhs(k_, with_rotors_, stage, w_cmd, k);
-      for (int j = 0; j < kN; ++j)
-        for (int l = 0; l < kB; ++l) y[j][l] += sixth * ((k1[j][l] + 2.0 * k23[j][l]) + k[j][l]);
-    }
+    if (with_rotors_) Rk4Lanes<true>(m, k_, y, w_cmd, substeps, h);
+    else Rk4Lanes<false>(m, k_, y, w_cmd, substeps, h);
     // With the static map the rotor speeds are the held command's (what the engine logs).
     if (!with_rotors_)
       for (int r = 0; r < 4; ++r)

@@ -1,8 +1,8 @@
 // The batched plant (model/batch_plant.h) against the scalar model: its derivative is
 // CalcTimeDerivatives' to round-off at random states and commands (with the motor lag and with
 // the static map, with and without the constant loads), its RK4 step is a scalar RK4 of
-// CalcTimeDerivatives, its error falls as h⁴ (halving the step cuts it ~16×), and vehicles not
-// active are left untouched.
+// CalcTimeDerivatives, its error falls as h⁴ (halving the step cuts it ~16×), vehicles not active
+// are left untouched, and a vehicle's result does not depend on the size of its block.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -212,6 +212,31 @@ TEST(BatchPlant, InactiveVehiclesAndOtherRangesAreLeftAlone) {
     const bool moved = i >= 2 && i < 30 && active[i];
     EXPECT_EQ(plant.Get(i).p_I != x0[i].p_I, moved) << i;
   }
+}
+
+TEST(BatchPlant, AVehicleFliesTheSameInABlockOfAnySize) {
+  // Short blocks compute 2, 4 or 8 lanes instead of 16: a vehicle's result must not depend on how
+  // many it is integrated with (ranges of 1, 3, 7 and all 23 vehicles, bit for bit).
+  const VehicleParams v = Mambo();
+  Random r;
+  const std::size_t n = 23;
+  std::vector<State> x0;
+  std::vector<Vector4d> cmds;
+  for (std::size_t i = 0; i < n; ++i) x0.push_back(r.Any()), cmds.push_back(r.Command());
+  std::vector<std::vector<State>> got;
+  for (const std::size_t width : {std::size_t{1}, std::size_t{3}, std::size_t{7}, n}) {
+    BatchPlant plant(v, {}, n);
+    for (std::size_t i = 0; i < n; ++i) plant.Set(i, x0[i]), plant.Hold(i, cmds[i]);
+    for (std::size_t b = 0; b < n; b += width) plant.Advance(b, std::min(n, b + width), 0.005, 2);
+    got.emplace_back();
+    for (std::size_t i = 0; i < n; ++i) got.back().push_back(plant.Get(i));
+  }
+  for (std::size_t w = 1; w < got.size(); ++w)
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(got[w][i].p_I, got[0][i].p_I) << w << " " << i;
+      EXPECT_EQ(got[w][i].q_IB.coeffs(), got[0][i].q_IB.coeffs()) << w << " " << i;
+      EXPECT_EQ(got[w][i].rotor_speed, got[0][i].rotor_speed) << w << " " << i;
+    }
 }
 
 }  // namespace
