@@ -42,13 +42,14 @@ std::string LoadError(const std::string& library, const std::string& controller 
   return "";
 }
 
-const std::vector<double> kGeometricDefaults = {2.0, 0.9, 20.0, 0.8};
+const std::vector<double> kGeometricDefaults = {2.0, 0.9, 20.0, 0.8, 0.0};
 
 // The geometric controller as each implementation: "c", "cpp" (plugins) or "builtin".
 std::unique_ptr<Controller> MakeGeometric(const std::string& which, const Scenario& s,
                                           const std::vector<double>& gains = kGeometricDefaults) {
   if (which == "builtin")
-    return std::make_unique<example::GeometricScalar>(gains[0], gains[1], gains[2], gains[3], s.model());
+    return std::make_unique<example::GeometricScalar>(gains[0], gains[1], gains[2], gains[3], s.model(), gains[4],
+                                                      s.config().sim.ts);
   const auto type = PluginControllerType::Load(PluginPath("geometric_" + which), "geometric_" + which);
   return type->Make(gains, s.model(), s.config().sim.ts);
 }
@@ -95,12 +96,33 @@ TEST(Plugin, CAndCppPluginsFlyTheBuiltInControllerBitForBit) {
   }
 }
 
+TEST(Plugin, TheAltitudeIntegratorFliesTheHeavierWeakerPlantAndStaysBitForBit) {
+  // GIVEN hardware_like_indoor (a 10 % heavier plant with 10 % weaker rotors than the model: 22 %
+  // more thrust needed) and the geometric controller without and with its altitude integrator
+  const Scenario s = LoadScenarioShipped("hardware_like_indoor");
+  const std::vector<double> with_ki = {2.0, 0.9, 20.0, 0.8, 4.0};
+  const auto rmse = [](const SimResult& r) {
+    double sum = 0.0;
+    for (const Sample& k : r.log) sum += (k.x.p_I - k.ref.p_I).squaredNorm();
+    return std::sqrt(sum / static_cast<double>(r.log.size()));
+  };
+  const SimResult pd = Fly(s, *MakeGeometric("builtin", s));
+  const SimResult pid = Fly(s, *MakeGeometric("builtin", s, with_ki));
+  ASSERT_EQ(pid.status, RunStatus::kCompleted) << pid.message;
+  // THEN the PD sags about 0.22 g / ω_p² ≈ 0.54 m and tracks to a metre; the integrator to 0.1 m
+  // (20 seeds: 1.01 m and 0.0995 m mean)
+  EXPECT_GT(rmse(pd), 0.5);
+  EXPECT_LT(rmse(pid), 0.15);
+  // AND the C and C++ plugins fly the integrator bit for bit as the class built in
+  for (const char* which : {"c", "cpp"}) ExpectSameLog(Fly(s, *MakeGeometric(which, s, with_ki)), pid, which);
+}
+
 TEST(Plugin, GainsReachThePluginAndChangeTheFlight) {
   // GIVEN the C plugin with the default gains and with a slower position loop
   const Scenario s = LoadScenarioShipped("paper_lemniscate");
   const auto a = MakeGeometric("c", s);
-  const auto b = MakeGeometric("c", s, {1.0, 0.9, 20.0, 0.8});
-  const auto b_builtin = MakeGeometric("builtin", s, {1.0, 0.9, 20.0, 0.8});
+  const auto b = MakeGeometric("c", s, {1.0, 0.9, 20.0, 0.8, 0.0});
+  const auto b_builtin = MakeGeometric("builtin", s, {1.0, 0.9, 20.0, 0.8, 0.0});
   const SimResult ra = Fly(s, *a), rb = Fly(s, *b);
   // THEN the flights differ, and the slower one is the built-in's with those gains
   ASSERT_EQ(ra.log.size(), rb.log.size());
@@ -110,7 +132,7 @@ TEST(Plugin, GainsReachThePluginAndChangeTheFlight) {
 
 TEST(Plugin, DeclaredParametersAndVehicleReachCreate) {
   const auto type = PluginControllerType::Load(PluginPath("geometric_c"), "geometric_c");
-  ASSERT_EQ(type->parameters().size(), 4u);
+  ASSERT_EQ(type->parameters().size(), 5u);
   EXPECT_EQ(type->parameters()[0].name, "position_omega");
   EXPECT_EQ(type->parameters()[0].default_value, 2.0);
   EXPECT_EQ(type->parameters()[2].max, 200.0);
@@ -245,7 +267,7 @@ TEST_F(PluginYaml, APluginFileFliesTheBuiltInControllersRunAndRoundTripsThroughR
   EXPECT_EQ(s.config().controller.name, "geometric_c");
   // WHEN it flies THEN it is the built-in class with that gain, bit for bit
   const auto made = s.MakeController();
-  const auto builtin = MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8});
+  const auto builtin = MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8, 0.0});
   ExpectSameLog(Fly(s, *made), Fly(s, *builtin), "the plugin from YAML");
   // AND resolved.yaml names the library by its absolute path and every parameter, and reloads
   const std::string resolved = ResolvedYaml(s.config());
@@ -266,7 +288,7 @@ TEST_F(PluginYaml, OverridesReachTheParametersAsForABuiltIn) {
   const Scenario s = LoadScenario(testing::SourcePath("scenarios/step_x.yaml"), o);
   // THEN the run is the built-in class's with that gain, and the others at their declared defaults
   const auto made = s.MakeController();
-  ExpectSameLog(Fly(s, *made), Fly(s, *MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8})), "--set a plugin gain");
+  ExpectSameLog(Fly(s, *made), Fly(s, *MakeGeometric("builtin", s, {1.5, 0.9, 20.0, 0.8, 0.0})), "--set a plugin gain");
 }
 
 TEST_F(PluginYaml, TheLibraryIsFoundRelativeToTheFileThatNamesIt) {

@@ -182,6 +182,20 @@ class PythonControllerTest(unittest.TestCase):
             self.assertEqual(r.metrics["controller"], "geometric_py")  # Geometric.name
             self.assertIn("type: geometric_py", r.resolved_yaml)
 
+    def test_the_altitude_integrator_is_the_c_plugins_bit_for_bit(self):
+        # GIVEN hardware_like_indoor (a heavier plant, weaker rotors) and the integrator on
+        over = {"duration": 8}
+        rc, text = cli("run", scenario("hardware_like_indoor"), "--controller",
+                       plugin_controller_file(self.dir, {"altitude_ki": 4.0}), "--set", "duration=8",
+                       "--out", os.path.join(self.dir, "ki-c"))
+        self.assertEqual(rc, 0, text)
+        r = mambosim.run(scenario("hardware_like_indoor"), controller=Geometric,
+                         controller_params={"altitude_ki": 4.0}, overrides=over, out=os.path.join(self.dir, "ki-py"))
+        # THEN the Python class and the C plugin write the same time series
+        with open(os.path.join(self.dir, "ki-c", "timeseries.csv"), "rb") as f, \
+                open(os.path.join(r.out, "timeseries.csv"), "rb") as g:
+            self.assertEqual(f.read(), g.read())
+
     def test_parameters_reach_the_factory_and_change_the_flight(self):
         slow = mambosim.run(scenario("paper_lemniscate"), controller=Geometric,
                             controller_params={"position_omega": 1.0}, overrides={"duration": 5})

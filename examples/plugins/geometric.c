@@ -2,7 +2,8 @@
  * "Geometric tracking control of a quadrotor UAV on SE(3)", 2010) as a C plugin: position PD with
  * acceleration feed-forward gives the force f_I; the thrust is its component along -z_B; the
  * attitude error e_R = ½ vee(R_dᵀR − RᵀR_d) with R_d's -z along f_I and x towards the heading;
- * τ = J(−k_R e_R − k_ω ω) + ω × Jω. Frames: I NED, B FRD, thrust along −z_B.
+ * τ = J(−k_R e_R − k_ω ω) + ω × Jω. Frames: I NED, B FRD, thrust along −z_B. Optional (altitude_ki
+ * > 0, off by default): an integrator on the altitude error.
  *
  * The arithmetic is written out scalar by scalar in a fixed order, the same in geometric.cpp and
  * geometric.py, so the three fly bit-identical runs (docs/plugins.md).
@@ -19,6 +20,7 @@ typedef struct geometric {
   double kp, kd; /* 1/s², 1/s: position loop, ω_p² and 2 ζ_p ω_p */
   double kr, kw; /* 1/s², 1/s: attitude loop, ω_a² and 2 ζ_a ω_a */
   double mass, gravity, J[9];
+  double ki, ts, z_int; /* 1/s³, s, m·s: the optional altitude integrator and its state */
 } geometric;
 
 static const mambosim_param kParams[] = {
@@ -26,6 +28,7 @@ static const mambosim_param kParams[] = {
     {"position_zeta", 0.9, 0.1, 5.0},
     {"attitude_omega", 20.0, 1.0, 200.0}, /* rad/s */
     {"attitude_zeta", 0.8, 0.1, 5.0},
+    {"altitude_ki", 0.0, 0.0, 100.0}, /* 1/s³; 0: none, Lee et al.'s controller */
 };
 
 static void* create(const mambosim_create_args* a, char* error, size_t error_size) {
@@ -40,16 +43,18 @@ static void* create(const mambosim_create_args* a, char* error, size_t error_siz
   g->kd = 2.0 * a->params[1] * a->params[0];
   g->kr = a->params[2] * a->params[2];
   g->kw = 2.0 * a->params[3] * a->params[2];
+  g->ki = a->params[4];
+  g->ts = a->control_period;
   g->mass = a->model->mass;
   g->gravity = a->model->gravity;
   for (i = 0; i < 9; ++i) g->J[i] = a->model->inertia[i];
   return g;
 }
 
-static void reset(void* self) { (void)self; /* no state */ }
+static void reset(void* self) { ((geometric*)self)->z_int = 0.0; }
 
 static int step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, size_t error_size) {
-  const geometric* g = (const geometric*)self;
+  geometric* g = (geometric*)self;
   const double* p = in->estimate.p_I;
   const double* v = in->estimate.v_I;
   const double* w = in->estimate.w_B;
@@ -63,6 +68,12 @@ static int step(void* self, const mambosim_step_input* in, mambosim_command* out
   f[0] = g->mass * (r->a_I[0] + g->kp * (r->p_I[0] - p[0]) + g->kd * (r->v_I[0] - v[0]));
   f[1] = g->mass * (r->a_I[1] + g->kp * (r->p_I[1] - p[1]) + g->kd * (r->v_I[1] - v[1]));
   f[2] = g->mass * (r->a_I[2] + g->kp * (r->p_I[2] - p[2]) + g->kd * (r->v_I[2] - v[2]) - g->gravity);
+  /* The altitude integrator, when on: the thrust a heavier plant or weaker rotors need, which the
+   * PD alone gives only by sagging (m g Δ / (m k_p) of the missing fraction Δ). */
+  if (g->ki > 0.0) {
+    g->z_int += g->ts * (r->p_I[2] - p[2]);
+    f[2] += g->mass * (g->ki * g->z_int);
+  }
   /* R_IB of the normalised quaternion, row-major. */
   n = sqrt(in->estimate.q_IB[0] * in->estimate.q_IB[0] + in->estimate.q_IB[1] * in->estimate.q_IB[1] +
            in->estimate.q_IB[2] * in->estimate.q_IB[2] + in->estimate.q_IB[3] * in->estimate.q_IB[3]);

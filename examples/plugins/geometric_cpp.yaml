@@ -9,3 +9,4 @@ params:
   position_zeta: 0.9
   attitude_omega: 20.0  # rad/s
   attitude_zeta: 0.8
+  altitude_ki: 0.0      # 1/s³, the altitude integrator: 0 = none (Lee et al.); 4 on hardware_like

@@ -15,11 +15,13 @@ using mambosim::Vector3d;
 class GeometricScalar final : public mambosim::Controller {
  public:
   GeometricScalar(double position_omega, double position_zeta, double attitude_omega, double attitude_zeta,
-                  const mambosim::VehicleParams& model)
+                  const mambosim::VehicleParams& model, double altitude_ki = 0.0, double control_period = 0.005)
       : kp_(position_omega * position_omega),
         kd_(2.0 * position_zeta * position_omega),
         kr_(attitude_omega * attitude_omega),
         kw_(2.0 * attitude_zeta * attitude_omega),
+        ki_(altitude_ki),
+        ts_(control_period),
         model_(model) {}
 
   mambosim::Wrench Step(double, const mambosim::State& x, const mambosim::FlatOutput& r) override {
@@ -32,6 +34,10 @@ class GeometricScalar final : public mambosim::Controller {
     f[0] = m * f[0];
     f[1] = m * f[1];
     f[2] = m * (f[2] - model_.gravity);
+    if (ki_ > 0.0) {  // the altitude integrator, when on
+      z_int_ += ts_ * (r.p_I[2] - p[2]);
+      f[2] += m * (ki_ * z_int_);
+    }
     const double n_q = std::sqrt(x.q_IB.w() * x.q_IB.w() + x.q_IB.x() * x.q_IB.x() + x.q_IB.y() * x.q_IB.y() +
                                  x.q_IB.z() * x.q_IB.z());
     const double qw = x.q_IB.w() / n_q, qx = x.q_IB.x() / n_q, qy = x.q_IB.y() / n_q, qz = x.q_IB.z() / n_q;
@@ -65,11 +71,13 @@ class GeometricScalar final : public mambosim::Controller {
     return out;
   }
   const mambosim::VehicleParams& model() const override { return model_; }
-  void Reset() override {}
+  void Reset() override { z_int_ = 0.0; }
   std::string Name() const override { return "geometric"; }
 
  private:
   double kp_, kd_, kr_, kw_;  // 1/s², 1/s, 1/s², 1/s
+  double ki_, ts_;             // 1/s³, s: the altitude integrator (0: none)
+  double z_int_ = 0.0;         // m·s
   mambosim::VehicleParams model_;
 };
 

@@ -20,7 +20,7 @@ class Geometric:
     name = "geometric_py"
 
     def __init__(self, model, control_period, position_omega=2.0, position_zeta=0.9,
-                 attitude_omega=20.0, attitude_zeta=0.8):
+                 attitude_omega=20.0, attitude_zeta=0.8, altitude_ki=0.0):
         self.kp = position_omega * position_omega        # 1/s²
         self.kd = 2.0 * position_zeta * position_omega   # 1/s
         self.kr = attitude_omega * attitude_omega        # 1/s²
@@ -28,9 +28,12 @@ class Geometric:
         self.mass = model.mass
         self.gravity = model.gravity
         self.J = [float(v) for v in model.inertia.reshape(9)]  # row-major
+        self.ki = altitude_ki                            # 1/s³: the altitude integrator, 0 = none
+        self.ts = control_period
+        self.z_int = 0.0
 
     def reset(self):
-        pass  # no state
+        self.z_int = 0.0
 
     def step(self, t, estimate, reference):
         p0, p1, p2 = estimate.p_I.tolist()
@@ -45,6 +48,9 @@ class Geometric:
         f0 = m * (ra0 + kp * (rp0 - p0) + kd * (rv0 - v0))
         f1 = m * (ra1 + kp * (rp1 - p1) + kd * (rv1 - v1))
         f2 = m * (ra2 + kp * (rp2 - p2) + kd * (rv2 - v2) - self.gravity)
+        if self.ki > 0.0:  # the altitude integrator, when on
+            self.z_int = self.z_int + self.ts * (rp2 - p2)
+            f2 = f2 + m * (self.ki * self.z_int)
         # R_IB of the normalised quaternion, row-major.
         n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
         qw, qx, qy, qz = qw / n, qx / n, qy / n, qz / n

@@ -24,7 +24,7 @@ class Probe final : public mambosim::Controller {
  public:
   explicit Probe(const mambosim::plugin::Args& a)
       : inner_(a.param("position_omega"), a.param("position_zeta"), a.param("attitude_omega"),
-               a.param("attitude_zeta"), a.model) {
+               a.param("attitude_zeta"), a.model, a.param("altitude_ki"), a.control_period) {
     if (!a.sensors) throw std::invalid_argument("the probe reads the sensors and was given no suite");
     const std::lock_guard<std::mutex> lock(record_mutex);
     suite = *a.sensors;
@@ -51,7 +51,8 @@ std::unique_ptr<mambosim::Controller> MakeProbe(const mambosim::plugin::Args& a)
 const mambosim_param kParams[] = {{"position_omega", 2.0, 0.1, 50.0},
                                   {"position_zeta", 0.9, 0.1, 5.0},
                                   {"attitude_omega", 20.0, 1.0, 200.0},
-                                  {"attitude_zeta", 0.8, 0.1, 5.0}};
+                                  {"attitude_zeta", 0.8, 0.1, 5.0},
+                                  {"altitude_ki", 0.0, 0.0, 100.0}};
 
 }  // namespace
 
