@@ -7,13 +7,16 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <mambosim/io/dir_lock.h>
 #include <mambosim/io/io_error.h>
+#include <mambosim/io/timeseries.h>
 
 namespace mambosim {
 namespace fs = std::filesystem;
@@ -75,7 +78,13 @@ RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutp
 }
 
 // The files of a run's output set; metrics.json first: it is written last and marks a complete set.
-constexpr const char* kOutputSet[] = {"metrics.json", "timeseries.csv", "timeseries.npy", "resolved.yaml"};
+// The time series is any of the format table's files (io/timeseries.h).
+std::vector<std::string> OutputSet() {
+  std::vector<std::string> names{"metrics.json"};
+  for (const TimeseriesFormatDef& f : TimeseriesFormats()) names.emplace_back(f.file_name);
+  names.emplace_back("resolved.yaml");
+  return names;
+}
 
 // Removes the files of an earlier run in `dir`. metrics.json goes first, so a failure part-way
 // never leaves new files beside a stale one. The others go too, so that every new file is renamed
@@ -83,7 +92,7 @@ constexpr const char* kOutputSet[] = {"metrics.json", "timeseries.csv", "timeser
 // allocated at once (auto_da_alloc), which made the close and rename of a 4 MB timeseries.csv
 // cost ~3 ms.
 void StartOutputs(const std::string& dir) {
-  for (const char* name : kOutputSet) {
+  for (const std::string& name : OutputSet()) {
     std::error_code ec;
     fs::remove(fs::path(dir) / name, ec);
     if (ec) throw IoError(fmt::format("cannot replace {}: {}", (fs::path(dir) / name).string(), ec.message()), ec.value());
@@ -100,7 +109,7 @@ void CompleteOutputs(const std::string& dir, const std::function<void()>& commit
     WriteFileAtomic((fs::path(dir) / "resolved.yaml").string(), ResolvedYaml(config));
     WriteFileAtomic((fs::path(dir) / "metrics.json").string(), MetricsJson(report));
   } catch (...) {
-    for (const char* name : kOutputSet) {
+    for (const std::string& name : OutputSet()) {
       std::error_code ignored;  // best effort: the first failure is the one reported
       fs::remove(fs::path(dir) / name, ignored);
     }
