@@ -12,6 +12,7 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -48,25 +49,26 @@ Scenario Load(const std::string& path, const std::string& controller, const std:
   return LoadScenario(path, o);
 }
 
-// Runs `work` (C++ only: it must not touch Python objects) with the GIL released, and stops it on
-// Ctrl-C as the CLI's SIGINT does. Python's own SIGINT handler only records the signal; its
-// KeyboardInterrupt is raised when the main thread next runs Python code, which a long run or
-// sweep would reach only at its end. So on the main thread the work goes to a thread of its own
-// while this one checks for signals (PyErr_CheckSignals) every kSignalPoll: on an exception there
-// (KeyboardInterrupt, or whatever a Python handler raised) the work is cancelled, waited for (a
-// sweep syncs its journal and stays resumable; a run removes its temporaries) and the exception
-// is raised. Cancelling sets the process's interrupt flag (io/io_error.h), as SIGINT does in the
-// CLI; a cancellation token per call would replace it (and would spare other threads' runs).
+// Runs `work(token)` (C++ only: it must not touch Python objects) with the GIL released, and
+// stops it on Ctrl-C as the CLI's SIGINT does. Python's own SIGINT handler only records the
+// signal; its KeyboardInterrupt is raised when the main thread next runs Python code, which a
+// long run or sweep would reach only at its end. So on the main thread the work goes to a thread
+// of its own while this one checks for signals (PyErr_CheckSignals) every kSignalPoll: on an
+// exception there (KeyboardInterrupt, or whatever a Python handler raised) this call's own
+// cancellation token is cancelled, the work waited for (a sweep syncs its journal and stays
+// resumable; a run removes its temporaries) and the exception raised. Other threads' runs, with
+// tokens of their own, fly on.
 template <typename Work>
-auto Interruptible(Work work) -> decltype(work()) {
-  using Result = decltype(work());
+auto Interruptible(Work work) -> decltype(work(std::declval<const CancellationToken*>())) {
+  using Result = decltype(work(std::declval<const CancellationToken*>()));
+  CancellationToken token;
   const py::object threading = py::module_::import("threading");
   if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) {
     py::gil_scoped_release release;  // no signal is handled on this thread: run it here
-    return work();
+    return work(&token);
   }
   constexpr auto kSignalPoll = std::chrono::milliseconds(50);
-  std::packaged_task<Result()> task(std::move(work));
+  std::packaged_task<Result()> task([&work, &token] { return work(&token); });
   std::future<Result> done = task.get_future();
   std::thread worker;
   {
@@ -83,9 +85,8 @@ auto Interruptible(Work work) -> decltype(work()) {
     if (PyErr_CheckSignals() != 0) {
       {
         py::gil_scoped_release release;
-        SetPendingInterrupt(SIGINT);  // the run's next control step, a sweep's next run, stops
+        token.cancel(SIGINT);  // the run's next control step, a sweep's next run, stops
         worker.join();
-        SetPendingInterrupt(0);
       }
       try {
         done.get();  // the work's own end (Interrupted, or it had just finished): superseded
@@ -143,9 +144,9 @@ py::dict Run(const Scenario& scenario, const std::string& out) {
   std::string csv, metrics_json;
   RunStatus status;
   std::string message;
-  Interruptible([&] {
+  Interruptible([&](const CancellationToken* cancel) {
     if (!out.empty()) {
-      const RunResult r = RunToDirectory(out, scenario);
+      const RunResult r = RunToDirectory(out, scenario, true, cancel);
       // An npy run's doubles are read back from its timeseries.npy by the Python side.
       if (config.output.format == TimeseriesFormat::kCsv) csv = ReadInputFile(out + "/timeseries.csv");
       metrics_json = MetricsJson(r.report);
@@ -158,7 +159,7 @@ py::dict Run(const Scenario& scenario, const std::string& out) {
       SampleOutput sample_output;
       sample_output.keep_log = false;
       sample_output.sink = [&csv_formatter](const Sample& s) { csv_formatter.Add(s); };
-      const RunResult r = RunScenario(scenario, sample_output);
+      const RunResult r = RunScenario(scenario, sample_output, nullptr, cancel);
       csv_formatter.Finish();
       metrics_json = MetricsJson(r.report);
       status = r.report.status;
@@ -203,7 +204,10 @@ py::dict Sweep(const std::string& path, const std::string& out, int jobs, const 
   o.save_runs = save_runs;
   o.progress = progress;
   o.search_dirs = SearchDirs();
-  const SweepOutcome r = Interruptible([&] { return RunSweep(spec, o); });
+  const SweepOutcome r = Interruptible([&](const CancellationToken* cancel) {
+    o.cancel = cancel;
+    return RunSweep(spec, o);
+  });
   return SweepOutcomeDict(spec.name, r);
 }
 
@@ -233,8 +237,7 @@ PYBIND11_MODULE(_mambosim, m) {
       const py::object error = type(e.what(), e.file(), e.line(), e.key());
       PyErr_SetObject(type.ptr(), error.ptr());
     } catch (const Interrupted& e) {
-      // Work stopped by a Ctrl-C handled on the main thread (Interruptible) while this thread's
-      // run or sweep was flying: interrupted as well, as the CLI's runs are.
+      // Work stopped by its cancellation token (Interruptible, on a Ctrl-C).
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });

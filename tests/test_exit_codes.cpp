@@ -70,9 +70,9 @@ TEST(ExitForException, EveryOtherKindHasItsOwnCode) {
 
 TEST(ExitForException, AfterASignalEveryFailureIsTheInterruption) {
   // A read cut short with EINTR after SIGINT surfaces as some other error: it is reported as 130.
-  SetPendingInterrupt(SIGINT);
+  Interrupts().cancel(SIGINT);
   const Ending e = EndingOf([] { throw std::logic_error("a read returned EINTR"); });
-  SetPendingInterrupt(0);
+  Interrupts().Reset();
   ExpectEnding(e, kExitInterruptedBase + SIGINT, "interrupted (signal 2)");
 }
 

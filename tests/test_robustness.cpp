@@ -4,10 +4,12 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -209,29 +211,78 @@ TEST_F(LockTest, StaleTemporariesOfDeadProcessesAreRemoved) {
   EXPECT_TRUE(fs::exists(users_dead));
 }
 
-class InterruptTest : public testing::TempDirTest {
- protected:
-  void TearDown() override {
-    SetPendingInterrupt(0);
-    TempDirTest::TearDown();
-  }
-};
+using InterruptTest = testing::TempDirTest;
 
 TEST_F(InterruptTest, InterruptedRunLeavesNoFilesAndNoResult) {
   const ScenarioConfig c = LoadShipped("hover", "pid", {"duration=1"});
   const std::string dir = (dir_ / "run").string();
-  SetPendingInterrupt(SIGTERM);
+  CancellationToken token;
+  token.cancel(SIGTERM);
   try {
-    RunToDirectory(dir, c);
+    RunToDirectory(dir, c, true, &token);
     ADD_FAILURE() << "an interrupted run completed";
   } catch (const Interrupted& e) {
     EXPECT_EQ(e.signal(), SIGTERM);
   }
   EXPECT_TRUE(fs::is_empty(dir)) << "files left: " << fs::directory_iterator(dir)->path();
   // A sweep's run is not turned into a row: the interruption goes through.
-  EXPECT_THROW(ExecuteRun(testing::SourcePath("scenarios/hover.yaml"), {}), Interrupted);
-  SetPendingInterrupt(0);
+  EXPECT_THROW(ExecuteRun(testing::SourcePath("scenarios/hover.yaml"), {}, "", nullptr, &token), Interrupted);
+  // Only the work given the token stops: without it, or after Reset, the run flies.
   EXPECT_EQ(RunToDirectory(dir, c).report.status, RunStatus::kCompleted);
+  token.Reset();
+  EXPECT_EQ(RunToDirectory(dir, c, true, &token).report.status, RunStatus::kCompleted);
+}
+
+TEST_F(InterruptTest, TwoSweepsInOneProcessAreCancelledIndependently) {
+  // Each sweep has its own token: cancelling one stops it (its journal stays resumable) and
+  // leaves the other flying to its end. With one process-wide interrupt flag (before the token)
+  // the first cancel stopped both.
+  const fs::path file = dir_ / "s.yaml";
+  std::ofstream(file) << "scenario: " << testing::SourcePath("scenarios/hover.yaml")
+                      << "\ncontroller: pid\noverrides: {duration: 0.5, output.decimation: 50}\n"
+                      << "random: {samples: 400, seed: 1, parameters: {vehicle.mass: {scale: {normal: [1, 0.01]}}}}\n";
+  const SweepSpec spec = LoadSweep(file.string());
+  auto options = [&](const char* out, const CancellationToken* token) {
+    SweepOptions o;
+    o.jobs = 1;
+    o.out_dir = (dir_ / out).string();
+    o.progress = false;
+    o.search_dirs = {MAMBOSIM_SOURCE_DIR};
+    o.cancel = token;
+    return o;
+  };
+  CancellationToken a_token, b_token;
+  bool a_interrupted = false;
+  int a_signal = 0;
+  std::thread a([&] {
+    try {
+      RunSweep(spec, options("a", &a_token));
+    } catch (const Interrupted& e) {
+      a_interrupted = true;
+      a_signal = e.signal();
+    }
+  });
+  // B runs while A is cancelled, on its own token (never cancelled); A is cancelled once it has
+  // started flying (its journal has its header), long before its 400 runs could end.
+  SweepOutcome b;
+  std::thread bt([&] { b = RunSweep(spec, options("b", &b_token)); });
+  while (!fs::exists(dir_ / "a" / "journal.csv")) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  a_token.cancel(SIGTERM);
+  a.join();
+  bt.join();
+  EXPECT_TRUE(a_interrupted);
+  EXPECT_EQ(a_signal, SIGTERM);
+  EXPECT_FALSE(b_token.cancelled());
+  EXPECT_EQ(b.ran, 400);
+  EXPECT_TRUE(b.AllCompleted());
+  // A resumes from its journal to the same summary as B's.
+  SweepOptions resume = options("a", nullptr);
+  resume.resume = true;
+  const SweepOutcome a_done = RunSweep(spec, resume);
+  EXPECT_GT(a_done.skipped + a_done.ran, 0);
+  EXPECT_EQ(a_done.skipped + a_done.ran, 400);
+  EXPECT_LT(a_done.skipped, 400);
+  EXPECT_EQ(testing::ReadFile(dir_ / "a" / "summary.csv"), testing::ReadFile(dir_ / "b" / "summary.csv"));
 }
 
 TEST_F(InterruptTest, UnwritableRunOutputsAreIoErrorRows) {

@@ -93,7 +93,7 @@ void WriteReference(const Scenario& scenario, const std::string& out_dir) {
     put(f.yaw, ',');
     put(f.yaw_rate, '\n');
     if (csv.size() >= 65536) {
-      ThrowIfInterrupted();
+      Interrupts().ThrowIfCancelled();
       file.Write(csv);
       csv.clear();
     }

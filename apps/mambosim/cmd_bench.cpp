@@ -55,10 +55,10 @@ BenchResult BenchOne(const std::string& scenario, const LoadOptions& lo, int rep
   b.scenario = config.name;
   b.controller = config.controller.name;
   b.repeats = repeats;
-  for (int i = 0; i < warmup; ++i) RunScenario(*loaded);
+  for (int i = 0; i < warmup; ++i) RunScenario(*loaded, {}, nullptr, &Interrupts());
   const fs::path out = tmp / fmt::format("{}-{}", config.name, config.controller.name);
   for (int i = 0; i < repeats; ++i) {
-    const RunResult r = RunScenario(*loaded);
+    const RunResult r = RunScenario(*loaded, {}, nullptr, &Interrupts());
     sim.push_back(r.report.wall_time);
     const auto t0 = Clock::now();
     WriteRunOutputs(out.string(), config, r);
@@ -75,7 +75,7 @@ BenchResult BenchOne(const std::string& scenario, const LoadOptions& lo, int rep
   std::vector<double> streamed;
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = Clock::now();
-    RunToDirectory(out.string(), *loaded);
+    RunToDirectory(out.string(), *loaded, true, &Interrupts());
     streamed.push_back(Seconds(t0, Clock::now()));
   }
   b.streamed = Summarize(streamed);

@@ -160,7 +160,7 @@ void AddRunCommands(CLI::App& app) {
     const std::string out = run_args->out.empty()
                                 ? (fs::path("runs") / fmt::format("{}-{}", config.name, config.controller.name)).string()
                                 : run_args->out;
-    const RunResult result = RunToDirectory(out, scenario);
+    const RunResult result = RunToDirectory(out, scenario, true, &Interrupts());
     if (!run_args->quiet) PrintSummary(result.report, out);
     ExitCode() = RanToEnd(result.report.status) ? kExitOk : kExitRunFailed;
   });

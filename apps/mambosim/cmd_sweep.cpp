@@ -185,6 +185,7 @@ void AddSweepCommands(CLI::App& app) {
     o.save_runs = sa->save_runs;
     o.progress = !sa->quiet;
     o.search_dirs = SearchDirs();
+    o.cancel = &Interrupts();
     if (!sa->shard.empty()) o.shard = ParseShard(sa->shard);
     if (sa->dry_run) {
       CheckSweepParameters(spec, o.search_dirs);
@@ -309,7 +310,7 @@ void AddSweepCommands(CLI::App& app) {
     // A bad baseline is bad input (exit 2) found before anything runs, not a regression.
     for (const auto& c : cases) CheckBaselineCase(c, search_dirs);
     std::vector<RunOutcome> outcomes(cases.size());
-    ParallelFor(cases.size(), ra->jobs, [&](std::size_t i) { outcomes[i] = RunBaselineCase(cases[i], search_dirs); });
+    ParallelFor(cases.size(), ra->jobs, [&](std::size_t i) { outcomes[i] = RunBaselineCase(cases[i], search_dirs, &Interrupts()); });
     std::vector<CaseCheck> checks;
     for (std::size_t i = 0; i < cases.size(); ++i) checks.push_back(CheckBaseline(cases[i], outcomes[i]));
     PrintRegressTable(cases, checks, ra->update);

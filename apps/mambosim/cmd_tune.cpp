@@ -45,6 +45,7 @@ void AddTuneCommands(CLI::App& app) {
     o.resume = ta->resume;
     o.progress = !ta->quiet;
     o.search_dirs = SearchDirs();
+    o.cancel = &Interrupts();
     o.out_dir = !ta->out.empty() ? ta->out : (fs::path("tunes") / spec.name).string();
     const TuneOutcome r = RunTune(spec, o);
     const TuneEvaluation& best = r.history[r.best];

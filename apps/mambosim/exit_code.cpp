@@ -20,8 +20,17 @@ int InterruptedExit(int signal) {
   return kExitInterruptedBase + signal;
 }
 
+}  // namespace
+
+CancellationToken& Interrupts() {
+  static CancellationToken token;
+  return token;
+}
+
+namespace {
+
 int Failed(const char* kind, const char* what, int code) {
-  if (const int signal = PendingInterrupt(); signal != 0) return InterruptedExit(signal);
+  if (const int signal = Interrupts().signal(); signal != 0) return InterruptedExit(signal);
   PrintDiagnostic("mambosim: {}{}\n", kind, what);
   return code;
 }

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   app::AddBenchCommands(app);
   app::AddViewCommands(app);
   app::AddLogCommands(app);
-  InstallInterruptHandlers();
+  InstallInterruptHandlers(app::Interrupts());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

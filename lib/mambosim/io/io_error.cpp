@@ -18,11 +18,13 @@ ConfigError::ConfigError(std::string file, int line, std::string key, const std:
 
 namespace {
 
-// Lock-free, so setting it from a signal handler is async-signal-safe.
-std::atomic<int> g_pending{0};
-static_assert(std::atomic<int>::is_always_lock_free);
+// The token the handlers cancel: set once, before they are installed; read only by them.
+std::atomic<CancellationToken*> g_handled_token{nullptr};
+static_assert(std::atomic<CancellationToken*>::is_always_lock_free);
 
-void RecordSignal(int signal) { g_pending.store(signal, std::memory_order_relaxed); }
+void RecordSignal(int signal) {
+  if (CancellationToken* t = g_handled_token.load(std::memory_order_relaxed)) t->cancel(signal);
+}
 
 }  // namespace
 
@@ -31,7 +33,8 @@ void ThrowIoError(const std::string& what, const std::string& path) {
   throw IoError(fmt::format("{} {}: {}", what, path, std::strerror(err)), err);
 }
 
-void InstallInterruptHandlers() {
+void InstallInterruptHandlers(CancellationToken& token) {
+  g_handled_token.store(&token, std::memory_order_relaxed);
   struct sigaction sa {};
   sa.sa_handler = RecordSignal;
   sigemptyset(&sa.sa_mask);
@@ -42,9 +45,5 @@ void InstallInterruptHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
-
-int PendingInterrupt() { return g_pending.load(std::memory_order_relaxed); }
-
-void SetPendingInterrupt(int signal) { g_pending.store(signal, std::memory_order_relaxed); }
 
 }  // namespace mambosim

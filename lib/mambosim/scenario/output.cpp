@@ -50,14 +50,14 @@ namespace {
 
 // Flies `scenario` with `controller`, made for this run (Scenario::MakeController).
 RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutput& output,
-              const ReferenceSamples* samples = nullptr) {
+              const ReferenceSamples* samples, const CancellationToken* cancel) {
   const ScenarioConfig& config = scenario.config();
   RunResult r;
   MetricsAccumulator metrics(config.metrics);
   SampleOutput measured;
   measured.keep_log = output.keep_log;
   measured.sink = [&](const Sample& s) {
-    ThrowIfInterrupted();  // SIGINT/SIGTERM: unwind, the temporaries' owners remove them
+    ThrowIfCancelled(cancel);  // unwind: the temporaries' owners remove them
     metrics.Add(s);
     if (output.sink) output.sink(s);
   };
@@ -126,16 +126,19 @@ ColumnGroups OutputColumns(const ScenarioConfig& config) {
   return g;
 }
 
-RunResult RunScenario(const Scenario& scenario, const SampleOutput& output, const ReferenceSamples* samples) {
+RunResult RunScenario(const Scenario& scenario, const SampleOutput& output, const ReferenceSamples* samples,
+                      const CancellationToken* cancel) {
   const std::unique_ptr<Controller> controller = scenario.MakeController();
-  return Fly(scenario, *controller, output, samples);
+  return Fly(scenario, *controller, output, samples, cancel);
 }
 
-RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output, const ReferenceSamples* samples) {
-  return RunScenario(Scenario(config), output, samples);
+RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output, const ReferenceSamples* samples,
+                      const CancellationToken* cancel) {
+  return RunScenario(Scenario(config), output, samples, cancel);
 }
 
-RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries) {
+RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries,
+                         const CancellationToken* cancel) {
   const ScenarioConfig& config = scenario.config();
   const std::unique_ptr<Controller> controller = scenario.MakeController();
   const DirectoryLock lock(dir);
@@ -149,13 +152,14 @@ RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool 
                 config.output.format, OutputColumns(config));
     output.sink = [&csv](const Sample& s) { csv->Add(s); };
   }
-  RunResult r = Fly(scenario, *controller, output);
+  RunResult r = Fly(scenario, *controller, output, nullptr, cancel);
   CompleteOutputs(dir, [&csv] { if (csv) csv->Commit(); }, config, r.report);
   return r;
 }
 
-RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries) {
-  return RunToDirectory(dir, Scenario(config), write_timeseries);
+RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries,
+                         const CancellationToken* cancel) {
+  return RunToDirectory(dir, Scenario(config), write_timeseries, cancel);
 }
 
 void WriteRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <mambosim/io/atomic_file.h>
+#include <mambosim/io/io_error.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/sim/timeseries.h>
 #include <mambosim/metrics/metric_table.h>
@@ -46,22 +47,26 @@ struct RunResult {
   SimResult sim;
 };
 /// `samples`: the reference's samples, shared by a sweep's runs (ScenarioLoader::ReferenceSamplesFor).
+/// `cancel`, if given, is checked at every sample: once cancelled, the run stops with Interrupted.
 RunResult RunScenario(const Scenario& scenario, const SampleOutput& output = {},
-                      const ReferenceSamples* samples = nullptr);
+                      const ReferenceSamples* samples = nullptr, const CancellationToken* cancel = nullptr);
 /// Validates and builds the configuration (Scenario: as LoadScenario would; ConfigError if it is
 /// invalid), then flies it: for a configuration edited in code.
 RunResult RunScenario(const ScenarioConfig& config, const SampleOutput& output = {},
-                      const ReferenceSamples* samples = nullptr);
+                      const ReferenceSamples* samples = nullptr, const CancellationToken* cancel = nullptr);
 
 /// What `mambosim run` does: make the controller (a configuration it rejects writes nothing), fly
 /// streaming timeseries.csv into `dir` as the samples come (no log is kept), then write
 /// resolved.yaml and metrics.json. The files are the same, byte for byte, as RunScenario followed
 /// by WriteRunOutputs, without holding the 2 MB log of a 25 s run in memory. The directory is
-/// locked meanwhile (DirectoryLock: a second writer is refused with an IoError), and a pending
-/// SIGINT/SIGTERM stops the flight at the next sample with Interrupted, leaving no temporary.
-RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries = true);
+/// locked meanwhile (DirectoryLock: a second writer is refused with an IoError), and a cancelled
+/// `cancel` (the CLI's on SIGINT/SIGTERM) stops the flight at the next sample with Interrupted,
+/// leaving no temporary.
+RunResult RunToDirectory(const std::string& dir, const Scenario& scenario, bool write_timeseries = true,
+                         const CancellationToken* cancel = nullptr);
 /// Builds the configuration (Scenario), then RunToDirectory.
-RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries = true);
+RunResult RunToDirectory(const std::string& dir, const ScenarioConfig& config, bool write_timeseries = true,
+                         const CancellationToken* cancel = nullptr);
 
 /// Write timeseries.csv, metrics.json and resolved.yaml into `dir` (created if needed), each
 /// atomically; metrics.json last, so its presence means the set is complete.

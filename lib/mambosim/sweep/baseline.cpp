@@ -144,12 +144,13 @@ void CheckBaselineCase(const BaselineCase& c, const std::vector<std::string>& se
   }
 }
 
-RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs) {
+RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs,
+                           const CancellationToken* cancel) {
   LoadOptions lo;
   lo.controller = c.controller;
   lo.overrides = c.overrides;
   lo.search_dirs = search_dirs;
-  return ExecuteRun(c.scenario, lo);
+  return ExecuteRun(c.scenario, lo, "", nullptr, cancel);
 }
 
 namespace {

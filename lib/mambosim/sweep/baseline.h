@@ -69,8 +69,10 @@ struct CaseCheck {
 /// Compare a case's run against its stored values.
 CaseCheck CheckBaseline(const BaselineCase& c, const RunOutcome& outcome);
 
-/// Run a case (LoadOptions from the case; `search_dirs` for --controller NAME).
-RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs);
+/// Run a case (LoadOptions from the case; `search_dirs` for --controller NAME); a cancelled
+/// `cancel` stops it with Interrupted.
+RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs,
+                           const CancellationToken* cancel = nullptr);
 
 /// `text` (the baseline file) with each metric's value replaced by the run's, everything else
 /// (comments, tolerances, layout) kept. A missing value key is inserted.

@@ -154,12 +154,13 @@ SweepOutcome RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     ParallelFor(
         pending.size(), options.jobs,
         [&](std::size_t i) {
-          ThrowIfInterrupted();  // SIGINT/SIGTERM: no new runs; the runs in flight stop too
+          ThrowIfCancelled(options.cancel);  // no new runs; the runs in flight stop too
           const SweepRun& run = *pending[i];
           const std::string save_dir =
               options.save_runs ? (out / "runs" / fmt::format("{:0{}}", run.id, width)).string() : std::string();
           const RunOutcome outcome =
-              ExecuteRun(spec.scenario, RunLoadOptions(spec, params, run, options.search_dirs), save_dir, &loader);
+              ExecuteRun(spec.scenario, RunLoadOptions(spec, params, run, options.search_dirs), save_dir, &loader,
+                         options.cancel);
           const std::string wall = outcome.has_report ? FormatNumber(outcome.report.wall_time) : "";
           journal.Append(SummaryRow(run.id, run.values, outcome, estimation) + "," + wall + "\n");
           if (!RanToEnd(outcome.status)) ++failed;

@@ -29,6 +29,7 @@ struct SweepOptions {
   bool save_runs = false;               // write out_dir/runs/<id>/ for every run
   bool progress = true;                 // progress on stderr (a bar on a TTY, else lines)
   std::vector<std::string> search_dirs; // for --controller NAME (LoadOptions::search_dirs)
+  const CancellationToken* cancel = nullptr;  // once cancelled: no new runs, the runs in flight stop
 };
 
 /// Run (the shard of) a sweep into options.out_dir. Checks the parameters first

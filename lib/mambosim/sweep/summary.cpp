@@ -13,7 +13,7 @@
 namespace mambosim {
 
 RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, const std::string& save_dir,
-                      const ScenarioLoader* loader) {
+                      const ScenarioLoader* loader, const CancellationToken* cancel) {
   RunOutcome o;
   std::optional<Scenario> loaded;
   try {
@@ -35,7 +35,7 @@ RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, c
     output.keep_log = !save_dir.empty();
     // A sweep's runs over one reference share its samples (the loader's), as they share its parse.
     const std::shared_ptr<const ReferenceSamples> samples = loader ? loader->ReferenceSamplesFor(*loaded) : nullptr;
-    const RunResult result = RunScenario(*loaded, output, samples.get());
+    const RunResult result = RunScenario(*loaded, output, samples.get(), cancel);
     o.report = result.report;
     o.has_report = true;
     o.status = ToString(result.report.status);

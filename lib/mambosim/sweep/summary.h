@@ -29,12 +29,12 @@ struct RunOutcome {
   RunReport report;
 };
 
-/// Load `scenario` with `options` and fly it; every exception but Interrupted (re-thrown: an
-/// interrupted run has no result) becomes a status. Outputs go to `save_dir` when it is not
+/// Load `scenario` with `options` and fly it; every exception but Interrupted (re-thrown: a run
+/// stopped by `cancel` has no result) becomes a status. Outputs go to `save_dir` when it is not
 /// empty. With a `loader` the configuration comes from its cache (the same result as
 /// LoadScenario; a sweep shares one loader among its runs).
 RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, const std::string& save_dir = "",
-                      const ScenarioLoader* loader = nullptr);
+                      const ScenarioLoader* loader = nullptr, const CancellationToken* cancel = nullptr);
 
 /// Shortest round-trip form (fmt "{}"); integers without a decimal point; "" when not finite.
 std::string FormatNumber(double v, bool integer = false);

@@ -543,6 +543,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
       so.resume = true;  // an evaluation cut short by an interruption continues where it stopped
       so.progress = false;
       so.search_dirs = options.search_dirs;
+      so.cancel = options.cancel;
       RunSweep(CandidateSweep(spec, values, fmt::format("{}_eval_{:0{}}", spec.name, e.index, width)), so);
       e.value = EvaluateObjective(spec.objective, ReadRunScores(so.out_dir, spec.objective.metric));
     }
@@ -625,6 +626,7 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
     so.resume = true;
     so.progress = false;
     so.search_dirs = options.search_dirs;
+    so.cancel = options.cancel;
     sweep = RunSweep(s, so);
     return EvaluateObjective(spec.objective, ReadRunScores(so.out_dir, spec.objective.metric));
   };

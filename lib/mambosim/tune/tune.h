@@ -96,6 +96,7 @@ struct TuneOptions {
   bool resume = false;                  // replay the evaluations in out_dir's history.csv
   bool progress = true;                 // one line per evaluation on stderr
   std::vector<std::string> search_dirs;
+  const CancellationToken* cancel = nullptr;  // passed to every evaluation's sweep
 };
 
 struct TuneEvaluation {
@@ -117,7 +118,7 @@ struct TuneOutcome {
 /// not evaluated before; a revisited point takes the earlier result),
 /// history.csv, tune.json, best.yaml, held_out_initial/ and held_out_best/ (sweep directories on
 /// the held-out samples). Throws std::runtime_error if out_dir holds another tune, or holds results
-/// without --resume; Interrupted on SIGINT/SIGTERM (finished evaluations are kept).
+/// without --resume; Interrupted once options.cancel is cancelled (finished evaluations are kept).
 TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options);
 
 }  // namespace mambosim
