@@ -20,6 +20,7 @@
 #include <mambosim/control/command.h>
 #include <mambosim/control/plugin_loader.h>
 #include <mambosim/control/registry.h>
+#include <mambosim/io/text_file.h>
 #include <mambosim/scenario/config.h>
 #include <mambosim/scenario/output.h>
 #include "test_helpers.h"
@@ -222,7 +223,10 @@ TEST(Plugin, MisbehavingStepsEndTheRunWithAStatusAndTheirMessage) {
   };
   for (const Case& c : {Case{"hostile_nan", "hostile", "non-finite controller output"},
                         Case{"hostile_error", "hostile", "attitude estimate diverged at t = 0.500 s"},
-                        Case{"hostile_throwing", "throwing", "matrix not positive definite in the observer update"}}) {
+                        Case{"hostile_throwing", "throwing", "matrix not positive definite in the observer update"},
+                        // Bytes that are not UTF-8 and an escape sequence are shown as \xNN: metrics.json
+                        // holds only UTF-8 (nlohmann threw type_error 316 and `run` lost its outputs).
+                        Case{"hostile_bytes", "hostile", "bad \\xFF\\xFE bytes \\x1B[31mred\\x1B[0m"}}) {
     // GIVEN a plugin that misbehaves from t = 0.5 s WHEN it flies
     const auto type = PluginControllerType::Load(PluginPath(c.library), c.controller);
     const auto controller = type->Make(std::vector<double>(type->parameters().size(), 1.0), s.model(), 0.005);
@@ -231,6 +235,7 @@ TEST(Plugin, MisbehavingStepsEndTheRunWithAStatusAndTheirMessage) {
     EXPECT_EQ(r.status, RunStatus::kControllerFailed) << c.library;
     EXPECT_NE(r.message.find(c.message), std::string::npos) << c.library << ": " << r.message;
     EXPECT_NE(r.message.find("t = 0.5000 s"), std::string::npos) << r.message;
+    EXPECT_EQ(Utf8Problem(r.message), "") << r.message;
     EXPECT_EQ(r.log.size(), 100u) << c.library;  // 0 … 0.495 s
   }
   // AND a well-behaved plugin of the same source flies to the end

@@ -61,6 +61,12 @@ static int step(void* self, const mambosim_step_input* in, mambosim_command* out
     return 1;
   }
 #endif
+#ifdef HOSTILE_BYTES
+  if (in->t >= 0.5) { /* not UTF-8, and a terminal escape sequence */
+    snprintf(error, error_size, "bad \xff\xfe bytes \x1b[31mred\x1b[0m");
+    return 1;
+  }
+#endif
   (void)in;
   return 0;
 }

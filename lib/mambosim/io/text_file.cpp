@@ -107,12 +107,13 @@ std::string Utf8Problem(std::string_view text) {
                      static_cast<unsigned char>(text[at]), at + 1);
 }
 
-std::string Printable(std::string_view text) {
+std::string Printable(std::string_view text, bool keep_lines) {
   std::string out;
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = SequenceLength(text, i);
     const auto c = static_cast<unsigned char>(text[i]);
-    if (n == 0 || (n == 1 && (c < 0x20 || c == 0x7F))) {
+    const bool line = keep_lines && (c == '\n' || c == '\t');
+    if (n == 0 || (n == 1 && (c < 0x20 || c == 0x7F) && !line)) {
       out += fmt::format("\\x{:02X}", c);
       ++i;
     } else {

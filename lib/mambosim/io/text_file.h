@@ -30,6 +30,7 @@ std::size_t InvalidUtf8Offset(std::string_view text);
 std::string Utf8Problem(std::string_view text);
 
 /// `text` with every byte that is not printable ASCII or valid UTF-8 shown as \xNN, for messages.
-std::string Printable(std::string_view text);
+/// With `keep_lines`, line breaks and tabs stay (a Python traceback's lines).
+std::string Printable(std::string_view text, bool keep_lines = false);
 
 }  // namespace mambosim

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <mambosim/io/text_file.h>
 #include <mambosim/math/check.h>
 
 namespace mambosim {
@@ -124,7 +125,9 @@ void Simulator::End(RunStatus status, std::string message) {
 }
 
 void Simulator::Fail(RunStatus status, const std::string& what) {
-  End(status, fmt::format("t = {:.4f} s: {}", sample_.t, what));
+  // `what` comes from a controller's or estimator's exception (a plugin's or a Python class's
+  // message): any bytes. metrics.json holds only UTF-8, and the console no escape sequences.
+  End(status, fmt::format("t = {:.4f} s: {}", sample_.t, Printable(what, /*keep_lines=*/true)));
 }
 
 bool Simulator::Reset(const State& x0) {

@@ -9,6 +9,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/io/io_error.h>
 #include <mambosim/io/number_format.h>
+#include <mambosim/io/text_file.h>
 
 namespace mambosim {
 
@@ -22,11 +23,11 @@ RunOutcome ExecuteRun(const std::string& scenario, const LoadOptions& options, c
     throw;
   } catch (const ConfigError& e) {
     o.status = kStatusConfigError;
-    o.message = e.what();
+    o.message = Printable(e.what(), /*keep_lines=*/true);  // a plugin's create() message: any bytes
     return o;
   } catch (const std::exception& e) {
     o.status = kStatusError;
-    o.message = e.what();
+    o.message = Printable(e.what(), /*keep_lines=*/true);
     return o;
   }
   try {
