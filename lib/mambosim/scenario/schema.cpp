@@ -72,11 +72,8 @@ void VisitController(A& a, ControllerConfig& c) {
   } else {
     a.Section("model", c.model, [](auto& s, ModelOverride& mo) { VisitModelOverride(s, mo); }, false, model_doc);
   }
-  // A bound on a step's wall time: written only when given, so resolved.yaml is as before.
-  if constexpr (A::kReading)
-    a.OptNum("timeout", c.timeout, kPositive,
-             {"s", "a control step taking longer (wall time) ends the run controller_failed; ~ = no bound"});
-  else if (c.timeout) a.Num("timeout", *c.timeout);
+  a.OptNum("timeout", c.timeout, kPositive,
+           {"s", "a control step taking longer (wall time) ends the run controller_failed; ~ = no bound", kOmitDefault});
   // The type's own keys, declared once with its registration (control/registry.h).
   const ControllerRegistration* r = FindRegisteredController(c.type);
   if (!r) throw std::invalid_argument("controller type '" + c.type + "' is not registered");
@@ -209,14 +206,13 @@ void VisitInertialSensor(A& a, InertialSensorParams& c) {
   NumOrInfinity(a, "range", c.range, kPositive, {"unit", "each axis saturates at ±range; ~ = none"});
   a.Num("resolution", c.resolution, kNonNegative, false, {"unit", "quantisation step; 0 = none"});
   a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-  // In-flight vibration (docs/design.md §13.4), written only when on.
-  if (A::kReading || c.vibration.enabled())
-    a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
+  a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
       g.Vec3("sigma", v.sigma, kNonNegative, true, {"unit", "1σ per axis at reference_speed"});
       g.Num("frequency", v.frequency, kPositive, true, {"Hz", "centre of the sampled band (below rate/2)"});
       g.Num("bandwidth", v.bandwidth, kPositive, true, {"Hz", "the resonance's width"});
       g.Num("reference_speed", v.reference_speed, kPositive, true, {"rad/s", "mean rotor speed at which sigma holds"});
-    }, false, {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none"});
+    }, false, {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none",
+               kOmitDefault});
 }
 
 template <class A>
@@ -242,27 +238,23 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
   a.Num("process_noise_density", e.process_noise_density, kNonNegative, false,
         {"(m/s²)/√Hz", "extra white acceleration noise the Kalman filter allows"});
   a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false, {"m", "prior 1σ of the barometer bias"});
-  // The near-ground keys are written only when set, so resolved.yaml of a run without them is as before.
-  if (A::kReading || e.ground_z)
-    a.OptNum("ground_z", e.ground_z, kAny, {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z"});
-  if (A::kReading || e.floor_reset_height)
-    a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative,
-             {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset"});
-  if (A::kReading || e.min_height_for_acceleration)
-    a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
-             {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); ~ = always"});
-  if (A::kReading || e.accelerometer_prefilter)
-    a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
-           {"", "the flight software's 6-tap FIR on every accelerometer sample"});
+  a.OptNum("ground_z", e.ground_z, kAny,
+           {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z", kOmitDefault});
+  a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative,
+           {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset",
+            kOmitDefault});
+  a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
+           {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); ~ = always",
+            kOmitDefault});
+  a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
+         {"", "the flight software's 6-tap FIR on every accelerometer sample", kOmitDefault});
   a.U64("seed", s.seed, false, {"", "seed of the sensors' noise"});
-  // The start-up calibration (docs/design.md §13.3), written only when on.
-  if (A::kReading || s.calibration.enabled)
-    a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
+  a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
       g.Bool("enabled", c.enabled, false, {"", "average the sensors at rest before flight"});
       g.Int("samples", c.samples, 1, 1000000, false, {"", "readings averaged"});
       g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false, {"deg", "roll of the floor it rests on"});
       g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false, {"deg", "pitch of the floor it rests on"});
-    }, false, {"", "the start-up calibration (docs/design.md §13.3)"});
+    }, false, {"", "the start-up calibration (docs/design.md §13.3)", kOmitDefault});
   a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
             {"", "the gyroscope (unit: rad/s)"});
   a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
@@ -277,8 +269,7 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
     g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false, {"", "per sample"});
     g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
     g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
-      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+    g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B", kOmitDefault});
   }, false, {"", "the sonar"});
   a.Section("optical_flow", s.optical_flow, [](auto& g, FlowSensorParams& p) {
     g.Bool("enabled", p.enabled, false, {"", "the downward camera's optical flow"});
@@ -287,8 +278,7 @@ void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
     g.Num("min_height", p.min_height, kNonNegative, false, {"m", "below it the image is out of focus (invalid)"});
     NumOrInfinity(g, "max_flow", p.max_flow, kPositive, {"rad/s", "per axis, beyond it invalid; ~ = none"});
     g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-    if (std::decay_t<decltype(g)>::kReading || !p.position_B.isZero())
-      g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B"});
+    g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B", kOmitDefault});
   }, false, {"", "the optical flow"});
   a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
     g.Bool("enabled", p.enabled, false, {"", "the barometric altimeter"});
@@ -363,22 +353,19 @@ void VisitScenario(A& a, ScenarioConfig& c) {
             {"", "a run ends diverged or crashed beyond these"});
   a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false,
             {"", "what the controller sees with estimator.type: truth"});
-  // Written only when an estimator is on, so that resolved.yaml of a truth run is as before.
-  if (A::kReading || c.sim.estimator.type != EstimatorType::kTruth)
-    a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false,
-              {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)"});
+  a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false,
+            {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)",
+             kOmitDefault});
   a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false,
             {"", "constant external loads"});
-  // Hardware-like effects (docs/design.md §11): written to resolved.yaml only when switched on, so
-  // the resolved configuration of a nominal scenario is what it was before they existed.
-  if (A::kReading || !c.plant_mismatch.IsNone())
-    a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false,
-              {"", "the flown plant as factors on the vehicle, which is what the controller believes"});
-  if (A::kReading || c.sim.actuator.delay_steps != 0)
-    a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
-      s.Int("delay_steps", o.delay_steps, 0, 1000, false,
-            {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
-    }, false, {"", "the actuators"});
+  // Hardware-like effects (docs/design.md §11), omitted while off: the resolved configuration of a
+  // nominal scenario is what it was before they existed.
+  a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false,
+            {"", "the flown plant as factors on the vehicle, which is what the controller believes", kOmitDefault});
+  a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
+    s.Int("delay_steps", o.delay_steps, 0, 1000, false,
+          {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
+  }, false, {"", "the actuators", kOmitDefault});
   a.OptionalSection("wind", c.wind, VisitWindParams, {"", "a wind model (docs/design.md §11.3); absent = none"});
   a.OptionalSection("ground", c.ground, VisitGroundParams,
                     {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
@@ -397,9 +384,7 @@ void VisitScenario(A& a, ScenarioConfig& c) {
   }, false, {"", "the window the metrics are computed over"});
   a.Section("output", c.output, [](auto& s, OutputConfig& o) {
     s.Int("decimation", o.decimation, 1, 1000000, false, {"", "write every n-th control step to the time series"});
-    // Written only when switched on: resolved.yaml of a CSV run stays what it was before the key.
-    if (std::decay_t<decltype(s)>::kReading || o.format != TimeseriesFormat::kCsv)
-      s.Enum("format", o.format, kTimeseriesFormats, false, {"", "the time series' file format (docs/outputs.md)"});
+    s.Enum("format", o.format, kTimeseriesFormats, false, {"", "the time series' file format (docs/outputs.md)", kOmitDefault});
   }, false, {"", "the time series written"});
 }
 
@@ -414,12 +399,29 @@ void VisitReference(Documenter& a, ReferenceConfig& c) { VisitReference<Document
 void VisitController(Documenter& a, ControllerConfig& c) { VisitController<Documenter>(a, c); }
 const std::vector<std::pair<const char*, ReferenceType>>& ReferenceTypeNames() { return kReferenceTypes; }
 
+const Writer::Defaults& ScenarioDefaults() {
+  static const Writer::Defaults defaults = [] {
+    Writer::Defaults d;
+    std::string ignored;
+    ScenarioConfig c;
+    Writer record(ignored, nullptr, &d);
+    VisitScenario(record, c);
+    // With estimator.type: truth only the type is written; the estimator's other keys are
+    // recorded from the same defaults with an estimator on (the type recorded first is kept).
+    c.sim.estimator.type = EstimatorType::kSimulink;
+    Writer record_estimator(ignored, nullptr, &d);
+    VisitScenario(record_estimator, c);
+    return d;
+  }();
+  return defaults;
+}
+
 }  // namespace detail
 
 std::string ResolvedYaml(const ScenarioConfig& config) {
   ScenarioConfig c = config;
   std::string out = "# mambosim resolved configuration: `mambosim run` on this file reproduces the run.\n";
-  detail::Writer w(out);
+  detail::Writer w(out, &detail::ScenarioDefaults());
   detail::VisitScenario(w, c);
   return out;
 }

@@ -49,7 +49,12 @@ inline Bounds Range(double lo, double hi) { return Bounds{lo, hi, false, false};
 struct Doc {
   const char* unit = "";
   const char* text = "";
+  /// The resolved.yaml writer leaves the key out where it holds its default (a section: where every
+  /// key in it does), so that a configuration without it is written as before the key existed.
+  bool omit_default = false;
 };
+/// Doc::omit_default, named at the declaration: {"m", "…", kOmitDefault}.
+inline constexpr bool kOmitDefault = true;
 
 /// One archive: a reader (fills members from a file), a writer or a documentation writer (reads
 /// members). A visit function calls these once per key, in the order the writer writes them.

@@ -462,97 +462,102 @@ class Writer final : public Archive {
  public:
   static constexpr bool kReading = false;
   static constexpr bool kDocumenting = false;
-  explicit Writer(std::string& out) : out_(out) {}
+  /// The text each key of the default configuration is written with, by dotted key path.
+  using Defaults = std::map<std::string, std::string, std::less<>>;
+  /// Writes to `out`, leaving out what holds its default according to `defaults` (none: writes
+  /// every key). With `record`, writes nothing but records each key's text there (the first kept).
+  explicit Writer(std::string& out, const Defaults* defaults = nullptr, Defaults* record = nullptr)
+      : out_(out), defaults_(defaults), record_(record) {}
 
   // ---- The Archive (mambosim/schema/archive.h) ----
   bool reading() const override { return false; }
-  void Number(const char* key, double& v, const Bounds&, bool, const Doc&) override { Put(key, Fmt(v)); }
-  void Integer(const char* key, int& v, int, int, bool, const Doc&) override { Put(key, fmt::format("{}", v)); }
-  void Bool(const char* key, bool& v, bool, const Doc&) override { Put(key, v ? "true" : "false"); }
-  void Vec3(const char* key, Vector3d& v, const Bounds&, bool, const Doc&) override {
-    PutList(key, {v.x(), v.y(), v.z()}, 1.0);
+  void Number(const char* key, double& v, const Bounds&, bool, const Doc& doc) override { Put(key, Fmt(v), doc); }
+  void Integer(const char* key, int& v, int, int, bool, const Doc& doc) override {
+    Put(key, fmt::format("{}", v), doc);
   }
-  void String(const char* key, std::string& v, bool, const Doc&) override { Put(key, DoubleQuoted(v)); }
-  void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool, const Doc&) override {
-    if (index < names.size()) Put(key, names[index]);
+  void Bool(const char* key, bool& v, bool, const Doc& doc) override { Put(key, v ? "true" : "false", doc); }
+  void Vec3(const char* key, Vector3d& v, const Bounds&, bool, const Doc& doc) override {
+    PutList(key, {v.x(), v.y(), v.z()}, 1.0, doc);
   }
-  void Path(const char* key, std::string& v, bool, const Doc&) override { Put(key, DoubleQuoted(v)); }
+  void String(const char* key, std::string& v, bool, const Doc& doc) override { Put(key, DoubleQuoted(v), doc); }
+  void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool,
+              const Doc& doc) override {
+    if (index < names.size()) Put(key, names[index], doc);
+  }
+  void Path(const char* key, std::string& v, bool, const Doc& doc) override { Put(key, DoubleQuoted(v), doc); }
   void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds&, bool, const Doc&) override {
     if (v.empty()) {
       Put(key, "{}");
       return;
     }
+    Touch();
     Line(std::string(key) + ":");
     for (const auto& [k, x] : v) Line("  " + k + ": " + Fmt(x));
   }
-  void OptionalNumber(const char* key, std::optional<double>& v, const Bounds&, const Doc&) override { OptNum(key, v); }
-  void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds&, const Doc&) override { OptVec3(key, v); }
-  void UInt64(const char* key, std::uint64_t& v, bool, const Doc&) override { U64(key, v); }
+  void OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b, const Doc& doc) override {
+    OptNum(key, v, b, doc);
+  }
+  void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b, const Doc& doc) override {
+    OptVec3(key, v, b, doc);
+  }
+  void UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) override { U64(key, v, required, doc); }
   bool Visits(const char*, bool present) override { return present; }
-  void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc&) override {
-    Line(std::string(key) + ":");
-    const std::size_t header_end = out_.size();
-    indent_ += 2;
-    visit(*this);
-    indent_ -= 2;
-    if (out_.size() == header_end) out_.insert(header_end - 1, " {}");  // nothing inside: an empty mapping
+  void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc& doc) override {
+    WriteSection(key, doc, [&] { visit(*this); });
   }
   void Check(bool, const char*, const std::string&) override {}
 
   bool Has(const char*) const { return true; }
-  void Num(const char* key, double& v, const Bounds& = kAny, bool = true, const Doc& = {}) { Put(key, Fmt(v)); }
-  void Int(const char* key, int& v, int, int, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
-  void Long(const char* key, long& v, long, long, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
-  void U64(const char* key, std::uint64_t& v, bool = true, const Doc& = {}) { Put(key, fmt::format("{}", v)); }
-  void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true, const Doc& = {}) {
-    Put(key, Fmt(ToDegrees(v_rad)));
+  void Num(const char* key, double& v, const Bounds& = kAny, bool = true, const Doc& doc = {}) { Put(key, Fmt(v), doc); }
+  void Int(const char* key, int& v, int, int, bool = true, const Doc& doc = {}) { Put(key, fmt::format("{}", v), doc); }
+  void Long(const char* key, long& v, long, long, bool = true, const Doc& doc = {}) {
+    Put(key, fmt::format("{}", v), doc);
+  }
+  void U64(const char* key, std::uint64_t& v, bool = true, const Doc& doc = {}) { Put(key, fmt::format("{}", v), doc); }
+  void Deg(const char* key, double& v_rad, const Bounds& = kAny, bool = true, const Doc& doc = {}) {
+    Put(key, Fmt(ToDegrees(v_rad)), doc);
   }
   void Bool(const char* key, bool& v, bool = true) { Put(key, v ? "true" : "false"); }
-  void Str(const char* key, std::string& v, bool = true, const Doc& = {}) { Put(key, DoubleQuoted(v)); }
+  void Str(const char* key, std::string& v, bool = true, const Doc& doc = {}) { Put(key, DoubleQuoted(v), doc); }
   template <class E>
-  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true, const Doc& = {}) {
+  void Enum(const char* key, E& v, const std::vector<std::pair<const char*, E>>& names, bool = true,
+            const Doc& doc = {}) {
     for (const auto& [name, value] : names)
-      if (value == v) Put(key, name);
+      if (value == v) Put(key, name, doc);
   }
   /// A name of letters, digits and _ (a registered controller type), unquoted like an Enum's.
   void Name(const char* key, const std::string& v) { Put(key, v); }
   void Vec3(const char* key, Vector3d& v, const Bounds& = kAny, bool = true) { PutList(key, {v.x(), v.y(), v.z()}, 1.0); }
-  void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true, const Doc& = {}) {
-    PutDegList(key, {v.x(), v.y(), v.z()});
+  void Vec3Deg(const char* key, Vector3d& v, const Bounds& = kAny, bool = true, const Doc& doc = {}) {
+    PutDegList(key, {v.x(), v.y(), v.z()}, doc);
   }
-  void Array4(const char* key, std::array<double, 4>& v, const Bounds& = kAny, bool = true, const Doc& = {}) {
-    PutList(key, std::vector<double>(v.begin(), v.end()), 1.0);
+  void Array4(const char* key, std::array<double, 4>& v, const Bounds& = kAny, bool = true, const Doc& doc = {}) {
+    PutList(key, std::vector<double>(v.begin(), v.end()), 1.0, doc);
   }
   void List(const char* key, std::vector<double>& v, const Bounds& = kAny, bool = true, double scale = 1.0,
-            const Doc& = {}) {
-    if (scale == kDeg) PutDegList(key, v);
-    else PutList(key, v, 1.0 / scale);
+            const Doc& doc = {}) {
+    if (scale == kDeg) PutDegList(key, v, doc);
+    else PutList(key, v, 1.0 / scale, doc);
   }
   void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true, const Doc& = {}) {
     if (v.empty()) {
       Put(key, "[]");
       return;
     }
+    Touch();
     Line(std::string(key) + ":");
     for (const auto& p : v) Line("  - " + FlowList({p.x(), p.y(), p.z()}));
   }
-  void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny, const Doc& = {}) {
-    Put(key, v ? Fmt(*v) : std::string("~"));
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& = kAny, const Doc& doc = {}) {
+    Put(key, v ? Fmt(*v) : std::string("~"), doc);
   }
-  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny, const Doc& = {}) {
-    if (v) Vec3(key, *v);
-    else Put(key, "~");
+  void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& = kAny, const Doc& doc = {}) {
+    if (v) PutList(key, {v->x(), v->y(), v->z()}, 1.0, doc);
+    else Put(key, "~", doc);
   }
   template <class T, class F>
-  void Section(const char* key, T& value, F&& visit, bool = true, const Doc& = {}) {
-    Line(std::string(key) + ":");
-    const std::size_t header_end = out_.size();
-    indent_ += 2;
-    visit(*this, value);
-    indent_ -= 2;
-    if (out_.size() == header_end) {  // nothing inside: an empty mapping
-      out_.insert(header_end - 1, " {}");
-    }
+  void Section(const char* key, T& value, F&& visit, bool = true, const Doc& doc = {}) {
+    WriteSection(key, doc, [&] { visit(*this, value); });
   }
 
  private:
@@ -596,16 +601,59 @@ class Writer final : public Archive {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Fmt(v[i]);
     return s + "]";
   }
-  void PutDegList(const char* key, const std::vector<double>& v) {
+  void PutDegList(const char* key, const std::vector<double>& v, const Doc& doc) {
     std::vector<double> deg;
     for (double x : v) deg.push_back(ToDegrees(x));
-    Put(key, FlowList(deg));
+    Put(key, FlowList(deg), doc);
   }
-  void Put(const char* key, const std::string& text) { Line(std::string(key) + ": " + text); }
-  void PutList(const char* key, const std::vector<double>& v, double scale) {
+  /// One `key: text` line, left out where `doc` says so and it is the default's text. Inside a
+  /// section that may be left out, every key is compared with its default.
+  void Put(const char* key, const std::string& text, const Doc& doc = {}) {
+    if (record_) {
+      record_->emplace(PathOf(key), text);
+      return;
+    }
+    if (defaults_ && (doc.omit_default || !omittable_.empty())) {
+      const auto it = defaults_->find(PathOf(key));
+      const bool is_default = it != defaults_->end() && it->second == text;
+      if (!is_default) Touch();
+      if (doc.omit_default && is_default) return;
+    }
+    Line(std::string(key) + ": " + text);
+  }
+  void PutList(const char* key, const std::vector<double>& v, double scale, const Doc& doc = {}) {
     std::vector<double> scaled;
     for (double x : v) scaled.push_back(x * scale);
-    Put(key, FlowList(scaled));
+    Put(key, FlowList(scaled), doc);
+  }
+  /// A section: its header, then `body` indented. One declared omit_default is removed again when
+  /// every key in it held its default.
+  template <class Body>
+  void WriteSection(const char* key, const Doc& doc, const Body& body) {
+    const bool omittable = doc.omit_default && defaults_ && !record_;
+    if (omittable) omittable_.push_back({out_.size(), true});
+    Line(std::string(key) + ":");
+    const std::size_t header_end = out_.size();
+    keys_.push_back(key);
+    indent_ += 2;
+    body();
+    indent_ -= 2;
+    keys_.pop_back();
+    if (out_.size() == header_end) out_.insert(header_end - 1, " {}");  // nothing inside: an empty mapping
+    if (!omittable) return;
+    const Omittable section = omittable_.back();
+    omittable_.pop_back();
+    if (section.all_default) out_.resize(section.start);
+    else Touch();
+  }
+  /// What was written differs from the default: the enclosing omittable section stays.
+  void Touch() {
+    if (!omittable_.empty()) omittable_.back().all_default = false;
+  }
+  std::string PathOf(const char* key) const {
+    std::string path;
+    for (const char* k : keys_) path.append(k).push_back('.');
+    return path.append(key);
   }
   void Line(const std::string& text) {
     out_.append(static_cast<std::size_t>(indent_), ' ');
@@ -615,6 +663,14 @@ class Writer final : public Archive {
 
   std::string& out_;
   int indent_ = 0;
+  const Defaults* defaults_ = nullptr;
+  Defaults* record_ = nullptr;
+  std::vector<const char*> keys_;  // the sections being written
+  struct Omittable {
+    std::size_t start;  // where its header begins in out_
+    bool all_default;
+  };
+  std::vector<Omittable> omittable_;  // the omit_default sections being written, innermost last
 };
 
 /// The configuration reference: visits a struct as a reader would (every key a file may hold,

@@ -199,5 +199,26 @@ TEST(ScenarioEdits, AnInvalidEditIsRefusedWithItsKey) {
   EXPECT_EQ(ErrorOf(c).key(), "initial_state.mode");
 }
 
+// resolved.yaml leaves a key or section declared omit_default out while it holds its default (so a
+// nominal configuration is written as before the key existed), and writes it, a section whole, as
+// soon as one value differs.
+TEST(ScenarioEdits, TheResolvedYamlOmitsOnlyDefaultsDeclaredSo) {
+  const auto resolved = [](std::vector<std::string> sets) {
+    return ResolvedYaml(LoadScenario(SourcePath("scenarios/hover.yaml"), Options("pid", std::move(sets))).config());
+  };
+  const std::string nominal = resolved({});
+  for (const char* omitted : {"\n  timeout:", "\nplant_mismatch:", "\nactuator:", "\nestimator:", "\n  format:"})
+    EXPECT_EQ(nominal.find(omitted), std::string::npos) << omitted << " in\n" << nominal;
+  EXPECT_NE(nominal.find("\n  decimation: 1\n"), std::string::npos) << "a default not declared so is written";
+  const std::string set = resolved({"controller.timeout=0.5", "plant_mismatch.mass=1.1", "actuator.delay_steps=1",
+                                    "output.format=npy"});
+  EXPECT_NE(set.find("\n  timeout: 0.5\n"), std::string::npos) << set;
+  EXPECT_NE(set.find("\nplant_mismatch:\n  mass: 1.1\n  inertia: 1\n"), std::string::npos) << set;
+  EXPECT_NE(set.find("\nactuator:\n  delay_steps: 1\n"), std::string::npos) << set;
+  EXPECT_NE(set.find("\n  format: npy\n"), std::string::npos) << set;
+  // A value set back to its default leaves its section out again.
+  EXPECT_EQ(resolved({"plant_mismatch.mass=1", "actuator.delay_steps=0"}), nominal);
+}
+
 }  // namespace
 }  // namespace mambosim
