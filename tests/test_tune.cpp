@@ -26,8 +26,8 @@ using testing::SourcePath;
 constexpr double kRoundOff = 1e-12;
 
 TEST(TuneParameter, LogAndLinearScalesMapTheUnitIntervalOntoTheBounds) {
-  TuneParameter lin{"k", 1, 2.0, 6.0, false, 3.0, 0};
-  TuneParameter log{"k", 1, 0.1, 10.0, true, 1.0, 3};
+  TuneParameter lin{"k", 1, 2.0, 6.0, false, 3.0, 0, {}, 0};
+  TuneParameter log{"k", 1, 0.1, 10.0, true, 1.0, 3, {}, 0};
   // The ends are the bounds exactly; the middle of a log range is the geometric mean.
   EXPECT_EQ(ParameterValue(lin, 0.0), 2.0);
   EXPECT_EQ(ParameterValue(lin, 1.0), 6.0);

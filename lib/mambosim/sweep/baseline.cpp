@@ -12,6 +12,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
+#include <mambosim/sweep/file_archive.h>
 
 namespace mambosim {
 namespace fs = std::filesystem;
@@ -24,55 +25,14 @@ double BaselineMetric::Allowed() const {
 BaselineCase LoadBaseline(const std::string& path) {
   yaml::Reader r(path);
   const yaml::Node root = r.LoadFile();
+  if (!root.IsMap()) r.Fail(root, "", "expected a mapping of keys (scenario, controller, overrides, metrics)");
+  r.RejectAnchorsAndAliases("supported in baseline files: regress --update rewrites each value in place");
   BaselineCase c;
   c.file = path;
   c.name = fs::path(path).stem().string();
-  if (!root.IsMap()) r.Fail(root, "", "expected a mapping of keys (scenario, controller, overrides, metrics)");
-  r.RejectAnchorsAndAliases("supported in baseline files: regress --update rewrites each value in place");
-  bool has_metrics = false;
-  for (const auto& [key, n] : r.Entries(root, "", {"description", "scenario", "controller", "overrides", "metrics"})) {
-    if (key == "description") {
-      r.String(n, key);
-    } else if (key == "scenario") {
-      c.scenario = r.InputFile(n, key);
-      c.scenario_line = n.Line();
-    } else if (key == "controller") {
-      c.controller = r.String(n, key);
-      c.controller_line = n.Line();
-    } else if (key == "overrides") {
-      for (const auto& [k, v] : r.Entries(n, key)) {
-        r.CheckKey(v, k, key + "." + k);
-        c.overrides.push_back(k + "=" + r.ValueText(v, key + "." + k));
-        c.override_lines.push_back(v.Line());
-      }
-    } else if (key == "metrics") {
-      has_metrics = true;
-      const auto metrics = r.Entries(n, key);
-      if (metrics.empty()) r.Fail(n, key, "expected at least one metric");
-      for (const auto& [name, m] : metrics) {
-        const std::string p = key + "." + name;
-        if (!FindMetric(name)) r.Fail(m, p, UnknownMetricMessage(name, MetricNames()));
-        BaselineMetric bm;
-        bm.name = name;
-        bm.line = m.Line();
-        for (const auto& [k, v] : r.Entries(m, p, {"value", "abs_tol", "rel_tol", "lower_is_better"})) {
-          if (k == "value") {
-            if (!v.IsNull()) bm.value = r.Number(v, p + ".value");
-          } else if (k == "lower_is_better") {
-            bm.lower_is_better = r.Bool(v, p + "." + k);
-          } else {
-            const double t = r.Number(v, p + "." + k);
-            if (t < 0.0) r.Fail(v, p + "." + k, fmt::format("expected a tolerance ≥ 0, got {}", v.Scalar()));
-            (k == "abs_tol" ? bm.abs_tol : bm.rel_tol) = t;
-          }
-        }
-        if (!bm.abs_tol && !bm.rel_tol) r.Fail(m, p, "expected abs_tol and/or rel_tol");
-        c.metrics.push_back(bm);
-      }
-    }
-  }
-  if (c.scenario.empty()) r.Fail(root, "scenario", "missing required key (relative to this file)");
-  if (!has_metrics) r.Fail(root, "metrics", "missing required key");
+  FileReader a(r, root, "");
+  VisitBaseline(a, c);
+  a.Finish();
   return c;
 }
 
@@ -121,36 +81,20 @@ CaseCheck CheckBaseline(const BaselineCase& c, const RunOutcome& outcome) {
 }
 
 void CheckBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs) {
-  LoadOptions lo;
-  lo.controller = c.controller;
-  lo.overrides = c.overrides;
-  lo.search_dirs = search_dirs;
+  const LoadOptions lo = BaseLoadOptions(c, search_dirs);
   try {
     (void)LoadScenario(c.scenario, lo);
   } catch (const ConfigError& e) {
-    // Which entry of the baseline caused it: overrides name themselves ("--set key=value").
-    int line = c.scenario_line;
-    std::string at = "scenario";
-    if (e.file().rfind("--controller", 0) == 0 || (!c.controller.empty() && e.file() == c.controller)) {
-      line = c.controller_line;
-      at = "controller";
-    }
+    std::vector<SetEntry> entries;
     for (std::size_t i = 0; i < c.overrides.size(); ++i)
-      if (e.file() == "--set " + c.overrides[i]) {
-        line = c.override_lines[i];
-        at = "overrides." + c.overrides[i].substr(0, c.overrides[i].find('='));
-      }
-    throw ConfigError(c.file, line, at, fmt::format("rejected by the scenario {}: {}", c.scenario, e.what()));
+      entries.push_back({c.overrides[i].first, c.override_lines[i], "overrides." + c.overrides[i].first});
+    throw BlameEntry(c.file, c, lo, entries, e, "rejected by the scenario");
   }
 }
 
 RunOutcome RunBaselineCase(const BaselineCase& c, const std::vector<std::string>& search_dirs,
                            const CancellationToken* cancel) {
-  LoadOptions lo;
-  lo.controller = c.controller;
-  lo.overrides = c.overrides;
-  lo.search_dirs = search_dirs;
-  return ExecuteRun(c.scenario, lo, "", nullptr, cancel);
+  return ExecuteRun(c.scenario, BaseLoadOptions(c, search_dirs), "", nullptr, cancel);
 }
 
 namespace {

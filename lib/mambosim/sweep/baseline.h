@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <mambosim/metrics/metric_table.h>
+#include <mambosim/sweep/run_setup.h>
 #include <mambosim/sweep/summary.h>
 
 namespace mambosim {
@@ -27,17 +29,50 @@ struct BaselineMetric {
   double Allowed() const;
 };
 
-struct BaselineCase {
+/// One metric's keys (under metrics.NAME) and its invariant.
+template <class A>
+void VisitBaselineMetric(A& a, BaselineMetric& m) {
+  a.OptionalNumber("value", m.value, kAnyNumber,
+                   {"metric's unit", "the stored value; null (or no key) until regress --update records it"});
+  a.OptionalNumber("abs_tol", m.abs_tol, kNonNegative, {"metric's unit", "the largest |now − value| that passes"});
+  a.OptionalNumber("rel_tol", m.rel_tol, kNonNegative, {"", "the largest |now − value| / |value| that passes"});
+  a.Bool("lower_is_better", m.lower_is_better, false,
+         {"", "one-sided: any decrease passes, one beyond the tolerance reported as an improvement"});
+  a.Check(m.abs_tol || m.rel_tol, "", "expected abs_tol and/or rel_tol");
+}
+
+/// A regression case: its scenario, controller and overrides (RunSetup) and the metrics it checks.
+struct BaselineCase : RunSetup {
   std::string file;         // the baseline file
   std::string name;         // file stem
-  std::string scenario;     // resolved relative to the baseline file
-  int scenario_line = 0;
-  std::string controller;   // "" = the scenario's own
-  int controller_line = 0;
-  std::vector<std::string> overrides;  // "key=value"
-  std::vector<int> override_lines;
+  std::string description;
   std::vector<BaselineMetric> metrics;
 };
+
+/// Every key of a baseline file, declared once (docs/sweeps.md "Regression baselines").
+template <class A>
+void VisitBaseline(A& a, BaselineCase& c) {
+  a.String("description", c.description, false, {"", "what the case guards"});
+  VisitRunSetup(a, c, "the scenario, relative to this file");
+  a.Section(
+      "metrics", c,
+      [](auto& m, BaselineCase& bc) {
+        m.Keys({"METRIC"}, [&](const std::string& name) {
+          if (m.reading() && !FindMetric(name)) {  // not read further: its keys would be judged first
+            m.Visits(name.c_str(), false);
+            return m.Check(false, name.c_str(), UnknownMetricMessage(name, MetricNames()));
+          }
+          BaselineMetric bm;
+          bm.name = name;
+          bm.line = m.Line(name);
+          m.Section(name.c_str(), bm, [](auto& s, BaselineMetric& x) { VisitBaselineMetric(s, x); }, true,
+                    {"", "a metric of docs/outputs.md, by name"});
+          bc.metrics.push_back(bm);
+        });
+        m.Check(!bc.metrics.empty(), "", "expected at least one metric");
+      },
+      true, {"", "the metrics the case checks"});
+}
 
 /// Parse one baseline file strictly (ConfigError with file, key, line). Anchors and aliases are
 /// refused: --update rewrites each value in place.

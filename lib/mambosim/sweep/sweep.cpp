@@ -13,13 +13,13 @@
 
 #include <mambosim/io/number_format.h>
 #include <mambosim/io/yaml.h>
+#include <mambosim/sweep/file_archive.h>
 
 namespace mambosim {
 namespace fs = std::filesystem;
 
 namespace {
 
-using yaml::Show;
 
 std::string Join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
@@ -35,7 +35,6 @@ constexpr long long kMaxRuns = kMaxSweepRuns;
 std::string TooManyRuns() {
   return fmt::format("more than {} runs, the most one sweep may have (split the study into several sweeps)", kMaxRuns);
 }
-constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
 
 /// The bytes of parameter text a sweep may write: the sum, over its runs, of the YAML text of the
 /// run's parameter values (each run's values are written into summary.csv, journal.csv and
@@ -90,95 +89,6 @@ void CheckParameterBytes(const SweepSpec& spec, long long total_points) {
                                   "parameter), written into summary.csv, journal.csv and sweep.json each; at most "
                                   "{:.0f} MiB (fewer runs, or shorter values)",
                                   total / 1048576.0, worst / 1048576.0, kMaxParameterBytes / 1048576.0));
-}
-
-RandomParameter ParseDistribution(const yaml::Reader& r, const std::string& key, const yaml::Node& n,
-                                  const std::string& path) {
-  RandomParameter p;
-  p.key = key;
-  p.line = n.Line();
-  const auto entries = r.Entries(n, path, {"uniform", "normal", "integer", "choice", "scale"});
-  if (entries.size() != 1)
-    r.Fail(n, path, "expected exactly one of {uniform: [lo, hi]}, {normal: [mean, std]}, "
-                    "{integer: [lo, hi]}, {choice: [values...]}, {scale: {uniform|normal: [...]}}");
-  const auto& [kind, args] = entries.front();
-  if (kind == "scale") {
-    RandomParameter inner = ParseDistribution(r, key, args, path + ".scale");
-    if (inner.scale || (inner.distribution != Distribution::kUniform && inner.distribution != Distribution::kNormal))
-      r.Fail(args, path + ".scale", "expected {uniform: [lo, hi]} or {normal: [mean, std]} of the factor");
-    inner.scale = true;
-    inner.line = p.line;
-    return inner;
-  }
-  const std::string apath = path + "." + kind;
-  if (kind == "choice") {
-    p.distribution = Distribution::kChoice;
-    if (!args.IsSequence() || args.size() == 0) r.Fail(args, apath, "expected a non-empty list of values");
-    for (std::size_t i = 0; i < args.size(); ++i)
-      p.choices.push_back(r.ValueText(args[i], fmt::format("{}[{}]", apath, i)));
-    return p;
-  }
-  if (!args.IsSequence() || args.size() != 2) r.Fail(args, apath, fmt::format("expected a list of 2 numbers, got {}",
-                                                                               args.IsSequence() ? std::to_string(args.size()) + " items" : "no list"));
-  if (kind == "integer") {
-    p.distribution = Distribution::kInteger;
-    const auto lim = static_cast<long long>(kMaxExactInteger);
-    p.a = static_cast<double>(r.Integer(args[0], apath + "[0]", -lim, lim));
-    p.b = static_cast<double>(r.Integer(args[1], apath + "[1]", -lim, lim));
-  } else {
-    p.distribution = kind == "uniform" ? Distribution::kUniform : Distribution::kNormal;
-    p.a = r.Number(args[0], apath + "[0]");
-    p.b = r.Number(args[1], apath + "[1]");
-  }
-  if (p.distribution == Distribution::kNormal && p.b < 0.0)
-    r.Fail(args[1], apath + "[1]", fmt::format("expected a standard deviation ≥ 0, got {}", args[1].Scalar()));
-  if (p.distribution != Distribution::kNormal && p.a > p.b)
-    r.Fail(args, apath, fmt::format("expected lo ≤ hi, got [{}, {}]", args[0].Scalar(), args[1].Scalar()));
-  return p;
-}
-
-GridBlock ParseGridBlock(const yaml::Reader& r, const yaml::Node& n, const std::string& path) {
-  GridBlock b;
-  b.line = n.Line();
-  const auto entries = r.Entries(n, path);
-  if (entries.empty()) r.Fail(n, path, "expected at least one parameter");
-  auto parse = [&](const std::string& key, const yaml::Node& values, const std::string& p) {
-    r.CheckKey(values, key, p);
-    if (!values.IsSequence() || values.size() == 0)
-      r.Fail(values, p, fmt::format("expected a non-empty list of values, got {}", Show(values)));
-    GridParameter g;
-    g.key = key;
-    g.line = values.Line();
-    g.dimension = static_cast<int>(b.dimension_sizes.size());
-    for (std::size_t i = 0; i < values.size(); ++i) g.values.push_back(r.ValueText(values[i], fmt::format("{}[{}]", p, i)));
-    return g;
-  };
-  for (const auto& [key, values] : entries) {
-    const std::string p = path + "." + key;
-    if (key == "zip") {  // one axis: the lists stepped in lockstep
-      const auto zipped = r.Entries(values, p);
-      if (zipped.empty()) r.Fail(values, p, "expected a mapping of parameters with lists of equal length");
-      std::size_t size = 0;
-      for (const auto& [zk, zv] : zipped) {
-        GridParameter g = parse(zk, zv, p + "." + zk);
-        if (size && g.values.size() != size)
-          r.Fail(zv, p + "." + zk,
-                 fmt::format("zip lists must have equal lengths: {} values, the first list has {}", g.values.size(), size));
-        size = g.values.size();
-        b.parameters.push_back(std::move(g));
-      }
-      b.dimension_sizes.push_back(size);
-      continue;
-    }
-    GridParameter g = parse(key, values, p);
-    b.dimension_sizes.push_back(g.values.size());
-    b.parameters.push_back(std::move(g));
-  }
-  for (std::size_t i = 0; i < b.parameters.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (b.parameters[i].key == b.parameters[j].key)
-        throw ConfigError(r.file(), b.parameters[i].line, b.parameters[i].key, "set twice in this grid block");
-  return b;
 }
 
 // ---- Counter-based random numbers: portable (no std:: distributions, whose output is
@@ -272,13 +182,9 @@ void ResolveScaleBases(SweepSpec& spec, const std::vector<std::string>& search_d
   bool any = false;
   for (const auto& p : spec.random) any = any || p.scale;
   if (!any) return;
-  LoadOptions lo;
-  lo.search_dirs = search_dirs;
-  lo.controller = spec.controller;
-  for (const auto& [k, v] : spec.overrides) lo.overrides.push_back(k + "=" + v);
   std::string resolved;
   try {
-    resolved = ResolvedYaml(LoadScenario(spec.scenario, lo).config());
+    resolved = ResolvedYaml(LoadScenario(spec.scenario, BaseLoadOptions(spec, search_dirs)).config());
   } catch (const ConfigError& e) {
     throw ConfigError(spec.file, spec.scenario_line, "scenario",
                       fmt::format("loading the base values of the scaled parameters: {}", e.what()));
@@ -300,75 +206,23 @@ SweepSpec LoadSweep(const std::string& path, const std::vector<std::string>& sea
   SweepSpec spec;
   spec.file = path;
   if (!root.IsMap()) r.Fail(root, "", "expected a mapping of keys (scenario, grid, random, ...)");
-  const auto entries =
-      r.Entries(root, "", {"name", "description", "scenario", "controller", "overrides", "grid", "random"});
-  std::set<std::string> fixed_keys, grid_keys;
-  bool has_grid = false, has_random = false;
-  for (const auto& [key, n] : entries) {
-    if (key == "name") {
-      spec.name = r.String(n, key);
-      if (const std::string why = PathNameProblem(spec.name); !why.empty()) r.Fail(n, key, why);
-    } else if (key == "description") {
-      r.String(n, key);
-    } else if (key == "scenario") {
-      spec.scenario = r.InputFile(n, key);
-      spec.scenario_line = n.Line();
-    } else if (key == "controller") {
-      spec.controller = r.String(n, key);
-      spec.controller_line = n.Line();
-    } else if (key == "overrides") {
-      for (const auto& [k, v] : r.Entries(n, key)) {
-        const std::string p = key + "." + k;
-        r.CheckKey(v, k, p);
-        if (k == "controller") r.Fail(v, p, "select the controller with the top-level controller: key");
-        spec.overrides.emplace_back(k, r.ValueText(v, p));
-        spec.override_lines.push_back(v.Line());
-        fixed_keys.insert(k);
-      }
-    } else if (key == "grid") {
-      has_grid = true;
-      if (n.IsSequence()) {
-        if (n.size() == 0) r.Fail(n, key, "expected a mapping of parameters or a non-empty list of them");
-        for (std::size_t i = 0; i < n.size(); ++i) spec.grid.push_back(ParseGridBlock(r, n[i], fmt::format("grid[{}]", i)));
-      } else {
-        spec.grid.push_back(ParseGridBlock(r, n, key));
-      }
-    } else if (key == "random") {
-      has_random = true;
-      spec.random_line = n.Line();
-      bool has_samples = false, has_seed = false, has_params = false;
-      for (const auto& [k, v] : r.Entries(n, key, {"samples", "seed", "parameters"})) {
-        const std::string p = key + "." + k;
-        if (k == "samples") {
-          spec.samples = static_cast<int>(r.Integer(v, p, 1, kMaxRuns));
-          has_samples = true;
-        } else if (k == "seed") {
-          spec.seed = r.Seed(v, p);
-          has_seed = true;
-        } else {
-          has_params = true;
-          const auto params = r.Entries(v, p);
-          if (params.empty()) r.Fail(v, p, "expected at least one parameter");
-          for (const auto& [pk, pv] : params) {
-            r.CheckKey(pv, pk, p + "." + pk);
-            spec.random.push_back(ParseDistribution(r, pk, pv, p + "." + pk));
-          }
-        }
-      }
-      if (!has_samples) r.Fail(n, key + ".samples", "missing required key");
-      if (!has_seed) r.Fail(n, key + ".seed", "missing required key (random samples are reproducible from it)");
-      if (!has_params) r.Fail(n, key + ".parameters", "missing required key");
-    }
-  }
-  if (spec.scenario.empty()) r.Fail(root, "scenario", "missing required key (the base scenario, relative to this file)");
-  if (!has_grid && !has_random) r.Fail(root, "grid", "a sweep needs a grid and/or random samples");
+  FileReader a(r, root, "");
+  VisitSweep(a, spec);
+  a.Finish();
   if (spec.name.empty()) {
     spec.name = fs::path(path).stem().string();
     if (const std::string why = PathNameProblem(spec.name); !why.empty()) r.Fail(root, "name", "the file name's stem " + why);
   }
+  for (const GridBlock& b : spec.grid)
+    for (std::size_t i = 0; i < b.parameters.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (b.parameters[i].key == b.parameters[j].key)
+          throw ConfigError(path, b.parameters[i].line, b.parameters[i].key, "set twice in this grid block");
 
   // A key is set in one place: fixed, grid, or random (a grid key may recur across blocks).
-  long long total_points = has_grid ? 0 : 1;
+  std::set<std::string> fixed_keys, grid_keys;
+  for (const auto& [k, v] : spec.overrides) fixed_keys.insert(k);
+  long long total_points = spec.grid.empty() ? 1 : 0;
   for (std::size_t b = 0; b < spec.grid.size(); ++b) {
     long long points = 1;
     for (const auto& g : spec.grid[b].parameters) {
@@ -510,10 +364,7 @@ void AppendOverrides(const std::string& key, const std::string& value, std::vect
 
 LoadOptions RunLoadOptions(const SweepSpec& spec, const std::vector<std::string>& columns, const SweepRun& run,
                            const std::vector<std::string>& search_dirs) {
-  LoadOptions lo;
-  lo.search_dirs = search_dirs;
-  lo.controller = spec.controller;
-  for (const auto& [k, v] : spec.overrides) lo.overrides.push_back(k + "=" + v);
+  LoadOptions lo = BaseLoadOptions(spec, search_dirs);
   for (std::size_t i = 0; i < columns.size() && i < run.values.size(); ++i) {
     if (!run.values[i]) continue;
     if (columns[i] == "controller") lo.controller = *run.values[i];
@@ -536,41 +387,24 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
   for (const auto& block : blocks) {
     SweepRun probe;
     probe.values.resize(cols.size());
-    std::vector<std::pair<std::string, int>> lines;  // key → line, for this probe
+    std::vector<SetEntry> entries;  // what set each key of this probe
     for (const auto& g : block.parameters) {
       probe.values[column(g.key)] = g.values.front();
-      lines.emplace_back(g.key, g.line);
+      entries.push_back({g.key, g.line, g.key});
     }
     for (const auto& p : spec.random) {
       probe.values[column(p.key)] = FirstValue(p);
-      lines.emplace_back(p.key, p.line);
+      entries.push_back({p.key, p.line, p.key});
     }
     for (std::size_t i = 0; i < spec.overrides.size(); ++i)
-      lines.emplace_back(spec.overrides[i].first, spec.override_lines[i]);
+      entries.push_back({spec.overrides[i].first, spec.override_lines[i], spec.overrides[i].first});
     const LoadOptions lo = RunLoadOptions(spec, cols, probe, search_dirs);
     try {
       const Scenario loaded = LoadScenario(spec.scenario, lo);
       resolved += ResolvedYaml(loaded.config());
       if (flies_estimator && estimated(loaded.config())) *flies_estimator = true;
     } catch (const ConfigError& e) {
-      // Which sweep entry caused it: overrides name themselves ("--set key=value"); an error in
-      // the controller file (a plugin that does not load) is the controller entry's.
-      std::string key;
-      if (e.file().rfind("--set ", 0) == 0) key = e.file().substr(6, e.file().find('=') - 6);
-      if (e.file().rfind("--controller", 0) == 0 || (!lo.controller.empty() && e.file() == lo.controller))
-        key = "controller";
-      int line = spec.scenario_line;
-      std::string at = "scenario";
-      for (const auto& [k, l] : lines)
-        if (k == key || key.rfind(k + ".", 0) == 0) {  // a mapping value sets keys below k
-          line = l;
-          at = k;
-        }
-      if (at == "scenario" && key == "controller" && spec.controller_line > 0) {
-        line = spec.controller_line;
-        at = "controller";
-      }
-      throw ConfigError(spec.file, line, at, fmt::format("rejected by the base scenario {}: {}", spec.scenario, e.what()));
+      throw BlameEntry(spec.file, spec, lo, entries, e, "rejected by the base scenario");
     }
     // The probe flies each parameter's first value. A key under `estimator` may switch the
     // estimator on at another of its values (a grid value, a choice): those are probed too (not

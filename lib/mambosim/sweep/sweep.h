@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <mambosim/io/number_format.h>
 #include <mambosim/scenario/config.h>
+#include <mambosim/schema/archive.h>
+#include <mambosim/sweep/run_setup.h>
 
 namespace mambosim {
 
@@ -38,6 +41,49 @@ struct GridBlock {
   std::vector<std::size_t> dimension_sizes;  // values per axis, in file order
 };
 
+/// One grid block's keys: config keys (or controller) with their lists of values, each an axis of
+/// the block's product, and `zip:`, a mapping of them stepped in lockstep (one axis).
+template <class A>
+void VisitGridBlock(A& a, GridBlock& b) {
+  b.line = a.Line("");
+  const auto parameter = [&b](auto& s, const std::string& key) {
+    s.ConfigKey(key);
+    GridParameter g;
+    g.key = key;
+    g.line = s.Line(key);
+    g.dimension = static_cast<int>(b.dimension_sizes.size());
+    s.Values(key.c_str(), g.values, true,
+             {"", "a config key (or controller) and its values, YAML as --set takes them (a mapping sets keys below it)"});
+    return g;
+  };
+  a.Keys({"KEY", "zip"}, [&](const std::string& key) {
+    if (key != "zip") {
+      GridParameter g = parameter(a, key);
+      b.dimension_sizes.push_back(g.values.size());
+      b.parameters.push_back(std::move(g));
+      return;
+    }
+    a.Section(
+        "zip", b,
+        [&](auto& z, GridBlock&) {
+          std::size_t size = 0;
+          z.Keys({"KEY"}, [&](const std::string& zk) {
+            GridParameter g = parameter(z, zk);
+            if (size && g.values.size() != size)
+              z.Check(false, zk.c_str(),
+                      "zip lists must have equal lengths: " + std::to_string(g.values.size()) +
+                          " values, the first list has " + std::to_string(size));
+            size = g.values.size();
+            b.parameters.push_back(std::move(g));
+          });
+          z.Check(size > 0, "", "expected a mapping of parameters with lists of equal length");
+          b.dimension_sizes.push_back(size);
+        },
+        true, {"", "parameters stepped in lockstep, lists of equal length: one axis"});
+  });
+  a.Check(!b.parameters.empty(), "", "expected at least one parameter");
+}
+
 enum class Distribution {
   kUniform,  // uniform on [a, b]
   kNormal,   // normal, mean a, standard deviation b
@@ -58,22 +104,102 @@ struct RandomParameter {
   bool base_is_list = false;
 };
 
-/// A parsed sweep file.
-struct SweepSpec {
+/// A random parameter's distribution: exactly one of its keys (`factor`: the factor of a scale,
+/// uniform or normal).
+template <class A>
+void VisitDistribution(A& a, RandomParameter& p, bool factor = false) {
+  std::vector<double> uniform, normal;
+  std::vector<long long> integer;
+  a.Numbers("uniform", uniform, {kAnyNumber, kAnyNumber}, false, {"", "uniform on [lo, hi]"});
+  a.Numbers("normal", normal, {kAnyNumber, kNonNegative}, false, {"", "normal, [mean, standard deviation]"});
+  int given = !uniform.empty() + !normal.empty();
+  if (!factor) {
+    constexpr long long kExact = 1LL << 53;  // integers a double holds exactly
+    a.Integers("integer", integer, 2, -kExact, kExact, false,
+               {"", "a uniform integer in [lo, hi], both ends included (e.g. sensor.seed)"});
+    a.Values("choice", p.choices, false, {"", "one of the values, each equally likely"});
+    given += !integer.empty() + !p.choices.empty();
+    if (a.Visits("scale", p.scale)) {
+      ++given;
+      p.scale = true;
+      a.Section("scale", p, [](auto& f, RandomParameter& q) { VisitDistribution(f, q, true); }, false,
+                {"", "the base scenario's value times a factor drawn from {uniform: [lo, hi]} or {normal: [mean, std]}; "
+                     "each component of a list its own draw"});
+    }
+  }
+  a.Check(given == 1, "",
+          factor ? "expected {uniform: [lo, hi]} or {normal: [mean, std]} of the factor"
+                 : "expected exactly one of {uniform: [lo, hi]}, {normal: [mean, std]}, {integer: [lo, hi]}, "
+                   "{choice: [values...]}, {scale: {uniform|normal: [...]}}");
+  const auto interval = [&a, &p](const char* key, Distribution d, double lo, double hi) {
+    p.distribution = d;
+    p.a = lo;
+    p.b = hi;
+    if (d != Distribution::kNormal && lo > hi)
+      a.Check(false, key, "expected lo ≤ hi, got [" + FormatShortestString(lo) + ", " + FormatShortestString(hi) + "]");
+  };
+  if (!uniform.empty()) interval("uniform", Distribution::kUniform, uniform[0], uniform[1]);
+  else if (!normal.empty()) interval("normal", Distribution::kNormal, normal[0], normal[1]);
+  else if (!integer.empty())
+    interval("integer", Distribution::kInteger, static_cast<double>(integer[0]), static_cast<double>(integer[1]));
+  else if (!p.choices.empty()) p.distribution = Distribution::kChoice;
+}
+
+/// A parsed sweep file: the base of every run (RunSetup: scenario, controller, overrides), the
+/// grid and the random part.
+struct SweepSpec : RunSetup {
   std::string file;                    // the sweep file, as given
   std::string name;                    // `name:`, default the file stem
-  std::string scenario;                // base scenario path (relative to the sweep file, resolved)
-  int scenario_line = 0;
-  std::string controller;              // fixed controller for every run ("" = the scenario's own)
-  int controller_line = 0;
-  std::vector<std::pair<std::string, std::string>> overrides;  // fixed key=value for every run
-  std::vector<int> override_lines;
+  std::string description;
   std::vector<GridBlock> grid;
   int samples = 0;                     // random samples per grid point (0 = no random part)
   std::uint64_t seed = 0;
   int random_line = 0;
   std::vector<RandomParameter> random;
 };
+
+/// The `random:` section's keys.
+template <class A>
+void VisitRandom(A& a, SweepSpec& s) {
+  a.Integer("samples", s.samples, 1, kMaxSweepRuns, true, {"", "random samples per grid point"});
+  a.UInt64("seed", s.seed, true, {"", "random samples are reproducible from it"});
+  a.Section(
+      "parameters", s,
+      [](auto& ps, SweepSpec& spec) {
+        ps.Keys({"KEY"}, [&](const std::string& key) {
+          ps.ConfigKey(key);
+          RandomParameter p;
+          p.key = key;
+          p.line = ps.Line(key);
+          ps.Section(key.c_str(), p, [](auto& d, RandomParameter& q) { VisitDistribution(d, q); }, true,
+                     {"", "a config key and its distribution"});
+          spec.random.push_back(std::move(p));
+        });
+        ps.Check(!spec.random.empty(), "", "expected at least one parameter");
+      },
+      true, {"", "the sampled keys: sample s draws the same values at every grid point"});
+}
+
+/// Every key of a sweep file, declared once (docs/sweeps.md); what spans sections (a key set in
+/// one place, the number of runs, the scaled parameters' base values) LoadSweep checks after.
+template <class A>
+void VisitSweep(A& a, SweepSpec& s) {
+  a.String("name", s.name, false, {"", "the sweep's name, its --out folder under sweeps/; default the file's stem"});
+  if (!s.name.empty()) {
+    const std::string why = PathNameProblem(s.name);
+    a.Check(why.empty(), "name", why);
+  }
+  a.String("description", s.description, false, {"", "free text"});
+  VisitRunSetup(a, s, "the base scenario, relative to this file");
+  a.Sections("grid", s.grid, [](auto& g, GridBlock& b) { VisitGridBlock(g, b); }, false,
+             {"", "a cartesian product of parameters, or a list of them (their union, in order)"});
+  if (a.Visits("random", s.samples > 0)) {
+    s.random_line = a.Line("random");
+    a.Section("random", s, [](auto& r, SweepSpec& x) { VisitRandom(r, x); }, false,
+              {"", "seeded random samples, at every grid point"});
+  }
+  a.Check(!s.grid.empty() || s.samples > 0, "grid", "a sweep needs a grid and/or random samples");
+}
 
 /// One expanded run: the value of each parameter column (nullopt: not set in this run's block).
 struct SweepRun {

@@ -24,6 +24,7 @@
 #include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
+#include <mambosim/sweep/file_archive.h>
 #include <mambosim/sweep/stats.h>
 #include <mambosim/sweep/summary.h>
 
@@ -39,38 +40,11 @@ std::string Join(const std::vector<std::string>& v, const char* sep) {
 }
 
 constexpr const char* kFormat = "mambosim-tune 1";
-/// The most evaluations a tune may ask for: each is a sweep.
-constexpr int kMaxEvaluations = 10'000;
 
-struct Named {
-  const char* name;
-  int value;
-};
-constexpr Named kStatistics[] = {{"mean", static_cast<int>(TuneStatistic::kMean)},
-                                 {"p50", static_cast<int>(TuneStatistic::kP50)},
-                                 {"p95", static_cast<int>(TuneStatistic::kP95)},
-                                 {"cvar95", static_cast<int>(TuneStatistic::kCvar95)},
-                                 {"max", static_cast<int>(TuneStatistic::kMax)}};
-constexpr Named kAlgorithms[] = {{"bobyqa", static_cast<int>(TuneAlgorithm::kBobyqa)},
-                                 {"neldermead", static_cast<int>(TuneAlgorithm::kNelderMead)},
-                                 {"sbplx", static_cast<int>(TuneAlgorithm::kSbplx)},
-                                 {"cobyla", static_cast<int>(TuneAlgorithm::kCobyla)}};
-
-template <std::size_t N>
-int Choose(const yaml::Reader& r, const yaml::Node& n, const std::string& key, const Named (&table)[N]) {
-  const std::string s = r.String(n, key);
-  std::vector<std::string> names;
-  for (const auto& e : table) {
-    if (s == e.name) return e.value;
-    names.emplace_back(e.name);
-  }
-  r.Fail(n, key, fmt::format("unknown value '{}' (known: {})", s, Join(names, ", ")));
-}
-
-template <std::size_t N>
-const char* NameOf(int value, const Named (&table)[N]) {
-  for (const auto& e : table)
-    if (e.value == value) return e.name;
+template <class E>
+const char* NameOf(E value, const std::vector<std::pair<const char*, E>>& names) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
   return "?";
 }
 
@@ -95,17 +69,6 @@ std::string StopReason(nlopt_result r) {
     case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited (the best point found is kept)";
     default: return fmt::format("NLopt error {}", static_cast<int>(r));
   }
-}
-
-/// The base scenario with the sweep's controller and overrides and, after them, `extra`.
-LoadOptions BaseLoadOptions(const SweepSpec& s, const std::vector<std::string>& search_dirs,
-                            const std::vector<std::string>& extra = {}) {
-  LoadOptions lo;
-  lo.search_dirs = search_dirs;
-  lo.controller = s.controller;
-  for (const auto& [k, v] : s.overrides) lo.overrides.push_back(k + "=" + v);
-  lo.overrides.insert(lo.overrides.end(), extra.begin(), extra.end());
-  return lo;
 }
 
 /// The sweep of one candidate: the tune's sweep with the parameters' values as fixed overrides
@@ -292,6 +255,10 @@ std::vector<RunScore> ReadRunScores(const std::string& sweep_dir, const std::str
   return out;
 }
 
+std::vector<std::string> ObjectiveMetricNames() {
+  return MetricNames([](const MetricDef& m) { return m.summary && m.statistics; });
+}
+
 TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& search_dirs) {
   yaml::Reader r(path);
   const yaml::Node root = r.LoadFile();
@@ -299,27 +266,18 @@ TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& searc
   spec.file = path;
   spec.text_hash = HashText(ReadInputFile(path));
   if (!root.IsMap()) r.Fail(root, "", "expected a mapping of keys (sweep, parameters, objective, optimizer, held_out)");
-  const auto entries =
-      r.Entries(root, "", {"name", "description", "sweep", "parameters", "objective", "optimizer", "held_out"});
-  std::map<std::string, yaml::Node> at;
-  for (const auto& [k, n] : entries) at[k] = n;
-  for (const char* required : {"sweep", "parameters", "objective", "optimizer", "held_out"})
-    if (!at.count(required)) r.Fail(root, required, "missing required key");
-
-  spec.name = fs::path(path).stem().string();
-  if (at.count("name")) {
-    spec.name = r.String(at["name"], "name");
-    if (const std::string why = PathNameProblem(spec.name); !why.empty()) r.Fail(at["name"], "name", why);
-  }
-  if (at.count("description")) r.String(at["description"], "description");
+  FileReader a(r, root, "");
+  VisitTune(a, spec);
+  a.Finish();
+  if (spec.name.empty()) spec.name = fs::path(path).stem().string();
+  auto fail = [&](int line, const std::string& key, const std::string& why) { throw ConfigError(path, line, key, why); };
 
   // The evaluation runs: a sweep file, relative to this one; its errors name itself.
-  const yaml::Node sweep_node = at["sweep"];
-  const std::string sweep_path = r.InputFile(sweep_node, "sweep");
+  const std::string& sweep_path = spec.sweep_file;
   spec.sweep = LoadSweep(sweep_path, search_dirs);
   if (spec.sweep.samples == 0 || spec.sweep.random.empty())
-    r.Fail(sweep_node, "sweep",
-           fmt::format("{} has no random: block; a tune needs one (its held-out runs are other random samples)", sweep_path));
+    fail(spec.sweep_line, "sweep",
+         fmt::format("{} has no random: block; a tune needs one (its held-out runs are other random samples)", sweep_path));
 
   // Keys the sweep sets itself cannot be tuned: the sweep's value would be ambiguous.
   std::set<std::string> swept;
@@ -332,113 +290,37 @@ TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& searc
   try {
     base_resolved = ResolvedYaml(LoadScenario(spec.sweep.scenario, BaseLoadOptions(spec.sweep, search_dirs)).config());
   } catch (const ConfigError& e) {
-    r.Fail(sweep_node, "sweep", fmt::format("loading the base scenario of {}: {}", sweep_path, e.what()));
+    fail(spec.sweep_line, "sweep", fmt::format("loading the base scenario of {}: {}", sweep_path, e.what()));
   }
 
-  const auto params = r.Entries(at["parameters"], "parameters");
-  if (params.empty()) r.Fail(at["parameters"], "parameters", "expected at least one parameter");
-  for (const auto& [key, n] : params) {
-    const std::string p = "parameters." + key;
-    r.CheckKey(n, key, p);
+  for (TuneParameter& tp : spec.parameters) {
+    const std::string p = "parameters." + tp.key;
     for (const auto& s : swept)
-      if (key == s || key.rfind(s + ".", 0) == 0 || s.rfind(key + ".", 0) == 0)
-        r.Fail(n, p, fmt::format("also set by the sweep {} ({}); tune a key the sweep leaves alone", sweep_path, s));
-    TuneParameter tp;
-    tp.key = key;
-    tp.line = n.Line();
-    bool has_min = false, has_max = false, has_initial = false;
-    yaml::Node initial_node;
-    for (const auto& [k, v] : r.Entries(n, p, {"min", "max", "log", "initial"})) {
-      const std::string kp = p + "." + k;
-      if (k == "min") tp.min = r.Number(v, kp), has_min = true;
-      else if (k == "max") tp.max = r.Number(v, kp), has_max = true;
-      else if (k == "log") tp.log = r.Bool(v, kp);
-      else tp.initial = r.Number(v, kp), has_initial = true, initial_node = v;
-    }
-    if (!has_min || !has_max) r.Fail(n, p, "expected min: and max: (the search interval)");
-    if (!(tp.min < tp.max)) r.Fail(n, p, fmt::format("expected min < max, got [{}, {}]", tp.min, tp.max));
-    if (tp.log && !(tp.min > 0.0)) r.Fail(n, p, fmt::format("log: true needs min > 0, got {}", tp.min));
+      if (tp.key == s || tp.key.rfind(s + ".", 0) == 0 || s.rfind(tp.key + ".", 0) == 0)
+        fail(tp.line, p, fmt::format("also set by the sweep {} ({}); tune a key the sweep leaves alone", sweep_path, s));
     bool is_list = false;
-    const std::vector<double> base = ResolvedNumbers(base_resolved, key, &is_list);
+    const std::vector<double> base = ResolvedNumbers(base_resolved, tp.key, &is_list);
     if (base.empty())
-      r.Fail(n, p, fmt::format("not a number or a list of numbers in the base scenario {} (with the sweep's "
-                               "controller and overrides)", spec.sweep.scenario));
+      fail(tp.line, p, fmt::format("not a number or a list of numbers in the base scenario {} (with the sweep's "
+                                   "controller and overrides)", spec.sweep.scenario));
     tp.components = is_list ? base.size() : 0;
-    if (!has_initial) {
+    if (tp.given_initial) {
+      tp.initial = *tp.given_initial;
+    } else {
       if (std::any_of(base.begin(), base.end(), [&](double b) { return b != base.front(); }))
-        r.Fail(n, p, "its components differ in the base scenario, and a tuned list has one value for all: give initial:");
+        fail(tp.line, p, "its components differ in the base scenario, and a tuned list has one value for all: give initial:");
       tp.initial = base.front();
     }
     if (!(tp.initial >= tp.min && tp.initial <= tp.max))
-      r.Fail(has_initial ? initial_node : n, p,
-             fmt::format("the initial value {} is outside [min, max] = [{}, {}]", FormatShortestString(tp.initial),
-                         FormatShortestString(tp.min), FormatShortestString(tp.max)));
-    spec.parameters.push_back(tp);
+      fail(tp.given_initial ? tp.initial_line : tp.line, p,
+           fmt::format("the initial value {} is outside [min, max] = [{}, {}]", FormatShortestString(tp.initial),
+                       FormatShortestString(tp.min), FormatShortestString(tp.max)));
   }
 
-  bool has_failure_value = false;
-  for (const auto& [k, v] : r.Entries(at["objective"], "objective", {"metric", "statistic", "failure_value", "saturation_weight"})) {
-    const std::string kp = "objective." + k;
-    if (k == "metric") {
-      spec.objective.metric = r.String(v, kp);
-      // A summary.csv column the statistics aggregate: what an objective can be over runs.
-      const std::vector<std::string> names = MetricNames([](const MetricDef& m) { return m.summary && m.statistics; });
-      if (std::find(names.begin(), names.end(), spec.objective.metric) == names.end())
-        r.Fail(v, kp, UnknownMetricMessage(spec.objective.metric, names));
-    } else if (k == "statistic") {
-      spec.objective.statistic = static_cast<TuneStatistic>(Choose(r, v, kp, kStatistics));
-    } else if (k == "failure_value") {
-      spec.objective.failure_value = r.Number(v, kp);
-      if (!(spec.objective.failure_value > 0.0)) r.Fail(v, kp, "expected a number > 0 (the metric of a run that did not finish)");
-      has_failure_value = true;
-    } else {
-      spec.objective.saturation_weight = r.Number(v, kp);
-      if (spec.objective.saturation_weight < 0.0) r.Fail(v, kp, "expected a number ≥ 0");
-    }
-  }
-  if (!has_failure_value)
-    r.Fail(at["objective"], "objective.failure_value",
-           "missing required key (the metric value a run that did not finish counts as, e.g. 10 for rmse_position_3d_m in m)");
-
-  bool has_max_evaluations = false;
-  for (const auto& [k, v] :
-       r.Entries(at["optimizer"], "optimizer", {"algorithm", "max_evaluations", "initial_step", "xtol_rel", "seed"})) {
-    const std::string kp = "optimizer." + k;
-    if (k == "algorithm") {
-      spec.optimizer.algorithm = static_cast<TuneAlgorithm>(Choose(r, v, kp, kAlgorithms));
-    } else if (k == "max_evaluations") {
-      spec.optimizer.max_evaluations = static_cast<int>(r.Integer(v, kp, 1, kMaxEvaluations));
-      has_max_evaluations = true;
-    } else if (k == "initial_step") {
-      spec.optimizer.initial_step = r.Number(v, kp);
-      if (!(spec.optimizer.initial_step > 0.0 && spec.optimizer.initial_step <= 0.5))
-        r.Fail(v, kp, "expected a number in (0, 0.5] (a fraction of each parameter's normalised range)");
-    } else if (k == "xtol_rel") {
-      spec.optimizer.xtol_rel = r.Number(v, kp);
-      if (!(spec.optimizer.xtol_rel >= 0.0)) r.Fail(v, kp, "expected a number ≥ 0");
-    } else {
-      spec.optimizer.seed = r.Seed(v, kp);
-    }
-  }
-  if (!has_max_evaluations) r.Fail(at["optimizer"], "optimizer.max_evaluations", "missing required key");
-  if (spec.optimizer.algorithm == TuneAlgorithm::kBobyqa && spec.parameters.size() < 2)
-    r.Fail(at["optimizer"], "optimizer.algorithm",
-           "bobyqa needs at least 2 parameters (its quadratic model); use neldermead, sbplx or cobyla for one");
-
-  bool has_seed = false;
-  spec.held_out_samples = spec.sweep.samples;
-  for (const auto& [k, v] : r.Entries(at["held_out"], "held_out", {"seed", "samples"})) {
-    const std::string kp = "held_out." + k;
-    if (k == "seed") {
-      spec.held_out_seed = r.Seed(v, kp);
-      has_seed = true;
-      if (spec.held_out_seed == spec.sweep.seed)
-        r.Fail(v, kp, fmt::format("equals the sweep's random seed {}: held-out samples must be other samples", spec.sweep.seed));
-    } else {
-      spec.held_out_samples = static_cast<int>(r.Integer(v, kp, 1, kMaxSweepRuns));
-    }
-  }
-  if (!has_seed) r.Fail(at["held_out"], "held_out.seed", "missing required key (a random seed other than the sweep's)");
+  if (spec.held_out_seed == spec.sweep.seed)
+    fail(spec.held_out_seed_line, "held_out.seed",
+         fmt::format("equals the sweep's random seed {}: held-out samples must be other samples", spec.sweep.seed));
+  if (spec.held_out_samples == 0) spec.held_out_samples = spec.sweep.samples;
 
   // Probe: the base scenario must take every parameter at its bounds and initial value.
   for (double which : {0.0, 1.0, -1.0}) {
@@ -453,7 +335,7 @@ TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& searc
           throw ConfigError(path, p.line, "parameters." + p.key,
                             fmt::format("rejected by the base scenario {} at its {}: {}", spec.sweep.scenario,
                                         which < 0.0 ? "initial value" : which == 0.0 ? "min" : "max", e.what()));
-      r.Fail(sweep_node, "sweep", fmt::format("the base scenario {} rejects the parameters: {}", spec.sweep.scenario, e.what()));
+      fail(spec.sweep_line, "sweep", fmt::format("the base scenario {} rejects the parameters: {}", spec.sweep.scenario, e.what()));
     }
   }
   return spec;
@@ -491,9 +373,9 @@ TuneOutcome RunTune(const TuneSpec& spec, const TuneOptions& options) {
   meta["tune_file"] = spec.file;
   meta["sweep_file"] = spec.sweep.file;
   meta["fingerprint"] = fingerprint;
-  meta["algorithm"] = NameOf(static_cast<int>(spec.optimizer.algorithm), kAlgorithms);
+  meta["algorithm"] = NameOf(spec.optimizer.algorithm, kTuneAlgorithms);
   meta["objective"] = {{"metric", spec.objective.metric},
-                       {"statistic", NameOf(static_cast<int>(spec.objective.statistic), kStatistics)},
+                       {"statistic", NameOf(spec.objective.statistic, kTuneStatistics)},
                        {"failure_value", spec.objective.failure_value},
                        {"saturation_weight", spec.objective.saturation_weight}};
   nlohmann::ordered_json plist = nlohmann::ordered_json::array();

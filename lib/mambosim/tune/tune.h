@@ -5,14 +5,23 @@
 /// interrupted tune resume, and the best and the initial parameters are compared on held-out
 /// random samples.
 
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <mambosim/io/number_format.h>
+#include <mambosim/metrics/metric_table.h>
 
 #include <mambosim/sweep/runner.h>
 #include <mambosim/sweep/sweep.h>
 
 namespace mambosim {
+
+/// The most evaluations a tune may ask for: each is a sweep.
+inline constexpr int kMaxTuneEvaluations = 10'000;
 
 /// One tuned key, searched in [min, max], linearly or on a log scale.
 struct TuneParameter {
@@ -22,10 +31,30 @@ struct TuneParameter {
   bool log = false;           // search log(value) uniformly (bounds > 0): weights, gains
   double initial = 0.0;       // the base scenario's value unless `initial:` is given
   std::size_t components = 0; // 0: a number; n > 0: a list of n numbers, all set to the value
+  std::optional<double> given_initial;  // `initial:` as given
+  int initial_line = 0;
 };
+
+/// A tuned key's keys (under parameters.KEY) and their invariants.
+template <class A>
+void VisitTuneParameter(A& a, TuneParameter& p) {
+  a.Number("min", p.min, kAnyNumber, true, {"key's unit", "the search interval's lower end"});
+  a.Number("max", p.max, kAnyNumber, true, {"key's unit", "the search interval's upper end"});
+  a.Bool("log", p.log, false, {"", "search log(value) uniformly (needs min > 0): weights, gains"});
+  a.OptionalNumber("initial", p.given_initial, kAnyNumber,
+                   {"key's unit", "the first point; default the base scenario's value (a list's components all equal)"});
+  p.initial_line = a.Line("initial");
+  if (!(p.min < p.max))
+    a.Check(false, "", "expected min < max, got [" + FormatShortestString(p.min) + ", " + FormatShortestString(p.max) + "]");
+  else if (p.log && !(p.min > 0.0))
+    a.Check(false, "", "log: true needs min > 0, got " + FormatShortestString(p.min));
+}
 
 /// Which statistic of the per-run metric the objective takes (lib/mambosim/sweep/stats).
 enum class TuneStatistic { kMean, kP50, kP95, kCvar95, kMax };
+inline const std::vector<std::pair<const char*, TuneStatistic>> kTuneStatistics = {
+    {"mean", TuneStatistic::kMean}, {"p50", TuneStatistic::kP50}, {"p95", TuneStatistic::kP95},
+    {"cvar95", TuneStatistic::kCvar95}, {"max", TuneStatistic::kMax}};
 
 /// objective = S({m_i}) + saturation_weight · mean_i(saturation_fraction_i), where m_i is run i's
 /// metric if it ran to its end (completed or landed), else failure_value: a run that did not
@@ -37,7 +66,28 @@ struct TuneObjective {
   double saturation_weight = 0.0; // metric units per unit saturation fraction
 };
 
+/// The metrics an objective can take: the summary.csv columns the statistics aggregate.
+std::vector<std::string> ObjectiveMetricNames();
+
+template <class A>
+void VisitTuneObjective(A& a, TuneObjective& o) {
+  a.String("metric", o.metric, false, {"", "the metric, a summary.csv column the statistics aggregate (docs/outputs.md)"});
+  if (a.reading()) {
+    const std::vector<std::string> names = ObjectiveMetricNames();
+    if (std::find(names.begin(), names.end(), o.metric) == names.end())
+      a.Check(false, "metric", UnknownMetricMessage(o.metric, names));
+  }
+  a.Enum("statistic", o.statistic, kTuneStatistics, false, {"", "the statistic S of the metric over the runs"});
+  a.Number("failure_value", o.failure_value, kPositive, true,
+           {"metric's unit", "the metric value a run that did not finish counts as, e.g. 10 for rmse_position_3d_m in m"});
+  a.Number("saturation_weight", o.saturation_weight, kNonNegative, false,
+           {"metric's unit", "weight of the runs' mean fraction of steps with a motor saturated"});
+}
+
 enum class TuneAlgorithm { kBobyqa, kNelderMead, kSbplx, kCobyla };
+inline const std::vector<std::pair<const char*, TuneAlgorithm>> kTuneAlgorithms = {
+    {"bobyqa", TuneAlgorithm::kBobyqa}, {"neldermead", TuneAlgorithm::kNelderMead},
+    {"sbplx", TuneAlgorithm::kSbplx}, {"cobyla", TuneAlgorithm::kCobyla}};
 
 struct TuneOptimizer {
   TuneAlgorithm algorithm = TuneAlgorithm::kBobyqa;
@@ -47,18 +97,80 @@ struct TuneOptimizer {
   std::uint64_t seed = 0;     // nlopt_srand: the run is reproducible for every algorithm
 };
 
+/// The optimiser's keys; bobyqa's quadratic model needs `parameters` ≥ 2.
+template <class A>
+void VisitTuneOptimizer(A& a, TuneOptimizer& o, std::size_t parameters) {
+  a.Enum("algorithm", o.algorithm, kTuneAlgorithms, false, {"", "NLopt's derivative-free local optimiser"});
+  a.Check(o.algorithm != TuneAlgorithm::kBobyqa || parameters >= 2, "algorithm",
+          "bobyqa needs at least 2 parameters (its quadratic model); use neldermead, sbplx or cobyla for one");
+  a.Integer("max_evaluations", o.max_evaluations, 1, kMaxTuneEvaluations, true, {"", "the most evaluations, each a sweep"});
+  a.Number("initial_step", o.initial_step, Bounds{0.0, 0.5, true, false}, false,
+           {"", "the first step, a fraction of each parameter's normalised range"});
+  a.Number("xtol_rel", o.xtol_rel, kNonNegative, false,
+           {"", "stop when a step changes every normalised coordinate by less (relative)"});
+  a.UInt64("seed", o.seed, false, {"", "NLopt's random seed: the tune is reproducible"});
+}
+
 /// A parsed tune file.
 struct TuneSpec {
   std::string file;
   std::string name;           // `name:`, default the file stem
+  std::string description;
   std::string text_hash;      // of the tune file's text (tune.json; resume checks it)
+  std::string sweep_file;     // `sweep:`, relative to the tune file (resolved)
+  int sweep_line = 0;
   SweepSpec sweep;            // the evaluation runs (the sweep file of `sweep:`)
   std::vector<TuneParameter> parameters;
   TuneObjective objective;
   TuneOptimizer optimizer;
   std::uint64_t held_out_seed = 0;
-  int held_out_samples = 0;
+  int held_out_seed_line = 0;
+  int held_out_samples = 0;   // 0: the sweep's random samples
 };
+
+/// Every key of a tune file, declared once (docs/sweeps.md "Tuning"); what spans files (the
+/// sweep's keys, the base scenario's values) LoadTune checks after.
+template <class A>
+void VisitTune(A& a, TuneSpec& t) {
+  a.String("name", t.name, false, {"", "the tune's name, its --out folder under tunes/; default the file's stem"});
+  if (!t.name.empty()) {
+    const std::string why = PathNameProblem(t.name);
+    a.Check(why.empty(), "name", why);
+  }
+  a.String("description", t.description, false, {"", "free text"});
+  a.Path("sweep", t.sweep_file, true,
+         {"", "the sweep file of every evaluation, with a random: block, relative to this file"});
+  t.sweep_line = a.Line("sweep");
+  a.Section(
+      "parameters", t,
+      [](auto& s, TuneSpec& spec) {
+        s.Keys({"KEY"}, [&](const std::string& key) {
+          s.ConfigKey(key);
+          TuneParameter p;
+          p.key = key;
+          p.line = s.Line(key);
+          s.Section(key.c_str(), p, [](auto& x, TuneParameter& q) { VisitTuneParameter(x, q); }, true,
+                    {"", "a numeric config key (or list of numbers, all set to one value) the sweep leaves alone"});
+          spec.parameters.push_back(p);
+        });
+        s.Check(!spec.parameters.empty(), "", "expected at least one parameter");
+      },
+      true, {"", "the tuned keys"});
+  a.Section("objective", t.objective, [](auto& s, TuneObjective& o) { VisitTuneObjective(s, o); }, true,
+            {"", "what is minimised over each evaluation's runs"});
+  a.Section(
+      "optimizer", t, [](auto& s, TuneSpec& spec) { VisitTuneOptimizer(s, spec.optimizer, spec.parameters.size()); },
+      true, {"", "NLopt"});
+  a.Section(
+      "held_out", t,
+      [](auto& s, TuneSpec& spec) {
+        s.UInt64("seed", spec.held_out_seed, true, {"", "a random seed other than the sweep's"});
+        spec.held_out_seed_line = s.Line("seed");
+        s.Integer("samples", spec.held_out_samples, 1, kMaxSweepRuns, false,
+                  {"", "random samples the best and the initial parameters are compared on; default the sweep's"});
+      },
+      true, {"", "the comparison of the best and the initial parameters on other random samples"});
+}
 
 /// Parse and validate a tune file and its sweep; probe the base scenario with the initial values.
 /// Throws ConfigError naming the file, key and line.
