@@ -241,6 +241,9 @@ set_tests_properties(benchmark_suite PROPERTIES LABELS sweep)
 # docs/configuration.md's generated part against the schema (lib/mambosim/scenario/test).
 mambosim_add_test(test_configuration_docs SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_configuration_docs.cpp
                   DEPS mambosim::scenario LABELS config)
+# docs/sweeps.md's generated part against the sweep, tune and baseline readers (lib/mambosim/tune/test).
+mambosim_add_test(test_study_file_docs SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/tune/test/test_study_file_docs.cpp
+                  DEPS mambosim::tune LABELS config)
 # The registry's contract over every registered controller type (lib/mambosim/scenario/test).
 mambosim_add_test(test_controller_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_controller_contract.cpp
                   DEPS mambosim::scenario LABELS config)

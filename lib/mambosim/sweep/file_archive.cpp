@@ -253,10 +253,13 @@ void FileDocumenter::Number(const char* key, double& v, const Bounds& b, bool re
   Add(key, "number", required ? "required" : FormatShortestString(v), Allowed(b), doc);
 }
 void FileDocumenter::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
-  Add(key, "integer", required ? "required" : std::to_string(v), fmt::format("[{}, {}]", lo, hi), doc);
+  long long x = v;
+  Long(key, x, lo, hi, required, doc);
 }
 void FileDocumenter::Long(const char* key, long long& v, long long lo, long long hi, bool required, const Doc& doc) {
-  Add(key, "integer", required ? "required" : std::to_string(v), fmt::format("[{}, {}]", lo, hi), doc);
+  // A default outside [lo, hi] stands for one derived elsewhere, which the doc line names.
+  Add(key, "integer", required ? "required" : (v >= lo && v <= hi ? std::to_string(v) : ""), fmt::format("[{}, {}]", lo, hi),
+      doc);
 }
 void FileDocumenter::Bool(const char* key, bool& v, bool required, const Doc& doc) {
   Add(key, "bool", required ? "required" : (v ? "true" : "false"), "true, false", doc);

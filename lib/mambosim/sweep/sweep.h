@@ -79,7 +79,7 @@ void VisitGridBlock(A& a, GridBlock& b) {
           z.Check(size > 0, "", "expected a mapping of parameters with lists of equal length");
           b.dimension_sizes.push_back(size);
         },
-        true, {"", "parameters stepped in lockstep, lists of equal length: one axis"});
+        false, {"", "parameters stepped in lockstep, lists of equal length: one axis"});
   });
   a.Check(!b.parameters.empty(), "", "expected at least one parameter");
 }

@@ -172,6 +172,10 @@ void VisitTune(A& a, TuneSpec& t) {
       true, {"", "the comparison of the best and the initial parameters on other random samples"});
 }
 
+/// docs/sweeps.md's "Every key of sweep, tune and baseline files" (Markdown), generated from
+/// VisitSweep, VisitTune and VisitBaseline.
+std::string StudyFileReference();
+
 /// Parse and validate a tune file and its sweep; probe the base scenario with the initial values.
 /// Throws ConfigError naming the file, key and line.
 TuneSpec LoadTune(const std::string& path, const std::vector<std::string>& search_dirs = {});

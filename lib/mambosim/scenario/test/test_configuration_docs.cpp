@@ -1,8 +1,5 @@
 // docs/configuration.md's "Every key" is generated from the schema (ConfigurationReference): the
 // committed file must match it, and the generator must cover every key a file may hold.
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,19 +7,10 @@
 #include <mambosim/control/registry.h>
 #include <mambosim/scenario/config.h>
 
+#include "generated_docs.h"
+
 namespace mambosim {
 namespace {
-
-const std::string kDocs = std::string(MAMBOSIM_SOURCE_DIR) + "/docs/configuration.md";
-constexpr const char* kBegin = "<!-- Generated from the schema";
-constexpr const char* kEnd = "<!-- End of the generated part. -->\n";
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(ConfigurationDocs, TheReferenceCoversEverySectionAndRegisteredType) {
   const std::string doc = ConfigurationReference();
@@ -45,23 +33,8 @@ TEST(ConfigurationDocs, TheReferenceCoversEverySectionAndRegisteredType) {
 }
 
 TEST(ConfigurationDocs, TheCommittedFileMatchesTheSchema) {
-  // docs/configuration.md's generated part; MAMBOSIM_WRITE_DOCS=1 rewrites it.
-  const std::string generated = ConfigurationReference() + kEnd;
-  std::string written = Read(kDocs);
-  const std::size_t begin = written.find(kBegin), end = written.find(kEnd);
-  if (std::getenv("MAMBOSIM_WRITE_DOCS")) {
-    written = begin == std::string::npos || end == std::string::npos
-                  ? written + "\n" + generated
-                  : written.substr(0, begin) + generated + written.substr(end + std::string(kEnd).size());
-    std::ofstream(kDocs, std::ios::binary) << written;
-  }
-  written = Read(kDocs);
-  const std::size_t b = written.find(kBegin), e = written.find(kEnd);
-  ASSERT_TRUE(b != std::string::npos && e != std::string::npos)
-      << kDocs << " has no generated part: run MAMBOSIM_WRITE_DOCS=1 build/release/tests/test_configuration_docs";
-  EXPECT_TRUE(written.substr(b, e + std::string(kEnd).size() - b) == generated)
-      << "docs/configuration.md differs from the schema: rerun "
-         "MAMBOSIM_WRITE_DOCS=1 build/release/tests/test_configuration_docs";
+  testing::ExpectGeneratedPart(std::string(MAMBOSIM_SOURCE_DIR) + "/docs/configuration.md", "<!-- Generated from the schema",
+                               ConfigurationReference(), "test_configuration_docs");
 }
 
 }  // namespace
