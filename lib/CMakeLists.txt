@@ -1,6 +1,6 @@
 # One target per module; dependencies point one way (docs/contributing.md, "Module dependencies"):
 # math ← model ← control ← sim ← metrics ← scenario ← sweep ← tune, with io (file formats, on
-# math) under sim, trajectory (math) under control, integrate (math + SUNDIALS, not the model)
+# math and schema) under sim, trajectory (math) under control, integrate (math + SUNDIALS, not the model)
 # under sim and metrics (whose table reads CVODE's counters), and sense (sensors and estimators,
 # on model) under sim.
 add_subdirectory(mambosim/math)

@@ -12,7 +12,7 @@
 #include <mambosim/io/atomic_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
-#include <mambosim/sweep/file_archive.h>
+#include <mambosim/io/file_archive.h>
 
 namespace mambosim {
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@
 
 #include <mambosim/io/number_format.h>
 #include <mambosim/io/yaml.h>
-#include <mambosim/sweep/file_archive.h>
+#include <mambosim/io/file_archive.h>
 
 namespace mambosim {
 namespace fs = std::filesystem;

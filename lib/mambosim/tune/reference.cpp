@@ -4,7 +4,7 @@
 #include <vector>
 
 #include <mambosim/sweep/baseline.h>
-#include <mambosim/sweep/file_archive.h>
+#include <mambosim/io/file_archive.h>
 #include <mambosim/tune/tune.h>
 
 namespace mambosim {

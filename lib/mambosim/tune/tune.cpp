@@ -24,7 +24,7 @@
 #include <mambosim/io/json_file.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
-#include <mambosim/sweep/file_archive.h>
+#include <mambosim/io/file_archive.h>
 #include <mambosim/sweep/stats.h>
 #include <mambosim/sweep/summary.h>
 

@@ -1,4 +1,4 @@
-#include <mambosim/sweep/file_archive.h>
+#include <mambosim/io/file_archive.h>
 
 #include <algorithm>
 #include <cmath>

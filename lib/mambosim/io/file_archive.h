@@ -1,10 +1,12 @@
 #pragma once
-/// The archives of the study files (sweep, tune and baseline files): each format is a struct whose
-/// visit function declares its keys once through the Archive of mambosim/schema/archive.h (kind,
-/// required or not, bounds, unit, doc line) with its invariants beside them (Check). FileReader
-/// reads one file's mapping through it, every error a ConfigError naming the file, the line and
-/// the key path, in the words of yaml::Reader; FileDocumenter lists the keys for the reference
-/// (docs/sweeps.md). A loader is: load the YAML, visit, Finish, validate what spans sections.
+/// One YAML file read and documented through the Archive of mambosim/schema/archive.h: a file
+/// format (the sweep, tune and baseline files) is a struct whose visit function declares its keys
+/// once (kind, required or not, bounds, unit, doc line) with its invariants beside them (Check).
+/// FileReader reads one file's mapping through it, every error a ConfigError naming the file, the
+/// line and the key path, in the words of yaml::Reader; FileDocumenter lists the keys for the
+/// reference (docs/sweeps.md). A loader is: load the YAML, visit, Finish, validate what spans
+/// sections. (Scenario files, composed from several files and --set, have their own archives in
+/// lib/mambosim/scenario, which blame each value on its origin.)
 ///
 /// Besides the Archive's kinds these files hold keys that the file names itself (a sweep's config
 /// keys, a baseline's metrics: Keys), any YAML value passed on as --set text (Value, Values),
