@@ -31,6 +31,7 @@ mambosim_add_test(test_tgelqr SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/control
 mambosim_add_test(test_fast_nvector SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/integrate/test/test_fast_nvector.cpp DEPS mambosim::integrate ${MAMBOSIM_SUNDIALS_LIBS} LABELS unit)
 target_include_directories(test_fast_nvector SYSTEM BEFORE PRIVATE ${MAMBOSIM_SUNDIALS_INCLUDE_DIRS})
 mambosim_add_test(test_number_format SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/io/test/test_number_format.cpp DEPS mambosim::io ${MAMBOSIM_FMT_LIBS} LABELS unit)
+mambosim_add_test(test_file_archive SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/io/test/test_file_archive.cpp DEPS mambosim::io LABELS io)
 
 # The reference command writes the documented columns (and reference.json for waypoints).
 add_test(NAME cli_reference_waypoints

@@ -1,0 +1,157 @@
+// FileReader and FileDocumenter (io/file_archive.h) over one visit function: what is read, where
+// errors point (file, line, key path) and in which order, and what the documenter lists.
+#include <mambosim/io/file_archive.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <mambosim/io/config_error.h>
+
+namespace mambosim {
+namespace {
+namespace fs = std::filesystem;
+
+struct Part {
+  std::string name;
+  int line = 0;
+  std::string value;
+};
+
+/// A small file format using each kind a study file uses.
+struct Format {
+  double gain = 1.0;
+  int count = 3;
+  std::optional<double> tolerance = 0.5;
+  std::vector<double> range;
+  std::vector<Part> parts;  // keys the file names
+  std::vector<std::vector<std::string>> blocks;
+};
+
+template <class A>
+void VisitFormat(A& a, Format& f) {
+  a.Number("gain", f.gain, kPositive, true, {"1/s", "the gain"});
+  a.Integer("count", f.count, 1, 10, false, {"", "how many"});
+  a.OptionalNumber("tolerance", f.tolerance, kNonNegative, {"m", "a tolerance; ~ for none"});
+  a.Numbers("range", f.range, {kAnyNumber, kPositive}, false, {"", "[start, width]"});
+  a.Section(
+      "parts", f,
+      [](auto& s, Format& x) {
+        s.Keys({"NAME"}, [&](const std::string& name) {
+          Part p{name, s.Line(name), ""};
+          s.Value(name.c_str(), p.value, true, {"", "any value"});
+          x.parts.push_back(p);
+        });
+      },
+      false, {"", "named parts"});
+  a.Sections(
+      "blocks", f.blocks, [](auto& s, std::vector<std::string>& b) { s.Values("v", b, true, {"", "values"}); }, false,
+      {"", "a block or a list of them"});
+  a.Check(f.gain < 100.0 * static_cast<double>(f.count), "gain", "must be below 100 count");
+}
+
+class FileArchiveTest : public ::testing::Test {
+ protected:
+  void TearDown() override { fs::remove(path_); }
+  /// Reads `text` as a file through VisitFormat.
+  Format Read(const std::string& text) {
+    std::ofstream(path_) << text;
+    const yaml::Reader r(path_);
+    const yaml::Node root = r.LoadFile();
+    Format f;
+    FileReader a(r, root, "");
+    VisitFormat(a, f);
+    a.Finish();
+    return f;
+  }
+  /// The error reading `text` gives (fails the test if none).
+  ConfigError ErrorOf(const std::string& text) {
+    try {
+      Read(text);
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path_);
+      return e;
+    }
+    ADD_FAILURE() << "accepted:\n" << text;
+    return ConfigError("", 0, "", "");
+  }
+  const std::string path_ = (fs::temp_directory_path() / ("mambosim_file_archive_" + std::to_string(::getpid()) + ".yaml")).string();
+};
+
+TEST_F(FileArchiveTest, ReadsEachKindAndKeepsTheDefaultsOfAbsentKeys) {
+  const Format f = Read("gain: 2.5\ntolerance: ~\nrange: [-1, 2]\nparts:\n  b: 1.50\n  a: {x: 1, y: [1, 2]}\n"
+                        "blocks:\n  - {v: [1, 2]}\n  - {v: [\"s\"]}\n");
+  EXPECT_EQ(f.gain, 2.5);
+  EXPECT_EQ(f.count, 3);  // absent: its default
+  EXPECT_FALSE(f.tolerance.has_value());  // ~: none
+  EXPECT_EQ(f.range, (std::vector<double>{-1.0, 2.0}));
+  // The file's own keys in file order, values as --set text (numbers in shortest form).
+  ASSERT_EQ(f.parts.size(), 2u);
+  EXPECT_EQ(f.parts[0].name, "b");
+  EXPECT_EQ(f.parts[0].value, "1.5");
+  EXPECT_EQ(f.parts[0].line, 5);
+  EXPECT_EQ(f.parts[1].value, "{x: 1, y: [1, 2]}");
+  ASSERT_EQ(f.blocks.size(), 2u);
+  EXPECT_EQ(f.blocks[1], (std::vector<std::string>{"s"}));
+  // One block may be given without the list.
+  EXPECT_EQ(Read("gain: 1\nblocks: {v: [3]}\n").blocks.size(), 1u);
+}
+
+TEST_F(FileArchiveTest, AnErrorNamesTheLineAndTheKeyPath) {
+  struct Case {
+    std::string text, key;
+    int line;
+    std::string what;
+  };
+  const std::vector<Case> cases = {
+      {"gain: -1\n", "gain", 1, "expected a number > 0, got -1"},
+      {"gain: fast\n", "gain", 1, "expected a finite number, got 'fast'"},
+      {"gain: 1\ncount: 2.5\n", "count", 2, "expected an integer in [1, 10]"},
+      {"gain: 1\nrange: [0, -2]\n", "range[1]", 2, "expected a number > 0, got -2"},
+      {"gain: 1\nrange: [0]\n", "range", 2, "expected a list of 2 numbers, got 1 items"},
+      {"gain: 1\nblocks:\n  - {v: [1]}\n  - {w: [1]}\n", "blocks[1].w", 4, "unknown key (known here: v)"},
+      {"gain: 1\nblocks: []\n", "blocks", 2, "a non-empty list of mappings"},
+      {"gain: 1\nparts: 3\n", "parts", 2, "expected a mapping of keys"},
+      {"count: 1\n", "gain", 1, "missing required key (the gain)"},
+      {"gain: 150\ncount: 1\n", "gain", 1, "must be below 100 count"},
+  };
+  for (const Case& c : cases) {
+    const ConfigError e = ErrorOf(c.text);
+    EXPECT_EQ(e.key(), c.key) << c.text;
+    EXPECT_EQ(e.line(), c.line) << c.text << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(FileArchiveTest, ABadValueComesFirstThenAnUnknownKeyThenAMissingOneThenAnInvariant) {
+  // A misspelt required key is named as unknown, not as the key it was meant to be.
+  EXPECT_EQ(ErrorOf("gian: 1\n").key(), "gian");
+  // A bad value is refused as it is read, before the unknown key after it.
+  EXPECT_EQ(ErrorOf("gain: 1\ncount: 0\nextra: 1\n").key(), "count");
+  // A broken invariant is judged last, once every key was read.
+  EXPECT_EQ(ErrorOf("gain: 500\ncount: 1\nextra: 1\n").key(), "extra");
+  EXPECT_EQ(ErrorOf("gain: 500\nparts: {a: ~}\n").key(), "parts.a");
+}
+
+TEST(FileDocumenter, ListsEveryKeyWithItsKindDefaultBoundsAndUnit) {
+  std::vector<FileDocumenter::Row> rows;
+  Format f;
+  FileDocumenter d(rows, "");
+  VisitFormat(d, f);
+  const std::string table = FileKeyTable(rows);
+  EXPECT_NE(table.find("| `gain` | number | required | &gt; 0 | 1/s | the gain |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `count` | integer | `3` | [1, 10] |  | how many |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `tolerance` | number or ~ | `0.5` | ≥ 0 | m |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `range` | 2 numbers |  | any; &gt; 0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `parts.NAME` | value | required |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `blocks.v` | list of values | required |"), std::string::npos) << table;
+}
+
+}  // namespace
+}  // namespace mambosim
