@@ -148,6 +148,20 @@ run_expect 2 "out_of_range.yaml:5: controller.params.position_omega: expected a 
   "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller ctl/out_of_range.yaml --out out/range
 run_expect 2 "create.yaml.*gain 20 is above 10" \
   "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller ctl/create.yaml --out out/create
+# create()'s message with bytes that are not UTF-8 and an escape sequence reaches stderr as \xNN
+broken create_bytes build/libhostile_create.so hostile $'params: {gain: 60}\n'
+run_expect 2 'create_bytes.yaml.*gain \\xFF\\xFE \\x1B\[31mred' \
+  "$MAMBOSIM" validate "$SRC/scenarios/hover.yaml" --controller ctl/create_bytes.yaml
+"$MAMBOSIM" validate "$SRC/scenarios/hover.yaml" --controller ctl/create_bytes.yaml 2>&1 | LC_ALL=C grep -q $'\x1b' &&
+  fail "create()'s escape sequence reached stderr raw"
+# a library that is a directory or a FIFO: why it cannot be opened, at library:'s line; no hang
+mkdir -p ctl/build/libdir.so && rm -f ctl/build/libfifo.so && mkfifo ctl/build/libfifo.so
+broken dir build/libdir.so hostile
+broken fifo build/libfifo.so hostile
+run_expect 2 "dir.yaml:2: controller.library: cannot open .*: a directory, not a regular file" \
+  timeout 20 "$MAMBOSIM" validate "$SRC/scenarios/hover.yaml" --controller ctl/dir.yaml
+run_expect 2 "fifo.yaml:2: controller.library: cannot open .*: a FIFO \(named pipe\), not a regular file" \
+  timeout 20 "$MAMBOSIM" validate "$SRC/scenarios/hover.yaml" --controller ctl/fifo.yaml
 run_expect 2 "--set controller.params.position_omega=-1" \
   "$MAMBOSIM" run "$SRC/scenarios/hover.yaml" --controller ctl/geometric_c.yaml --set controller.params.position_omega=-1 \
   --out out/set

@@ -5,6 +5,7 @@
 // give clear errors before anything flies, or a run status with their message.
 
 #include <dlfcn.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstring>
@@ -362,6 +363,33 @@ TEST_F(PluginYaml, EveryLoadFailureIsAConfigErrorAtTheKeyWithTheLoadersMessage) 
     const ConfigError e = Error(ControllerFile(PluginPath("hostile_create"), "hostile", "params: {gain: 20}\n"));
     EXPECT_NE(std::string(e.what()).find("gain 20 is above 10"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find("controller.lqr"), std::string::npos) << e.what();
+  }
+  {  // create() refusing with bytes that are not UTF-8 and an escape sequence: shown as \xNN
+    const ConfigError e = Error(ControllerFile(PluginPath("hostile_create"), "hostile", "params: {gain: 60}\n"));
+    const std::string what = e.what();
+    EXPECT_NE(what.find("gain \\xFF\\xFE \\x1B[31mred\\x1B[0m"), std::string::npos) << what;
+    EXPECT_EQ(Utf8Problem(what), "") << what;
+    EXPECT_EQ(what.find('\x1b'), std::string::npos) << what;
+  }
+  {  // a library path that is a directory, a FIFO or a symlink loop: why it cannot be opened,
+     // at the library key's line; the FIFO is never opened (nothing blocks)
+    fs::create_directories(dir_ / "libdir.so");
+    const std::string fifo = (dir_ / "libfifo.so").string();
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    fs::create_symlink(dir_ / "libloop_b.so", dir_ / "libloop_a.so");
+    fs::create_symlink(dir_ / "libloop_a.so", dir_ / "libloop_b.so");
+    const std::pair<std::string, std::string> cases[] = {
+        {"libdir.so", "a directory, not a regular file"},
+        {"libfifo.so", "a FIFO (named pipe), not a regular file"},
+        {"libloop_a.so", "too many levels of symbolic links"},
+        {"libnothing.so", "no such file or directory"}};
+    for (const auto& [library, why] : cases) {
+      const ConfigError e = Error(ControllerFile((dir_ / library).string(), "hostile"));
+      EXPECT_EQ(e.key(), "controller.library") << e.what();
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << library << ": " << e.what();
+    }
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <mambosim/io/console.h>
 #include <mambosim/io/io_error.h>
+#include <mambosim/io/text_file.h>
 #include <mambosim/scenario/config.h>
 
 namespace mambosim::app {
@@ -31,7 +32,8 @@ namespace {
 
 int Failed(const char* kind, const char* what, int code) {
   if (const int signal = Interrupts().signal(); signal != 0) return InterruptedExit(signal);
-  PrintDiagnostic("mambosim: {}{}\n", kind, what);
+  // Messages may quote a plugin's or a file's bytes: never raw control characters on a terminal.
+  PrintDiagnostic("mambosim: {}{}\n", kind, Printable(what, true));
   return code;
 }
 

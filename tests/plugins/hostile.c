@@ -23,6 +23,10 @@ static const mambosim_param kParams[] = {{"gain", 1.0, 0.0, 100.0}};
 static void* create(const mambosim_create_args* a, char* error, size_t error_size) {
   hover* h;
 #ifdef HOSTILE_CREATE
+  if (a->params[0] > 50.0) { /* not UTF-8, and a terminal escape sequence */
+    snprintf(error, error_size, "gain \xff\xfe \x1b[31mred\x1b[0m");
+    return NULL;
+  }
   if (a->params[0] > 10.0) {
     snprintf(error, error_size, "gain %g is above 10: the loop would be unstable", a->params[0]);
     return NULL;

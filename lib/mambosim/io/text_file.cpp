@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 
@@ -84,6 +85,18 @@ std::string ReadInputFile(const std::string& path) {
     text.append(buf, static_cast<std::size_t>(n));
   }
   return text;
+}
+
+std::string RegularFileProblem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    std::string why = std::strerror(errno);
+    if (!why.empty()) why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+    return why;
+  }
+  if (S_ISREG(st.st_mode)) return "";
+  const std::string kind = Kind(st.st_mode);
+  return kind == "not a regular file" ? kind : kind + ", not a regular file";
 }
 
 bool PathPresent(const std::string& path) noexcept {

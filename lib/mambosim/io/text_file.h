@@ -15,6 +15,12 @@ namespace mambosim {
 /// device is refused before anything is read from it, so nothing ever blocks on it.
 std::string ReadInputFile(const std::string& path);
 
+/// "" if `path` is (or links to) a regular file, else why not, for "cannot open" messages: the
+/// system's reason ("no such file or directory", "too many levels of symbolic links", "permission
+/// denied") or what it is ("a directory, not a regular file", "a FIFO (named pipe), not a regular
+/// file"). Only stat(2): nothing is opened, so a FIFO never blocks.
+std::string RegularFileProblem(const std::string& path);
+
 /// Whether anything is at `path`: a file, a directory, a FIFO, or a link (also one that dangles or
 /// loops, which std::filesystem::exists reports as absent or throws for). A file there that cannot
 /// be read is then refused by ReadInputFile with its reason, instead of being taken as absent

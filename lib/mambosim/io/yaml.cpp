@@ -617,7 +617,8 @@ std::string Reader::String(const Node& n, const std::string& key) const {
 
 std::string Reader::InputFile(const Node& n, const std::string& key) const {
   const std::string file = (std::filesystem::path(file_).parent_path() / String(n, key)).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(file)) Fail(n, key, fmt::format("cannot open '{}'", file));
+  if (const std::string why = RegularFileProblem(file); !why.empty())
+    Fail(n, key, fmt::format("cannot open '{}': {}", Printable(file), why));
   return file;
 }
 

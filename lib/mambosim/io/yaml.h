@@ -194,7 +194,7 @@ class Reader {
   /// A non-empty string.
   std::string String(const Node& n, const std::string& key) const;
   /// A string naming an input file relative to this file's folder: the path, lexically
-  /// normalised; refused ("cannot open 'PATH'") unless it is a regular file.
+  /// normalised; refused ("cannot open 'PATH': why", RegularFileProblem) unless it is a regular file.
   std::string InputFile(const Node& n, const std::string& key) const;
   double Number(const Node& n, const std::string& key) const;
   long long Integer(const Node& n, const std::string& key, long long lo, long long hi) const;

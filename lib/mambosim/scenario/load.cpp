@@ -135,7 +135,9 @@ Scenario ResolveScenario(const std::string& path, yaml::Node tree, Provenance pr
     for (const auto& [key, spec] : prov.overrides)
       if (key == "controller" || key == "vehicle" || key.rfind("controller.", 0) == 0 || key.rfind("vehicle.", 0) == 0)
         suspects.push_back(key);
-    std::string what = e.what();
+    // A plugin's or a library user's own words: bytes that are not UTF-8 and control characters
+    // shown as \xNN, as run messages are, before they reach a terminal or a Python str.
+    std::string what = Printable(e.what());
     if (what.rfind("tgelqr: ", 0) == 0) what = what.substr(8);
     if (suspects.size() == 1)
       throw ConfigError(prov.overrides.at(suspects.front()), 0, suspects.front(),

@@ -187,10 +187,9 @@ class Reader final : public Archive {
     const Provenance::Source src = prov_.Origin(Join(path_, key));
     const fs::path dir = src.is_override ? fs::path() : fs::path(src.origin).parent_path();
     const fs::path file = fs::absolute(dir / n.Scalar()).lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-      Fail(Join(path_, key), n, fmt::format("cannot open '{}' (a file, relative to {})", Printable(file.string()),
-                                            src.is_override ? "the current directory" : Printable(src.origin)));
+    if (const std::string why = RegularFileProblem(file.string()); !why.empty())
+      Fail(Join(path_, key), n, fmt::format("cannot open '{}' (a file, relative to {}): {}", Printable(file.string()),
+                                            src.is_override ? "the current directory" : Printable(src.origin), why));
     v = file.string();
   }
   void NumberMap(const char* key, std::map<std::string, double>& v, const Bounds& b, bool required,
