@@ -50,6 +50,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from json_file import JsonFileError, read_json_object, require  # noqa: E402
+
 
 class PlotError(Exception):
     pass
@@ -139,10 +142,11 @@ def load_timeseries(d):
 def load_run(d):
     try:
         data = load_timeseries(d)
-        with open(os.path.join(d, "metrics.json")) as f:
-            metrics = json.load(f)
+        metrics = read_json_object(os.path.join(d, "metrics.json"))
         with open(os.path.join(d, "resolved.yaml")) as f:
             resolved = yaml.safe_load(f)
+    except JsonFileError as e:
+        raise PlotError(str(e))
     except (OSError, ValueError, yaml.YAMLError) as e:
         raise PlotError(f"{d}: not a run directory ({e})")
     series = "timeseries.npy" if os.path.isfile(os.path.join(d, "timeseries.npy")) else "timeseries.csv"
@@ -500,10 +504,9 @@ def load_sweep(d, metrics):
     stats = read_csv(os.path.join(d, "stats.csv"))
     refuse_old_names(os.path.join(d, "stats.csv"), {r.get("metric") for r in stats}, RENAMED_METRICS, "sweep")
     try:
-        with open(os.path.join(d, "sweep.json")) as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as e:
-        raise PlotError(f"{d}: sweep.json: {e}")
+        meta = read_json_object(os.path.join(d, "sweep.json"))
+    except JsonFileError as e:
+        raise PlotError(str(e))
     if not stats:
         raise PlotError(f"{d}: stats.csv has no rows")
     for metric in metrics:
@@ -664,14 +667,15 @@ def plot_sweep(sweep, metrics, out, formats, written):
 def load_tune(d):
     """A tune directory's tune.json, history.csv and held-out summaries, checked before anything is
     drawn."""
+    path = os.path.join(d, "tune.json")
     try:
-        with open(os.path.join(d, "tune.json")) as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as e:
-        raise PlotError(f"{d}: tune.json: {e}")
-    if "best" not in meta:
-        raise PlotError(f"{d}: the tune has not finished (tune.json has no best; mambosim tune --resume)")
-    refuse_old_names(os.path.join(d, "tune.json"), [meta["objective"]["metric"]], RENAMED_METRICS, "tune")
+        meta = read_json_object(path)
+        if "best" not in meta:
+            raise PlotError(f"{d}: the tune has not finished (tune.json has no best; mambosim tune --resume)")
+        metric = require(meta, path, "objective", "metric")
+    except JsonFileError as e:
+        raise PlotError(str(e))
+    refuse_old_names(path, [metric], RENAMED_METRICS, "tune")
     held_out = {w: read_summary(os.path.join(d, f"held_out_{w}", "summary.csv"), "tune") for w in ("initial", "best")}
     return {"dir": d, "meta": meta, "history": read_csv(os.path.join(d, "history.csv")), "held_out": held_out}
 

@@ -15,7 +15,6 @@ Each DIR is the output directory of one of:
 """
 import argparse
 import csv
-import json
 import os
 import sys
 
@@ -23,6 +22,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from json_file import JsonFileError, read_json_object  # noqa: E402
 
 
 def read_csv(path):
@@ -42,7 +44,7 @@ def save(fig, out, name, formats):
 
 def plot_replay(d, out, formats):
     c = read_csv(os.path.join(d, "replay.csv"))
-    j = json.load(open(os.path.join(d, "replay.json")))
+    j = read_json_object(os.path.join(d, "replay.json"))
     t = c["t"]
     names = [("x", "m"), ("y", "m"), ("z", "m"), ("vx", "m/s"), ("vy", "m/s"), ("vz", "m/s"),
              ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad")]
@@ -73,7 +75,7 @@ def plot_replay(d, out, formats):
 
 def plot_vibration(d, out, formats):
     c = read_csv(os.path.join(d, "vibration_psd.csv"))
-    j = json.load(open(os.path.join(d, "vibration.json")))
+    j = read_json_object(os.path.join(d, "vibration.json"))
     f = c["f"]
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True)
     for row, (kind, unit, key) in enumerate([("acc", "(m/s²)²/Hz", "accelerometer"), ("gyro", "(rad/s)²/Hz", "gyro")]):
@@ -98,7 +100,7 @@ def plot_vibration(d, out, formats):
 
 
 def plot_prediction(d, out, formats):
-    j = json.load(open(os.path.join(d, "prediction.json")))
+    j = read_json_object(os.path.join(d, "prediction.json"))
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for ax, (key, label, unit) in zip(axes, [("position", "position error", "m"), ("velocity", "velocity error", "m/s"),
                                              ("attitude", "attitude error", "rad")]):
@@ -117,7 +119,7 @@ def plot_prediction(d, out, formats):
 
 def plot_closed_loop(d, out, formats):
     c = read_csv(os.path.join(d, "comparison.csv"))
-    j = json.load(open(os.path.join(d, "comparison.json")))
+    j = read_json_object(os.path.join(d, "comparison.json"))
     t = c["t"]
     fig, axes = plt.subplots(2, 2, figsize=(13, 7), sharex=True)
     ax = axes[0, 0]
@@ -160,17 +162,22 @@ def main(argv=None):
     a = p.parse_args(argv)
     formats = [f for f in a.format.split(",") if f]
     os.makedirs(a.out, exist_ok=True)
+    kinds = [("replay.csv", plot_replay), ("vibration_psd.csv", plot_vibration),
+             ("prediction.json", plot_prediction), ("comparison.csv", plot_closed_loop)]
     for d in a.dirs:
-        if os.path.exists(os.path.join(d, "replay.csv")):
-            plot_replay(d, a.out, formats)
-        elif os.path.exists(os.path.join(d, "vibration_psd.csv")):
-            plot_vibration(d, a.out, formats)
-        elif os.path.exists(os.path.join(d, "prediction.json")):
-            plot_prediction(d, a.out, formats)
-        elif os.path.exists(os.path.join(d, "comparison.csv")):
-            plot_closed_loop(d, a.out, formats)
-        else:
+        plot = next((f for name, f in kinds if os.path.exists(os.path.join(d, name))), None)
+        if plot is None:
             print(f"plot_hardware.py: {d}: no replay, vibration, prediction or closed-loop output", file=sys.stderr)
+            return 2
+        try:
+            plot(d, a.out, formats)
+        except (JsonFileError, OSError) as e:
+            print(f"plot_hardware.py: {e}", file=sys.stderr)
+            return 2
+        except (KeyError, IndexError, TypeError, ValueError, StopIteration) as e:
+            # A file cut short or of another version: which directory, and what was missing.
+            print(f"plot_hardware.py: {d}: not a complete output of this mambosim ({type(e).__name__}: {e})",
+                  file=sys.stderr)
             return 2
     return 0
 

@@ -8,7 +8,6 @@ Each RUN_DIR holds timeseries.csv (or timeseries.npy, with output.format: npy) a
 as written by `mambosim run`.
 """
 import argparse
-import json
 import os
 import sys
 
@@ -19,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from json_file import JsonFileError, read_json_object  # noqa: E402
 from plot import RENAMED_METRICS, PlotError, default_labels, load_run, metrics_json_names, refuse_old_names  # noqa: E402
 
 
@@ -33,8 +33,10 @@ def load_timeseries(run_dir):
 def load(run_dir):
     data = load_timeseries(run_dir)
     path = os.path.join(run_dir, "metrics.json")
-    with open(path) as f:
-        metrics = json.load(f)
+    try:
+        metrics = read_json_object(path)
+    except JsonFileError as e:
+        raise PlotError(str(e))
     refuse_old_names(path, metrics_json_names(metrics), RENAMED_METRICS, "run")
     for key in ("scenario", "controller", "rmse_position_3d_m"):
         if key not in metrics:

@@ -143,6 +143,14 @@ add_test(NAME plot_figures
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_figures)
 set_tests_properties(plot_figures PROPERTIES LABELS io)
 
+# The scripts reading JSON outputs (plot.py, plot_runs.py, plot_hardware.py, drift-test,
+# check-identical: scripts/json_file.py) refuse a cut-short, null, array or non-UTF-8 file in one
+# line naming it.
+add_test(NAME script_json
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/script_json_check.py $<TARGET_FILE:mambosim>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/script_json)
+set_tests_properties(script_json PROPERTIES LABELS io)
+
 # scripts/animate.py: an MP4 and a GIF of two real runs, read back with ffprobe (codec, frames,
 # size, duration) and decoded (not blank, both runs' colours, the vehicles moving; animate_check.py).
 add_test(NAME animate_movie
