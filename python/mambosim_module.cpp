@@ -23,6 +23,7 @@
 #include <mambosim/scenario/output.h>
 #include <mambosim/io/io_error.h>
 #include <mambosim/io/text_file.h>
+#include <mambosim/sim/status.h>
 #include <mambosim/sim/timeseries.h>
 #include <mambosim/sweep/runner.h>
 #include <mambosim/sweep/sweep.h>
@@ -256,6 +257,9 @@ PYBIND11_MODULE(_mambosim, m) {
   m.def("run", &Run, py::arg("config"), py::arg("out"));
   m.def("sweep", &Sweep, py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("shard"), py::arg("resume"),
         py::arg("save_runs"), py::arg("progress"), py::arg("controller_section") = "");
+  // The one "ran to its end" rule (sim/status.h): for a status name read from any output.
+  m.def("ran_to_end", [](const std::string& status) { return RanToEnd(std::string_view(status)); },
+        py::arg("status"));
   BindControllers(m, SearchDirs());
   // The base columns; switched-on effects append theirs (wind_x, ...).
   m.def("timeseries_columns", [] { return TimeseriesColumns(); });

@@ -58,6 +58,28 @@ class PlotError(Exception):
     pass
 
 
+_ran_to_end = None
+
+
+def ran_to_end(status):
+    """Whether a run with this status went its full duration: mambosim's own rule (RanToEnd, through
+    the Python package: installed, on PYTHONPATH, or built in this checkout's build/release/python).
+    Sweep and tune figures need it; run figures do not."""
+    global _ran_to_end
+    if _ran_to_end is None:
+        try:
+            import mambosim
+        except ImportError:
+            sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "release", "python"))
+            try:
+                import mambosim
+            except ImportError as e:
+                raise PlotError(f"sweep and tune figures need the mambosim Python package, for which runs went to "
+                                f"their end ({e}; scripts/build builds it in build/release/python, or set PYTHONPATH)")
+        _ran_to_end = mambosim.ran_to_end
+    return _ran_to_end(status)
+
+
 # A metric's unit is the suffix of its name (docs/outputs.md "Metrics": one vocabulary, each name ending
 # in its unit); counts (samples, cvode_*) have none.
 METRIC_SUFFIX_UNITS = (("_mps", "m/s"), ("_deg", "deg"), ("_nm", "N·m"), ("_n", "N"), ("_m", "m"), ("_s", "s"),
@@ -500,6 +522,7 @@ def read_summary(path, what):
 
 def load_sweep(d, metrics):
     """A sweep directory's stats.csv, summary.csv and name, checked before anything is drawn."""
+    ran_to_end("completed")  # the package is there, before anything is drawn
     summary = read_summary(os.path.join(d, "summary.csv"), "sweep")
     stats = read_csv(os.path.join(d, "stats.csv"))
     refuse_old_names(os.path.join(d, "stats.csv"), {r.get("metric") for r in stats}, RENAMED_METRICS, "sweep")
@@ -622,7 +645,7 @@ def plot_sweep(sweep, metrics, out, formats, written):
         per_group = {g: [] for g in groups}
         for r in summary:
             g = tuple(r[k] for k in by)
-            if r["status"] in ("completed", "landed") and r.get(metric, "") != "" and g in per_group:
+            if ran_to_end(r["status"]) and r.get(metric, "") != "" and g in per_group:
                 per_group[g].append(float(r[metric]))
         data = [per_group[g] for g in groups]
         names = [label_of(g) for g in groups]
@@ -668,6 +691,7 @@ def load_tune(d):
     """A tune directory's tune.json, history.csv and held-out summaries, checked before anything is
     drawn."""
     path = os.path.join(d, "tune.json")
+    ran_to_end("completed")  # the package is there, before anything is drawn
     try:
         meta = read_json_object(path)
         if "best" not in meta:
@@ -722,7 +746,7 @@ def plot_tune(tune, out, formats, written):
     groups = []
     for which, label in (("initial", "initial"), ("best", f"best (evaluation {b})")):
         summary = tune["held_out"][which]
-        done = [r for r in summary if r["status"] in ("completed", "landed")]
+        done = [r for r in summary if ran_to_end(r["status"])]
         groups.append((f"{label}\n{len(done)}/{len(summary)} completed", done))
     columns = [(metric, unit), ("saturation_fraction", metric_unit("saturation_fraction"))]
     all_zero = all(fnum(r["saturation_fraction"]) == 0 for _, done in groups for r in done)

@@ -120,6 +120,29 @@ class Environment(unittest.TestCase):
         self.assertEqual(info["status"], "crashed")
 
 
+    def test_a_landing_at_the_end_truncates(self):
+        # GIVEN the take-off scenario (ground contact on) with its motors off: it rests on the ground
+        env = mambosim.envs.MamboEnv(scenario("takeoff_lemniscate"), level="wrench", overrides={"duration": 4})
+        env.reset()
+        terminated = truncated = False
+        while not (terminated or truncated):
+            _, _, terminated, truncated, info = env.step([0.0, 0.0, 0.0, 0.0])
+        # THEN the episode ran to its end, landed: truncated, as mambosim.ran_to_end says
+        self.assertEqual(info["status"], "landed")
+        self.assertTrue(truncated and not terminated)
+
+    def test_ran_to_end_is_the_libraries_rule(self):
+        # The full duration: completed, or landed (sim/status.h RanToEnd); every other status, and
+        # a name that is none, did not.
+        self.assertTrue(mambosim.ran_to_end("completed"))
+        self.assertTrue(mambosim.ran_to_end("landed"))
+        for status in ("diverged", "crashed", "integrator_failed", "controller_failed", "config_error", "io_error",
+                       "error", "", "Completed", "completed ", "bogus"):
+            self.assertFalse(mambosim.ran_to_end(status), status)
+        with self.assertRaises(TypeError):
+            mambosim.ran_to_end(None)
+
+
 class Vectorised(unittest.TestCase):
     def test_each_vehicle_is_a_lone_simulator(self):
         n = 6

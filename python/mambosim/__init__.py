@@ -30,7 +30,7 @@ from . import _controllers
 from ._controllers import Allocation, Estimate, Reference, SensorSuite, Sensors, VehicleModel, register_controller
 
 __all__ = ["ConfigError", "Scenario", "RunResult", "SweepResult", "load", "validate", "run", "sweep",
-           "read_timeseries", "TIMESERIES_COLUMNS", "TIMESERIES_TABLE",
+           "read_timeseries", "ran_to_end", "TIMESERIES_COLUMNS", "TIMESERIES_TABLE",
            "Simulator", "VecSimulator", "COMMAND_LEVELS", "regress", "tune", "register_controller",
            "Estimate", "Reference", "Allocation", "VehicleModel", "Sensors", "SensorSuite"]
 
@@ -51,6 +51,14 @@ TIMESERIES_COLUMNS = tuple(_mambosim.timeseries_columns())
 # The column table (docs/timeseries-columns.md): {column: (unit, meaning, group)}, every group's columns.
 TIMESERIES_TABLE = {c: (f["unit"], f["meaning"], f["group"])
                     for f in _mambosim.timeseries_fields() for c in f["columns"]}
+
+
+def ran_to_end(status):
+    """Whether a run whose status is `status` (metrics.json's, summary.csv's, a Simulator's) went
+    its full duration: completed, or landed. An unknown name did not. The C++ rule (RanToEnd)."""
+    if not isinstance(status, str):
+        raise TypeError(f"status: expected a str, got {type(status).__name__}")
+    return _mambosim.ran_to_end(status)
 
 
 _MAX_JOBS = 1024  # as the CLI's --jobs (apps/mambosim/commands.h: kMaxJobs)

@@ -109,7 +109,7 @@ class MamboEnv(_Base):
         self._obs = o
         reward = -float(np.linalg.norm(o["state"][:3] - o["reference"][:3]))
         ended = o["done"]
-        truncated = ended and o["status"] in ("completed", "landed")
+        truncated = ended and mambosim.ran_to_end(o["status"])
         terminated = ended and not truncated
         return self._vector(o), reward, terminated, truncated, self._info(o)
 
