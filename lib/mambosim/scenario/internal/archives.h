@@ -343,8 +343,9 @@ class Reader final : public Archive {
     v.clear();
     for (std::size_t i = 0; i < n.size(); ++i) v.push_back(ParseVec3(n[i], Item(p, i), kAny, 1.0));
   }
-  /// A number or null (absent = keep the default).
-  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& = {}) {
+  /// A value or null: absent keeps the default, null resets it, else `parse(node, key path)`.
+  template <class T, class Parse>
+  void OptionalValue(const char* key, std::optional<T>& v, Parse&& parse) {
     known_.emplace_back(key);
     const yaml::Node& n = node_[key];
     if (!n.IsDefined()) return;
@@ -352,17 +353,15 @@ class Reader final : public Archive {
       v.reset();
       return;
     }
-    v = ParseNumber(n, At(key), b);
+    v = parse(n, At(key));
   }
+  /// A number or null.
+  void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& = {}) {
+    OptionalValue(key, v, [this, &b](const yaml::Node& n, const auto& at) { return ParseNumber(n, at, b); });
+  }
+  /// An [x, y, z] or null.
   void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny, const Doc& = {}) {
-    known_.emplace_back(key);
-    const yaml::Node& n = node_[key];
-    if (!n.IsDefined()) return;
-    if (n.IsNull()) {
-      v.reset();
-      return;
-    }
-    v = ParseVec3(n, At(key), b, 1.0);
+    OptionalValue(key, v, [this, &b](const yaml::Node& n, const auto& at) { return ParseVec3(n, at, b, 1.0); });
   }
   template <class T, class F>
   void Section(const char* key, T& value, F&& visit, bool required = true, const Doc& = {}) {
