@@ -17,12 +17,6 @@ std::unique_ptr<mambosim::Controller> MakeGeometric(const mambosim::plugin::Args
                                                     a.param("altitude_ki"), a.control_period);
 }
 
-const mambosim_param kParams[] = {{"position_omega", 2.0, 0.1, 50.0},
-                                  {"position_zeta", 0.9, 0.1, 5.0},
-                                  {"attitude_omega", 20.0, 1.0, 200.0},
-                                  {"attitude_zeta", 0.8, 0.1, 5.0},
-                                  {"altitude_ki", 0.0, 0.0, 100.0}};
-
 }  // namespace
 
-MAMBOSIM_PLUGIN_CONTROLLERS(mambosim::plugin::Describe<MakeGeometric>("geometric_cpp", kParams))
+MAMBOSIM_PLUGIN_CONTROLLERS(mambosim::plugin::Describe<MakeGeometric>("geometric_cpp", example::kGeometricParams))

@@ -7,10 +7,19 @@
 #include <string>
 
 #include <mambosim/control/controller.h>
+#include <mambosim/plugin.h>
 
 namespace example {
 
 using mambosim::Vector3d;
+
+/// The constructor's gains as a plugin declares them (name, default, min, max), in its order;
+/// geometric.c declares the same in C.
+inline constexpr mambosim_param kGeometricParams[] = {{"position_omega", 2.0, 0.1, 50.0},  // rad/s
+                                                      {"position_zeta", 0.9, 0.1, 5.0},
+                                                      {"attitude_omega", 20.0, 1.0, 200.0},  // rad/s
+                                                      {"attitude_zeta", 0.8, 0.1, 5.0},
+                                                      {"altitude_ki", 0.0, 0.0, 100.0}};  // 1/s³; 0: none
 
 class GeometricScalar final : public mambosim::Controller {
  public:

@@ -48,15 +48,9 @@ class Probe final : public mambosim::Controller {
 
 std::unique_ptr<mambosim::Controller> MakeProbe(const mambosim::plugin::Args& a) { return std::make_unique<Probe>(a); }
 
-const mambosim_param kParams[] = {{"position_omega", 2.0, 0.1, 50.0},
-                                  {"position_zeta", 0.9, 0.1, 5.0},
-                                  {"attitude_omega", 20.0, 1.0, 200.0},
-                                  {"attitude_zeta", 0.8, 0.1, 5.0},
-                                  {"altitude_ki", 0.0, 0.0, 100.0}};
-
 }  // namespace
 
-MAMBOSIM_PLUGIN_CONTROLLERS(mambosim::plugin::DescribeFlightCode<MakeProbe>("sensor_probe", kParams))
+MAMBOSIM_PLUGIN_CONTROLLERS(mambosim::plugin::DescribeFlightCode<MakeProbe>("sensor_probe", example::kGeometricParams))
 
 // The readings recorded since the last call with clear = 1 (and the suite last given to create()).
 extern "C" MAMBOSIM_PLUGIN_EXPORT const mambosim::SensorReadings* mambosim_test_sensor_record(
