@@ -213,7 +213,7 @@ mambosim_add_test(test_plugin SOURCES test_plugin.cpp DEPS mambosim::scenario LA
 target_compile_definitions(test_plugin PRIVATE MAMBOSIM_TEST_PLUGIN_DIR="${MAMBOSIM_TEST_PLUGIN_DIR}")
 add_dependencies(test_plugin geometric_c geometric_cpp hostile_ok hostile_abi hostile_no_symbol hostile_nan
                  hostile_error hostile_level hostile_attitude hostile_create hostile_sleep hostile_throwing
-                 hostile_abi1 hostile_sensors sensor_probe flight_code)
+                 hostile_abi1 hostile_sensors hostile_null_params sensor_probe flight_code)
 # `controller: {type: plugin, ...}` through every command of the CLI (tests/cli_plugin.sh).
 add_test(NAME cli_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugin.sh $<TARGET_FILE:mambosim> ${PROJECT_SOURCE_DIR}

@@ -185,6 +185,9 @@ TEST(Plugin, BrokenLibrariesAreRefusedWithTheLoadersMessage) {
   // A controller the library does not have: the ones it has are listed.
   const std::string name = LoadError(PluginPath("geometric_c"), "geometric");
   EXPECT_NE(name.find("no controller 'geometric' in the library (it has: geometric_c)"), std::string::npos) << name;
+  // Parameters counted and no array of them: refused before anything reads it.
+  const std::string null_params = LoadError(PluginPath("hostile_null_params"));
+  EXPECT_NE(null_params.find("declares 1 parameters and no array of them"), std::string::npos) << null_params;
   // A command level that is none of the ABI's.
   const std::string level = LoadError(PluginPath("hostile_level"));
   EXPECT_NE(level.find("declares command level 9, not one of 0 (motors)"), std::string::npos) << level;

@@ -1,8 +1,10 @@
 // The controller registry: a library user's controller (the example's geometric controller,
 // examples/custom_controller) selected by name in YAML, overridden by --set, swept, and flown.
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -47,6 +49,24 @@ TEST_F(RegistryTest, RefusesBuiltInDuplicateAndMalformedRegistrations) {
   EXPECT_THROW(RegisterController(factory("a.b")), std::invalid_argument);
   EXPECT_THROW(RegisterController(factory("ok1", {{"k", 1.0}, {"k", 2.0}})), std::invalid_argument);
   EXPECT_THROW(RegisterController(factory("ok2", {{"k", 5.0, 0.0, 1.0}})), std::invalid_argument);
+  // The one rule for declared numbers (ParameterDeclarationProblem, as a plugin's): finite
+  // bounds and default, each message naming the parameter.
+  const auto refusal = [&](std::vector<ControllerParameter> params) {
+    try {
+      RegisterController(factory("ok4", std::move(params)));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(refusal({{"k", 1.0, 0.0, inf}}).find("parameter 'k': default 1 outside [0, inf] (min ≤ default ≤ max, all "
+                                                 "finite)"), std::string::npos) << refusal({{"k", 1.0, 0.0, inf}});
+  EXPECT_NE(refusal({{"k", std::nan(""), 0.0, 1.0}}).find("parameter 'k': default nan"), std::string::npos);
+  EXPECT_NE(refusal({{"k", 1.0}, {"k", 2.0}}).find("controller type 'ok4': parameter 'k' declared twice"),
+            std::string::npos);
+  EXPECT_NE(refusal({{"a", 1.0}, {"b c", 1.0}}).find("parameter 2 ('b c'): expected a name"), std::string::npos);
+  EXPECT_EQ(ParameterDeclarationProblem({{"k", 1.0, 0.0, 1.0}, {"k2", -1.0}}), "");
   ControllerFactory no_make = factory("ok3");
   no_make.make = nullptr;
   EXPECT_THROW(RegisterController(no_make), std::invalid_argument);

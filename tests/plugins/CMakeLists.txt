@@ -16,7 +16,7 @@ mambosim_test_plugin(flight_code SOURCES ${PROJECT_SOURCE_DIR}/examples/plugins/
                      ${PROJECT_SOURCE_DIR}/examples/plugins/flight_code_plugin.c)
 target_link_libraries(flight_code PRIVATE m)
 mambosim_test_plugin(hostile_ok SOURCES hostile.c)
-foreach(kind ABI ABI1 NO_SYMBOL NAN ERROR BYTES LEVEL ATTITUDE CREATE SLEEP SENSORS)
+foreach(kind ABI ABI1 NO_SYMBOL NAN ERROR BYTES LEVEL ATTITUDE CREATE SLEEP SENSORS NULL_PARAMS)
   string(TOLOWER ${kind} lower)
   mambosim_test_plugin(hostile_${lower} SOURCES hostile.c DEFINES HOSTILE_${kind})
 endforeach()

@@ -42,7 +42,10 @@ static void* create(const mambosim_create_args* a, char* error, size_t error_siz
   return h;
 }
 
-static void reset(void* self) { ((hover*)self)->slept = 0; }
+static void reset(void* self) {
+  (void)kParams; /* referenced in every variant (HOSTILE_NULL_PARAMS does not declare it) */
+  ((hover*)self)->slept = 0;
+}
 
 static int step(void* self, const mambosim_step_input* in, mambosim_command* out, char* error, size_t error_size) {
   hover* h = (hover*)self;
@@ -91,8 +94,14 @@ static void destroy(void* self) { free(self); }
 #define INPUT MAMBOSIM_INPUT_ESTIMATE
 #endif
 
+#ifdef HOSTILE_NULL_PARAMS
+#define PARAMS NULL /* one parameter counted, no array of them: refused, never read */
+#else
+#define PARAMS kParams
+#endif
+
 static const mambosim_controller kControllers[] = {
-    {"hostile", INPUT, LEVEL, kParams, 1, 0, create, reset, step, NULL, destroy}};
+    {"hostile", INPUT, LEVEL, PARAMS, 1, 0, create, reset, step, NULL, destroy}};
 
 #if defined(HOSTILE_ABI)
 static const mambosim_plugin_table kTable = {999, 1, kControllers};

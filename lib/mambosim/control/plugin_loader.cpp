@@ -28,13 +28,6 @@ static_assert(static_cast<int>(CommandLevel::kMotors) == MAMBOSIM_COMMAND_MOTORS
 
 constexpr std::size_t kErrorSize = 1024;  // bytes of a plugin's error message buffer
 
-bool IsName(const char* s) {
-  if (!s || !*s) return false;
-  for (; *s; ++s)
-    if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') || *s == '_')) return false;
-  return true;
-}
-
 // The process keeps every library it loaded: a handle per path, never closed (a run's instance
 // may outlive the scenario that loaded it, and unloading code that set thread-local destructors
 // is unsafe). dlopen itself is thread-safe; the map is guarded.
@@ -246,19 +239,15 @@ std::shared_ptr<const PluginControllerType> PluginControllerType::Load(const std
       {"destroy", c.destroy != nullptr}};
   for (const auto& [what, present] : functions)
     if (!present) throw PluginError(fmt::format("controller '{}' has no {}() function", name, what));
+  if (c.param_count > 0 && !c.params)
+    throw PluginError(fmt::format("controller '{}' declares {} parameters and no array of them", name, c.param_count));
   std::vector<PluginParameter> parameters;
-  std::set<std::string> seen;
   for (std::uint32_t i = 0; i < c.param_count; ++i) {
     const mambosim_param& p = c.params[i];
-    if (!IsName(p.name))
-      throw PluginError(fmt::format("controller '{}': parameter {} has no name of letters, digits and _", name, i));
-    if (!seen.insert(p.name).second)
-      throw PluginError(fmt::format("controller '{}': parameter '{}' declared twice", name, p.name));
-    if (!(std::isfinite(p.min) && std::isfinite(p.max) && p.min <= p.default_value && p.default_value <= p.max))
-      throw PluginError(fmt::format("controller '{}': parameter '{}': default {} outside [{}, {}]", name, p.name,
-                                    p.default_value, p.min, p.max));
-    parameters.push_back({p.name, p.default_value, p.min, p.max});
+    parameters.push_back({p.name ? p.name : "", p.default_value, p.min, p.max});
   }
+  if (const std::string why = ParameterDeclarationProblem(parameters); !why.empty())
+    throw PluginError(fmt::format("controller '{}': {}", name, why));
   return std::make_shared<const PluginControllerType>(library, name, found, std::move(parameters));
 }
 

@@ -22,12 +22,9 @@ class PluginError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// One parameter a plugin controller declares (mambosim_param).
-struct PluginParameter {
-  std::string name;
-  double default_value = 0.0;
-  double min = 0.0, max = 0.0;
-};
+/// One parameter a plugin controller declares (mambosim_param), under the registry's one rule
+/// (ParameterDeclarationProblem).
+using PluginParameter = ControllerParameter;
 
 /// A controller of a loaded plugin library. Immutable; shared by every run that flies it.
 class PluginControllerType {

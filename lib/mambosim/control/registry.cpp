@@ -3,10 +3,13 @@
 #include <mambosim/control/baselines.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 #include <mambosim/control/pid.h>
 #include <mambosim/control/plugin_loader.h>
@@ -94,25 +97,34 @@ void RegisterController(ControllerRegistration r) {
   reg.entries.push_back(std::move(r));
 }
 
+std::string ParameterDeclarationProblem(const std::vector<ControllerParameter>& parameters) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const ControllerParameter& p = parameters[i];
+    if (!IsName(p.name)) {
+      std::string shown = p.name;  // a library's bytes: only printable ASCII quoted
+      for (char& ch : shown)
+        if (ch < 0x20 || ch > 0x7E) ch = '?';
+      return fmt::format("parameter {} ('{}'): expected a name of letters, digits and _", i + 1, shown);
+    }
+    if (!names.insert(p.name).second) return "parameter '" + p.name + "' declared twice";
+    if (!(std::isfinite(p.min) && std::isfinite(p.max) && p.min <= p.default_value && p.default_value <= p.max))
+      return fmt::format("parameter '{}': default {} outside [{}, {}] (min ≤ default ≤ max, all finite)", p.name,
+                         p.default_value, p.min, p.max);
+  }
+  return "";
+}
+
 void RegisterController(ControllerFactory factory) { RegisterController(FromFactory(std::move(factory))); }
 
 ControllerRegistration FromFactory(ControllerFactory factory) {
   if (!IsName(factory.type))
     throw std::invalid_argument("controller type '" + factory.type + "': expected letters, digits and _");
   if (!factory.make) throw std::invalid_argument("controller type '" + factory.type + "': no factory function");
-  std::set<std::string> names;
+  if (const std::string why = ParameterDeclarationProblem(factory.parameters); !why.empty())
+    throw std::invalid_argument("controller type '" + factory.type + "': " + why);
   ControllerParameters defaults;
-  for (const auto& p : factory.parameters) {
-    if (!IsName(p.name))
-      throw std::invalid_argument("controller type '" + factory.type + "': parameter '" + p.name +
-                                  "': expected letters, digits and _");
-    if (!names.insert(p.name).second)
-      throw std::invalid_argument("controller type '" + factory.type + "': parameter '" + p.name + "' declared twice");
-    if (!(p.min <= p.default_value && p.default_value <= p.max))
-      throw std::invalid_argument("controller type '" + factory.type + "': parameter '" + p.name +
-                                  "': default outside [min, max]");
-    defaults.emplace(p.name, p.default_value);
-  }
+  for (const auto& p : factory.parameters) defaults.emplace(p.name, p.default_value);
   ControllerRegistration r;
   r.type = factory.type;
   r.defaults = std::move(defaults);

@@ -139,6 +139,11 @@ struct ControllerParameter {
   double min = -1e300, max = 1e300;  // the accepted range, both ends included
 };
 
+/// The one rule for declared numbers (a ControllerFactory's, a plugin's `mambosim_param`s): each
+/// name letters, digits and _, declared once, and min ≤ default ≤ max, all three finite. "" if
+/// `parameters` keep it, else the first breach ("parameter 'k' declared twice", ...).
+std::string ParameterDeclarationProblem(const std::vector<ControllerParameter>& parameters);
+
 /// A simple controller's parameters by name (every declared parameter present); its
 /// ControllerConfig::params holds one.
 using ControllerParameters = std::map<std::string, double>;
