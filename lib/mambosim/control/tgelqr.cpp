@@ -190,10 +190,9 @@ MatrixXd TgElqrController::current_gain() const { return K_.leftCols(n_); }
 
 bool TgElqrController::ResolveGain(const FlatState& ref) {
   const DesignModel m = TgElqrDesignModel(params_, vehicle_, ref.q_IB, ref.v_B, ref.w_B);
-  // The sign-function solver from scratch is cheaper here than Newton–Kleinman warm-started from
-  // the previous gain (measured: ~90 µs vs ~125 µs median for 9 states; NK needs ~4 Lyapunov
-  // solves), so it goes first; NK from the gain in use (designed about a nearby reference) is
-  // the fallback.
+  // The sign-function solver from scratch goes first (cheaper here than Newton–Kleinman, which
+  // needs several Lyapunov solves even warm-started: docs/design.md §14); NK from the gain in use
+  // (designed about a nearby reference) is the fallback.
   CareResult care = SolveCare(m.A, m.B, weights_.Q, weights_.R);
   if (!care.success) {
     care = SolveCareNewtonKleinman(m.A, m.B, weights_.Q, weights_.R, MatrixXd(K_.leftCols(n_)));

@@ -9,8 +9,8 @@ namespace mambosim {
 
 namespace {
 
-// 64 KiB chunks: `mambosim run`, which streams while flying, took 0.6 ms longer with 256 KiB and
-// 3 ms longer with 1 MiB (the buffer's fresh pages), though fewer writes saved ~0.3 ms in `bench`.
+// 64 KiB chunks: larger ones cost a streaming run more in fresh pages than their fewer writes
+// save (docs/design.md §14).
 constexpr std::size_t kChunk = 64 * 1024;
 
 std::string CsvHeader(const std::vector<std::string>& columns, long /*rows*/) {

@@ -126,7 +126,7 @@ struct Node::Children {
 
 /// The most values that aliases (*name) may add to one document: a few aliased lists cannot make
 /// a file of a few lines expand into gigabytes ("billion laughs"). Shipped files use none; 10⁵ is
-/// a 10⁵-point waypoint list, far beyond any flight (and the expansion up to it takes ~0.2 s).
+/// a 10⁵-point waypoint list, far beyond any flight, and quick to expand.
 constexpr std::size_t kMaxAliasExpansion = 100'000;
 
 /// Parse the file `path`. A missing file is a ConfigError naming `referenced_from` and `key` when

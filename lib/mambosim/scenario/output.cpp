@@ -89,8 +89,7 @@ std::vector<std::string> OutputSet() {
 // Removes the files of an earlier run in `dir`. metrics.json goes first, so a failure part-way
 // never leaves new files beside a stale one. The others go too, so that every new file is renamed
 // onto a free name: on ext4, renaming over an existing file forces the new file's blocks to be
-// allocated at once (auto_da_alloc), which made the close and rename of a 4 MB timeseries.csv
-// cost ~3 ms.
+// allocated at once (auto_da_alloc; docs/design.md §14).
 void StartOutputs(const std::string& dir) {
   for (const std::string& name : OutputSet()) {
     std::error_code ec;

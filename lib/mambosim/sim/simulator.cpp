@@ -15,9 +15,9 @@ namespace mambosim {
 
 namespace {
 
-// Maps the pages of a fresh buffer in one call instead of one page fault per 4 KiB on first write
-// (a 25 s log is ~2 MB: ~480 faults, 2 ms of a 30 ms run on a VM where a fault costs ~4 µs).
-// Best effort: kernels before 5.14 reject MADV_POPULATE_WRITE and the faults happen as before.
+// Maps the pages of a fresh buffer in one call instead of one page fault per page on first write
+// (docs/design.md §14). Best effort: kernels before 5.14 reject MADV_POPULATE_WRITE and the
+// faults happen as before.
 void PrefaultForWriting(void* data, std::size_t bytes) {
   const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
   const auto begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;

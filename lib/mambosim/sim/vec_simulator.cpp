@@ -18,8 +18,8 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// The batched path's vehicle-step costs ~0.3 µs: below this many vehicles a thread, waking a
-// worker (a few µs, far more on a loaded machine) costs more than it saves.
+// Below this many vehicles per thread, waking a worker costs more than the batched steps it
+// takes over (docs/design.md §14).
 constexpr std::size_t kBatchMinPerThread = 256;
 
 template <class V>

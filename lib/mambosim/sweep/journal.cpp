@@ -26,10 +26,9 @@ namespace mambosim {
 namespace {
 
 // At most one sync per kSyncInterval while runs are finishing (rows arriving meanwhile share
-// it); the last one comes at once when the journal closes. Each fdatasync costs ~0.3 ms of
-// kernel CPU, which with every core flying is taken from the runs: syncing each of a 16-run,
-// 2-job sweep's rows cost it ~5% of its throughput. A crash loses at most the rows of the last
-// interval, which --resume re-runs.
+// it); the last one comes at once when the journal closes. A sync's kernel CPU is taken from the
+// runs (docs/design.md §14); a crash loses at most the rows of the last interval, which --resume
+// re-runs.
 constexpr auto kSyncInterval = std::chrono::milliseconds(50);
 
 }  // namespace

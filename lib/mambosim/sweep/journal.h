@@ -24,9 +24,9 @@ std::string JournalHeader(const std::vector<std::string>& parameters, bool estim
 /// A run counts as done only once its row is on disk (that is what --resume reads).
 ///
 /// `prologue` runs first on the writer thread and creates the journal file (with sweep.json,
-/// each synced to disk): the first runs fly meanwhile instead of waiting ~1 ms for those syncs
-/// (measured: a sixth of a 16-run sweep's serial part). Rows queue until it is done, so none is
-/// durable before the files it belongs to.
+/// each synced to disk): the first runs fly meanwhile instead of waiting for those syncs
+/// (docs/design.md §14). Rows queue until it is done, so none is durable before the files it
+/// belongs to.
 class Journal {
  public:
   Journal(std::string path, std::function<void()> prologue);

@@ -455,7 +455,7 @@ class Documenter;
 /// Writes a struct as YAML with the same visitor; numbers in shortest round-trip form. Block
 /// mappings indented by two spaces, number lists in flow style, strings double-quoted: the layout
 /// yaml-cpp's Emitter produced, written directly (the Emitter checks every scalar with regular
-/// expressions: 3.3M instructions per resolved.yaml, a tenth of a run's fixed cost).
+/// expressions; docs/design.md §14).
 class Writer final : public Archive {
  public:
   static constexpr bool kReading = false;
