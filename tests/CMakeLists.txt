@@ -207,6 +207,12 @@ if(MAMBOSIM_MATIO_INCLUDE_DIRS)
   target_include_directories(test_log PRIVATE ${MAMBOSIM_MATIO_INCLUDE_DIRS})
 endif()
 
+# The flight-log commands on logs too short for them, and fly-log's --start (tests/cli_log.sh).
+add_test(NAME cli_log
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_log.sh $<TARGET_FILE:mambosim> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_log)
+set_tests_properties(cli_log PROPERTIES LABELS cli)
+
 # Controller plugins: the example and hostile plugins (tests/plugins), loaded by test_plugin.
 add_subdirectory(plugins)
 mambosim_add_test(test_plugin SOURCES test_plugin.cpp DEPS mambosim::scenario LABELS config)

@@ -231,8 +231,15 @@ void FlyLog(const FlyArgs& a) {
   // From the first hover window's start (the take-off phase and its settling are the flight
   // software's own take-off logic, which mambosim does not have), unless --start says otherwise.
   const std::vector<TimeWindow> hover = HoverWindows(log);
+  if (a.start < 0.0 && hover.empty())
+    throw ConfigError(log.file, 0, "reference",
+                      "no hover window (a constant reference held for long enough) to start from: give --start");
   const double start = a.start >= 0.0 ? a.start : hover.front().start - log.t[0];
   const Eigen::Index k0 = log.IndexAt(log.t[0] + start);
+  if (k0 + 1 >= log.size())  // at least one period to fly and compare
+    throw ConfigError("--start", 0, "",
+                      fmt::format("{} s is at or past the log's last sample ({} s after its first): nothing to fly",
+                                  FormatShortestString(start), FormatShortestString(log.t[log.size() - 1] - log.t[0])));
   const LogReference ref(log, start);
   const Eigen::MatrixXd& p_log = log.Channel("estimate.position", "fly-log");
   const Eigen::MatrixXd& e_log = log.Channel("estimate.euler", "fly-log");
@@ -315,7 +322,9 @@ void AddLogCommands(CLI::App& app) {
   fly->add_option("--mapping", fa->mapping, "Mapping file")->required()->check(kNonEmpty);
   fly->add_option("--scenario", fa->scenario, "Scenario flown (its reference is replaced by the log's)")->required()->check(kNonEmpty);
   fly->add_option("--out", fa->out, "Output directory (comparison.csv, comparison.json)")->required()->check(kNonEmpty);
-  fly->add_option("--start", fa->start, "Log time to start from, s (default: the first hover window's start)");
+  fly->add_option("--start", fa->start, "Log time to start from, s after its first sample (default: the first hover "
+                                        "window's start)")
+      ->check(kNonNegativeFinite);
   AddCommonOptions(fly, fa->common);
   fly->callback([fa] { FlyLog(*fa); });
 

@@ -3,6 +3,8 @@
 // callback may throw (ConfigError, std::runtime_error), main() turns that into a message and an
 // exit code (exit_code.h).
 
+#include <cmath>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,21 @@ inline constexpr int kMaxJobs = 1024;
 /// For options whose empty value would silently mean "not given" (--out "", --shard ""): an error.
 inline const CLI::Validator kNonEmpty(
     [](std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); }, "", "NONEMPTY");
+
+/// For numbers that must be finite and ≥ 0 (CLI11's ranges let NaN through).
+inline const CLI::Validator kNonNegativeFinite(
+    [](std::string& value) {
+      double v = 0.0;
+      try {
+        std::size_t used = 0;
+        v = std::stod(value, &used);
+        if (used != value.size()) return std::string("expected a number, got '" + value + "'");
+      } catch (const std::exception&) {
+        return std::string("expected a number, got '" + value + "'");
+      }
+      return std::isfinite(v) && v >= 0.0 ? std::string() : std::string("must be a finite number ≥ 0");
+    },
+    "", "NONNEGATIVE");
 
 /// The options every scenario-taking command shares: --controller and --set.
 struct CommonOptions {

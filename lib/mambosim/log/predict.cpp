@@ -3,8 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <nlopt.h>
 
+#include <mambosim/io/config_error.h>
+#include <mambosim/io/number_format.h>
 #include <mambosim/math/so3.h>
 
 namespace mambosim {
@@ -138,9 +141,17 @@ PredictionResult PredictAgainstLog(const FlightLog& log, const VehicleParams& ve
     ca[i] += std::pow(x0.q_IB.angularDistance(truth.q_IB), 2);
     ++count[i];
   });
+  // A horizon no start reaches has no error to report (not an error of 0): the log is too short.
+  for (std::size_t i = 0; i < n; ++i)
+    if (count[i] == 0)
+      throw ConfigError(log.file, 0, "",
+                        fmt::format("too short to predict {} s ahead: no start after the take-off phase has that "
+                                    "long inside the log ({} s in all)",
+                                    FormatShortestString(steps[i] * dt),
+                                    FormatShortestString(log.t[log.size() - 1] - log.t[0])));
   PredictionResult r;
   for (std::size_t i = 0; i < n; ++i) {
-    const double c = std::max(count[i], 1);
+    const double c = count[i];
     r.plant.push_back({steps[i] * dt, count[i], std::sqrt(sp[i] / c), std::sqrt(sv[i] / c), std::sqrt(sa[i] / c), std::sqrt(svz[i] / c)});
     r.constant_velocity.push_back(
         {steps[i] * dt, count[i], std::sqrt(cp[i] / c), std::sqrt(cv[i] / c), std::sqrt(ca[i] / c), std::sqrt(cvz[i] / c)});
@@ -206,6 +217,10 @@ Vector3d TrimTorque(const FlightLog& log, const VehicleParams& vehicle) {
 PlantFit FitPlant(const FlightLog& log, const VehicleParams& vehicle, const PredictionOptions& o, double fit_horizon) {
   FitContext ctx{&log, &vehicle, &o, fit_horizon};
   const PlantAdjustment shipped{1.0, vehicle.motor_time_constant, 0.0, Vector3d::Zero()};
+  if (Residuals(log, vehicle, shipped, o, fit_horizon).empty())  // nothing to fit to
+    throw ConfigError(log.file, 0, "",
+                      fmt::format("too short to fit: no start after the take-off phase has {} s inside the log",
+                                  FormatShortestString(fit_horizon)));
   const Vector3d trim = TrimTorque(log, vehicle) / kTorqueUnit;
   double x[kParams] = {shipped.thrust_scale, shipped.motor_time_constant, shipped.drag, trim.x(), trim.y(), trim.z()};
   const double lo[kParams] = {0.5, 0.0, 0.0, -50.0, -50.0, -50.0}, hi[kParams] = {1.5, 0.1, 0.5, 50.0, 50.0, 50.0};
