@@ -245,7 +245,7 @@ TEST_F(ConfigErrors, RelationsBetweenValuesAreCheckedAndBlameTheOverride) {
   const ConfigError sonar =
       ScenarioLoadError(Write(std::string(kGood) + "estimator:\n  type: simulink\n  sonar: {min_range: 5, max_range: 1}\n"));
   EXPECT_EQ(sonar.key(), "estimator.sonar.min_range");
-  EXPECT_NE(std::string(sonar.what()).find("must be below estimator.sonar.max_range"), std::string::npos) << sonar.what();
+  EXPECT_NE(std::string(sonar.what()).find("estimator.sonar.min_range (5 m) must be below max_range (1 m)"), std::string::npos) << sonar.what();
   LoadOptions o;
   o.overrides = {"ground.foot_height=-1"};
   EXPECT_EQ(ScenarioLoadError(Write(std::string(kGood) + "ground: {}\n"), o).key(), "ground.foot_height");

@@ -70,6 +70,15 @@ void FileReader::Number(const char* key, double& v, const Bounds& b, bool requir
   v = x;
 }
 
+void FileReader::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
+  const yaml::Node* n = Take(key, required, doc);
+  if (!n) return;
+  const double degrees = reader_.Number(*n, Join(key));
+  if (!b.Contains(degrees))
+    reader_.Fail(*n, Join(key), fmt::format("expected {}, got {}", Describe(b), n->Scalar()));
+  radians = degrees * M_PI / 180.0;
+}
+
 void FileReader::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
   long long x = v;
   Long(key, x, lo, hi, required, doc);
@@ -251,6 +260,9 @@ void FileDocumenter::AddSection(const char* key, bool required, const Doc& doc) 
 
 void FileDocumenter::Number(const char* key, double& v, const Bounds& b, bool required, const Doc& doc) {
   Add(key, "number", required ? "required" : FormatShortestString(v), Allowed(b), doc);
+}
+void FileDocumenter::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
+  Add(key, "number", required ? "required" : FormatShortestString(radians * 180.0 / M_PI), Allowed(b), doc);
 }
 void FileDocumenter::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
   long long x = v;

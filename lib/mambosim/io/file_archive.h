@@ -57,6 +57,8 @@ class FileReader final : public Archive {
   void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAnyNumber,
                     const Doc& doc = {}) override;
   void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) override;
+  void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
+             const Doc& doc = {}) override;
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                const Doc& doc = {}) override;
   /// Whether the file holds `key` (a null value too: the section's reader refuses it).
@@ -158,6 +160,8 @@ class FileDocumenter final : public Archive {
   void OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAnyNumber,
                     const Doc& doc = {}) override;
   void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) override;
+  void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
+             const Doc& doc = {}) override;
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                const Doc& doc = {}) override;
   bool Visits(const char*, bool) override { return true; }

@@ -2,6 +2,13 @@
 
 namespace mambosim {
 
+void VisitAeroParams(Archive& a, AeroParams& p) {
+  a.Number("rotor_drag", p.rotor_drag, kNonNegative, true, {"kg/rad", "k_d: in-plane H-force −ω_i k_d v_i"});
+  a.Number("inflow_drag", p.inflow_drag, kNonNegative, true, {"kg/rad", "k_z: axial H-force −ω_i k_z v_i,z"});
+  a.Number("flapping", p.flapping, kNonNegative, true, {"kg·m/rad", "k_flap: moment −k_flap ω_i (v_i × e3)"});
+  a.Number("body_drag", p.body_drag, kNonNegative, true, {"kg/m", "c_D: −c_D |v| v"});
+}
+
 AeroWrench CalcAerodynamics(const VehicleParams& v, const AeroParams& a, const Vector3d& v_air_B,
                             const Vector3d& w_B, const Vector4d& rotor_speed) {
   AeroWrench out;

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -16,7 +17,12 @@ struct AeroParams {
   double inflow_drag = 0.0;  // k_z, kg/rad: axial H-force per (rad/s)·(m/s)
   double flapping = 0.0;     // k_flap, kg·m/rad: flapping moment per (rad/s)·(m/s)
   double body_drag = 0.0;    // c_D, kg/m: parasitic drag per (m/s)²
+  /// Some coefficient is non-zero: the wind acts on the vehicle through them.
+  bool any() const { return rotor_drag > 0.0 || inflow_drag > 0.0 || flapping > 0.0 || body_drag > 0.0; }
 };
+
+/// AeroParams' keys (the scenario's `aerodynamics` section), once: every coefficient required.
+void VisitAeroParams(Archive& a, AeroParams& p);
 
 /// The aerodynamic force and torque on B, both in B.
 struct AeroWrench {

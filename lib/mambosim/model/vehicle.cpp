@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <mambosim/schema/archive.h>
+
 namespace mambosim {
 
 Vector4d RotorSpeedFromCommand(const VehicleParams& v, const Vector4d& cmd) {
@@ -71,6 +73,14 @@ StateDerivative CalcTimeDerivatives(const VehicleParams& v, const State& x, cons
   xd.w_B_dot = principal ? Vector3d(J_w_dot.cwiseQuotient(v.inertia.diagonal()))
                          : Vector3d(v.inertia.ldlt().solve(J_w_dot));
   return xd;
+}
+
+void VisitPlantMismatch(Archive& a, PlantMismatch& m) {
+  a.Number("mass", m.mass, kPositive, false, {"", "× m (1.1: the plant is 10 % heavier than the controller believes)"});
+  a.Number("inertia", m.inertia, kPositive, false, {"", "× J, every axis"});
+  a.Number("thrust", m.thrust, kPositive, false, {"", "× b, thrust per ω² (0.9: rotors 10 % weaker)"});
+  a.Number("torque", m.torque, kPositive, false, {"", "× k, reaction torque per ω² (yaw authority)"});
+  a.Number("motor_time_constant", m.motor_time_constant, kPositive, false, {"", "× τ_m"});
 }
 
 VehicleParams ApplyMismatch(const VehicleParams& believed, const PlantMismatch& m) {

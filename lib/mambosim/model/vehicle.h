@@ -13,6 +13,8 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 using Eigen::Vector4d;
 
+class Archive;  // mambosim/schema/archive.h: how parameter structs declare their keys
+
 /// Physical parameters of a quadrotor. All values come from configs/vehicles/*.yaml.
 struct VehicleParams {
   double mass = 0.0;                      // kg
@@ -40,6 +42,9 @@ struct PlantMismatch {
     return mass == 1.0 && inertia == 1.0 && thrust == 1.0 && torque == 1.0 && motor_time_constant == 1.0;
   }
 };
+
+/// PlantMismatch's keys (the scenario's `plant_mismatch` section), once.
+void VisitPlantMismatch(Archive& a, PlantMismatch& m);
 
 /// The vehicle `believed` with every parameter of `m` scaled: the plant that is flown.
 VehicleParams ApplyMismatch(const VehicleParams& believed, const PlantMismatch& m);

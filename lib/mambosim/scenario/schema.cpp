@@ -169,144 +169,6 @@ void VisitIntegrator(A& a, CvodeOptions& c) {
   a.Bool("fast_vector_ops", c.fast_vector_ops, false, {"", "the optimised N_Vector kernels; false = SUNDIALS' own"});
 }
 
-template <class A>
-void VisitTermination(A& a, TerminationBounds& c) {
-  a.Num("max_position", c.max_position, kPositive, false, {"m", "|p_I| beyond it: diverged"});
-  a.Num("max_speed", c.max_speed, kPositive, false, {"m/s", "|v_I| beyond it: diverged"});
-  a.Num("max_rate", c.max_rate, kPositive, false, {"rad/s", "|w_B| beyond it: diverged"});
-  a.OptNum("ground_z", c.ground_z, kAny, {"m", "the ground plane (NED: z > ground_z is a ground strike); ~ = none"});
-}
-
-template <class A>
-void VisitSensor(A& a, SensorOptions& c) {
-  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods the true state reaches the controller late"});
-  a.Num("position_noise", c.position_noise, kNonNegative, false, {"m", "1σ white noise on the position"});
-  a.Num("velocity_noise", c.velocity_noise, kNonNegative, false, {"m/s", "1σ white noise on the velocity"});
-  a.Num("attitude_noise", c.attitude_noise, kNonNegative, false, {"rad", "1σ white noise on the attitude"});
-  a.Num("rate_noise", c.rate_noise, kNonNegative, false, {"rad/s", "1σ white noise on the body rates"});
-  a.U64("seed", c.seed, false, {"", "seed of the noise"});
-}
-
-// A bound that is absent by default: null (or no key) in YAML is +∞ in the model, and +∞ is
-// written back as null, so resolved.yaml round-trips.
-template <class A>
-void NumOrInfinity(A& a, const char* key, double& v, const Bounds& b, const Doc& doc) {
-  std::optional<double> o;
-  if (std::isfinite(v)) o = v;
-  a.OptNum(key, o, b, doc);
-  v = o ? *o : kInf;
-}
-
-template <class A>
-void VisitInertialSensor(A& a, InertialSensorParams& c) {
-  a.Num("rate", c.rate, kPositive, false, {"Hz", "sample rate (at most the control rate)"});
-  a.Num("noise_density", c.noise_density, kNonNegative, false, {"unit/√Hz", "white noise; 1σ per sample = density·√rate"});
-  a.Vec3("bias", c.bias, kAny, false, {"unit", "constant bias (the residual after start-up calibration)"});
-  a.Num("bias_random_walk", c.bias_random_walk, kNonNegative, false, {"unit/√s", "bias random walk"});
-  NumOrInfinity(a, "range", c.range, kPositive, {"unit", "each axis saturates at ±range; ~ = none"});
-  a.Num("resolution", c.resolution, kNonNegative, false, {"unit", "quantisation step; 0 = none"});
-  a.Int("delay_steps", c.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-  a.Section("vibration", c.vibration, [](auto& g, VibrationParams& v) {
-      g.Vec3("sigma", v.sigma, kNonNegative, true, {"unit", "1σ per axis at reference_speed"});
-      g.Num("frequency", v.frequency, kPositive, true, {"Hz", "centre of the sampled band (below rate/2)"});
-      g.Num("bandwidth", v.bandwidth, kPositive, true, {"Hz", "the resonance's width"});
-      g.Num("reference_speed", v.reference_speed, kPositive, true, {"rad/s", "mean rotor speed at which sigma holds"});
-    }, false, {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none",
-               kOmitDefault});
-}
-
-template <class A>
-void VisitEstimator(A& a, EstimatorParams& e, SensorSuiteParams& s) {
-  a.Enum("type", e.type,
-         std::vector<std::pair<const char*, EstimatorType>>{
-             {"truth", EstimatorType::kTruth}, {"simulink", EstimatorType::kSimulink}, {"mocap", EstimatorType::kMocap}},
-         false,
-         {"", "truth: the controller sees the true state (through sensor:); simulink: the Simulink flight software's "
-              "estimator on the sensors below; mocap: motion capture. The keys below need simulink or mocap"});
-  if (e.type == EstimatorType::kTruth && !A::kDocumenting) {
-    if constexpr (A::kReading)
-      a.RejectAllBut("type", "has no effect with estimator.type: truth (the controller sees the true state, "
-                             "through the sensor: section)");
-    return;
-  }
-  a.Num("attitude_time_constant", e.attitude_time_constant, kPositive, false,
-        {"s", "complementary filter: roll and pitch pulled towards the accelerometer's gravity direction"});
-  a.Num("accelerometer_gate", e.accelerometer_gate, kPositive, false,
-        {"", "the accelerometer corrects the attitude only while | |f_B|/g − 1 | is below it"});
-  a.Num("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false,
-        {"s", "yaw pulled towards a fused motion-capture yaw (simulink)"});
-  a.Num("process_noise_density", e.process_noise_density, kNonNegative, false,
-        {"(m/s²)/√Hz", "extra white acceleration noise the Kalman filter allows"});
-  a.Num("baro_bias_sigma", e.baro_bias_sigma, kPositive, false, {"m", "prior 1σ of the barometer bias"});
-  a.OptNum("ground_z", e.ground_z, kAny,
-           {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z", kOmitDefault});
-  a.OptNum("floor_reset_height", e.floor_reset_height, kNonNegative,
-           {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset",
-            kOmitDefault});
-  a.OptNum("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
-           {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); ~ = always",
-            kOmitDefault});
-  a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
-         {"", "the flight software's 6-tap FIR on every accelerometer sample", kOmitDefault});
-  a.U64("seed", s.seed, false, {"", "seed of the sensors' noise"});
-  a.Section("calibration", s.calibration, [](auto& g, StartupCalibration& c) {
-      g.Bool("enabled", c.enabled, false, {"", "average the sensors at rest before flight"});
-      g.Int("samples", c.samples, 1, 1000000, false, {"", "readings averaged"});
-      g.Deg("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false, {"deg", "roll of the floor it rests on"});
-      g.Deg("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false, {"deg", "pitch of the floor it rests on"});
-    }, false, {"", "the start-up calibration (docs/design.md §13.3)", kOmitDefault});
-  a.Section("gyro", s.gyro, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
-            {"", "the gyroscope (unit: rad/s)"});
-  a.Section("accelerometer", s.accelerometer, [](auto& g, InertialSensorParams& p) { VisitInertialSensor(g, p); }, false,
-            {"", "the accelerometer (unit: m/s²)"});
-  a.Section("sonar", s.sonar, [](auto& g, RangeSensorParams& p) {
-    g.Bool("enabled", p.enabled, false, {"", "the downward range sensor"});
-    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
-    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
-    g.Num("min_range", p.min_range, kNonNegative, false, {"m", "closer is invalid"});
-    NumOrInfinity(g, "max_range", p.max_range, kPositive, {"m", "farther is invalid; ~ = none"});
-    g.Deg("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false, {"deg", "beyond it the echo is lost"});
-    g.Num("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false, {"", "per sample"});
-    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-    g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B", kOmitDefault});
-  }, false, {"", "the sonar"});
-  a.Section("optical_flow", s.optical_flow, [](auto& g, FlowSensorParams& p) {
-    g.Bool("enabled", p.enabled, false, {"", "the downward camera's optical flow"});
-    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
-    g.Num("noise_density", p.noise_density, kNonNegative, false, {"(rad/s)/√Hz", "white noise"});
-    g.Num("min_height", p.min_height, kNonNegative, false, {"m", "below it the image is out of focus (invalid)"});
-    NumOrInfinity(g, "max_flow", p.max_flow, kPositive, {"rad/s", "per axis, beyond it invalid; ~ = none"});
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-    g.Vec3("position", p.position_B, kAny, false, {"m", "mounting point in B", kOmitDefault});
-  }, false, {"", "the optical flow"});
-  a.Section("barometer", s.barometer, [](auto& g, BarometerParams& p) {
-    g.Bool("enabled", p.enabled, false, {"", "the barometric altimeter"});
-    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
-    g.Num("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
-    g.Num("bias", p.bias, kAny, false, {"m", "constant bias"});
-    g.Num("bias_random_walk", p.bias_random_walk, kNonNegative, false, {"m/√s", "bias random walk"});
-    g.Num("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-  }, false, {"", "the barometer"});
-  a.Section("mocap", s.mocap, [](auto& g, MocapParams& p) {
-    g.Bool("enabled", p.enabled, false, {"", "a motion-capture pose"});
-    g.Num("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
-    g.Num("position_noise_density", p.position_noise_density, kNonNegative, false, {"m/√Hz", "white noise on the position"});
-    g.Num("attitude_noise_density", p.attitude_noise_density, kNonNegative, false,
-          {"rad/√Hz", "white noise on the attitude (a body-frame rotation vector)"});
-    g.Int("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
-  }, false, {"", "motion capture"});
-}
-
-template <class A>
-void VisitDisturbance(A& a, DisturbanceOptions& c) {
-  a.Vec3("force", c.force_I, kAny, false, {"N", "constant force, in I"});
-  a.Vec3("torque", c.torque_B, kAny, false, {"N·m", "constant torque, in B"});
-  a.Vec3("wind", c.wind_I, kAny, false, {"m/s", "constant wind for drag_coefficient, in I"});
-  a.Num("drag_coefficient", c.drag_coefficient, kNonNegative, false, {"N/(m/s)", "f = −c (v − wind)"});
-}
-
 /// A section that may be absent: absent (or null) on reading leaves `v` empty, and the writer
 /// writes it only when `v` holds a value.
 template <class A, class T, class F>
@@ -318,15 +180,6 @@ void OptionalSection(A& a, const char* key, std::optional<T>& v, F&& visit, cons
     T none{};
     a.Section(key, v ? *v : none, visit, false, doc);
   }
-}
-
-template <class A>
-void VisitPlantMismatch(A& a, PlantMismatch& m) {
-  a.Num("mass", m.mass, kPositive, false, {"", "× m (1.1: the plant is 10 % heavier than the controller believes)"});
-  a.Num("inertia", m.inertia, kPositive, false, {"", "× J, every axis"});
-  a.Num("thrust", m.thrust, kPositive, false, {"", "× b, thrust per ω² (0.9: rotors 10 % weaker)"});
-  a.Num("torque", m.torque, kPositive, false, {"", "× k, reaction torque per ω² (yaw authority)"});
-  a.Num("motor_time_constant", m.motor_time_constant, kPositive, false, {"", "× τ_m"});
 }
 
 template <class A>
@@ -349,18 +202,18 @@ void VisitScenario(A& a, ScenarioConfig& c) {
             {"", "CVODE's options"});
   a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false,
         {"", "renormalise (and restart CVODE) when |1 − |q|| exceeds it"});
-  a.Section("termination", c.sim.bounds, [](auto& s, TerminationBounds& v) { VisitTermination(s, v); }, false,
+  a.Section("termination", [&](Archive& s) { VisitTerminationBounds(s, c.sim.bounds); }, false,
             {"", "a run ends diverged or crashed beyond these"});
-  a.Section("sensor", c.sim.sensor, [](auto& s, SensorOptions& v) { VisitSensor(s, v); }, false,
+  a.Section("sensor", [&](Archive& s) { VisitSensorOptions(s, c.sim.sensor); }, false,
             {"", "what the controller sees with estimator.type: truth"});
-  a.Section("estimator", c.sim, [](auto& s, SimOptions& v) { VisitEstimator(s, v.estimator, v.sensors); }, false,
+  a.Section("estimator", [&](Archive& s) { VisitEstimator(s, c.sim.estimator, c.sim.sensors); }, false,
             {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)",
              kOmitDefault});
-  a.Section("disturbance", c.sim.disturbance, [](auto& s, DisturbanceOptions& v) { VisitDisturbance(s, v); }, false,
+  a.Section("disturbance", [&](Archive& s) { VisitDisturbanceOptions(s, c.sim.disturbance); }, false,
             {"", "constant external loads"});
   // Hardware-like effects (docs/design.md §11), omitted while off: the resolved configuration of a
   // nominal scenario is what it was before they existed.
-  a.Section("plant_mismatch", c.plant_mismatch, [](auto& s, PlantMismatch& m) { VisitPlantMismatch(s, m); }, false,
+  a.Section("plant_mismatch", [&](Archive& s) { VisitPlantMismatch(s, c.plant_mismatch); }, false,
             {"", "the flown plant as factors on the vehicle, which is what the controller believes", kOmitDefault});
   a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
     s.Int("delay_steps", o.delay_steps, 0, 1000, false,
@@ -372,15 +225,11 @@ void VisitScenario(A& a, ScenarioConfig& c) {
   OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) {
     s.Num("duration", t.duration, kPositive, true, {"s", "from rest on the ground to the reference's start"});
   }, {"", "a vertical take-off segment before the reference (needs initial_state.mode: on_ground); absent = none"});
-  OptionalSection(a, "aerodynamics", c.sim.aerodynamics, [](auto& s, AeroParams& p) {
-    s.Num("rotor_drag", p.rotor_drag, kNonNegative, true, {"kg/rad", "k_d: in-plane H-force −ω_i k_d v_i"});
-    s.Num("inflow_drag", p.inflow_drag, kNonNegative, true, {"kg/rad", "k_z: axial H-force −ω_i k_z v_i,z"});
-    s.Num("flapping", p.flapping, kNonNegative, true, {"kg·m/rad", "k_flap: moment −k_flap ω_i (v_i × e3)"});
-    s.Num("body_drag", p.body_drag, kNonNegative, true, {"kg/m", "c_D: −c_D |v| v"});
-  }, {"", "rotor drag, flapping and body drag (docs/design.md §11.4); absent = none"});
+  a.OptionalSection("aerodynamics", c.sim.aerodynamics, VisitAeroParams,
+                    {"", "rotor drag, flapping and body drag (docs/design.md §11.4); absent = none"});
   a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
     s.Num("start", w.start, kNonNegative, false, {"s", "the evaluation window's start"});
-    NumOrInfinity(s, "end", w.end, kNonNegative, {"s", "its end; ~ = the end of the run"});
+    s.NumberOrInfinity("end", w.end, kNonNegative, {"s", "its end; ~ = the end of the run"});
   }, false, {"", "the window the metrics are computed over"});
   a.Section("output", c.output, [](auto& s, OutputConfig& o) {
     s.Int("decimation", o.decimation, 1, 1000000, false, {"", "write every n-th control step to the time series"});

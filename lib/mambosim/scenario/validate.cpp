@@ -61,10 +61,9 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
                         fmt::format("vehicle.command_max ({}) must exceed vehicle.command_min ({})", c.vehicle.command_max,
                                     c.vehicle.command_min));
   // Relations between sensor values: each value alone is in range, together they must make sense.
-  if (!(c.sim.sensors.sonar.min_range < c.sim.sensors.sonar.max_range))
+  if (const std::string why = RangeSensorProblem(c.sim.sensors.sonar); !why.empty())
     reader.FailRelation({"estimator.sonar.min_range", "estimator.sonar.max_range"}, root["estimator"]["sonar"]["min_range"],
-                        fmt::format("estimator.sonar.min_range ({} m) must be below estimator.sonar.max_range ({} m)",
-                                    c.sim.sensors.sonar.min_range, c.sim.sensors.sonar.max_range));
+                        "estimator.sonar." + why);
   if (c.metrics.end < c.metrics.start)
     reader.FailRelation({"metrics.end", "metrics.start"}, root["metrics"]["end"],
                         fmt::format("metrics.end ({} s) must not be before metrics.start ({} s)", c.metrics.end,
@@ -92,19 +91,13 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
                           "truth); with an estimator, configure its sensors under estimator:");
     // Sensors are sampled on the control grid: at most one reading per control period.
     const SensorSuiteParams& s = c.sim.sensors;
-    const std::pair<const char*, double> rates[] = {
-        {"gyro", s.gyro.rate}, {"accelerometer", s.accelerometer.rate}, {"sonar", s.sonar.rate},
-        {"optical_flow", s.optical_flow.rate}, {"barometer", s.barometer.rate}, {"mocap", s.mocap.rate}};
     for (const auto& [name, sensor] : {std::pair<const char*, const InertialSensorParams*>{"gyro", &s.gyro},
                                        {"accelerometer", &s.accelerometer}}) {
-      if (sensor->vibration.enabled() && !(sensor->vibration.frequency < 0.5 * sensor->rate))
+      if (const std::string why = InertialSensorProblem(*sensor); !why.empty())
         reader.FailRelation({fmt::format("estimator.{}.vibration.frequency", name), fmt::format("estimator.{}.rate", name)},
-                            root["estimator"][name]["vibration"]["frequency"],
-                            fmt::format("estimator.{}.vibration.frequency {} Hz is not below the sensor's Nyquist "
-                                        "frequency {} Hz (give the band as sampled, folded)",
-                                        name, sensor->vibration.frequency, 0.5 * sensor->rate));
+                            root["estimator"][name]["vibration"]["frequency"], fmt::format("estimator.{}.{}", name, why));
     }
-    for (const auto& [name, rate] : rates) {
+    for (const auto& [name, rate] : SensorRates(s)) {
       if (rate * c.sim.ts > 1.0 + 1e-9) {
         const yaml::Node& section = root["estimator"][name];
         reader.FailRelation({fmt::format("estimator.{}.rate", name), "control_period"},
@@ -114,9 +107,8 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
                                         name, rate, 1.0 / c.sim.ts, c.sim.ts));
       }
     }
-    if (c.sim.estimator.type == EstimatorType::kMocap && !s.mocap.enabled)
-      reader.FailRelation({"estimator.mocap.enabled", "estimator.type"}, root["estimator"],
-                          "estimator.type: mocap needs the motion-capture pose (estimator.mocap.enabled: true)");
+    if (const std::string why = EstimatorProblem(c.sim.estimator, s); !why.empty())
+      reader.FailRelation({"estimator.mocap.enabled", "estimator.type"}, root["estimator"], why);
   }
   // Build the reference now so bad waypoint data is reported as a configuration error, and
   // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
@@ -150,10 +142,7 @@ void ValidatePlant(const ScenarioConfig& c, const Reader& reader, const yaml::No
   }
   // Wind acts only through the air-relative velocity; a wind nothing feels is a mistake.
   const bool has_wind = c.wind || c.sim.disturbance.wind_I != Vector3d::Zero();
-  const auto& aero = c.sim.aerodynamics;
-  const bool wind_coupled = c.sim.disturbance.drag_coefficient > 0.0 ||
-                            (aero && (aero->rotor_drag > 0.0 || aero->inflow_drag > 0.0 || aero->flapping > 0.0 ||
-                                      aero->body_drag > 0.0));
+  const bool wind_coupled = c.sim.disturbance.drag_coefficient > 0.0 || (c.sim.aerodynamics && c.sim.aerodynamics->any());
   if (has_wind && !wind_coupled) {
     const char* key = c.wind ? "wind" : "disturbance.wind";
     reader.FailRelation({key, "disturbance.drag_coefficient", "aerodynamics"},

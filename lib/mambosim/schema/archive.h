@@ -17,6 +17,7 @@
 /// member's value (its default). A value read from a file is checked against its bounds before
 /// it is stored; Check is the place for relations between keys (only a reader acts on it).
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -92,6 +93,10 @@ class Archive {
                             const Doc& doc = {}) = 0;
   /// A non-negative integer of up to 64 bits (a seed): decimal digits.
   virtual void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) = 0;
+  /// An angle: degrees in the file (the key ends in _deg), radians in `radians`; `b` bounds the
+  /// degrees. Written back as the degrees that convert to exactly `radians`.
+  virtual void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
+                     const Doc& doc = {}) = 0;
   /// A nested mapping whose keys `visit` declares (an unknown key in it is an error).
   virtual void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                        const Doc& doc = {}) = 0;
@@ -100,6 +105,23 @@ class Archive {
   virtual bool Visits(const char* key, bool present) = 0;
   /// An invariant: when reading and !ok, an error at `key` of this section saying `message`.
   virtual void Check(bool ok, const char* key, const std::string& message) = 0;
+  /// Whether the keys the section declares after this call apply (with estimator.type: truth no
+  /// other key does): a writer, when `applies`; a documentation writer, always; a reader, when
+  /// `applies`, and when not, a key of this section not declared so far is an error saying
+  /// `why_not` (this default leaves it to the reader's unknown-key error).
+  virtual bool Applies(bool applies, const std::string& why_not) {
+    (void)why_not;
+    return applies;
+  }
+
+  /// A bound that is absent by default: a number, or null (or no key) for +∞, which is written
+  /// back as null, so that the file round-trips.
+  void NumberOrInfinity(const char* key, double& v, const Bounds& b = kAnyNumber, const Doc& doc = {}) {
+    std::optional<double> o;
+    if (std::isfinite(v)) o = v;
+    OptionalNumber(key, o, b, doc);
+    v = o ? *o : std::numeric_limits<double>::infinity();
+  }
 
   /// A section that may be absent: `v` is empty without it (read: the file has no `key`, or null),
   /// and the writer writes it only when `v` holds a value. `visit(Archive&, T&)` declares its keys.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <mambosim/math/so3.h>
 
@@ -19,6 +21,46 @@ double Sq(double v) { return v * v; }
 double SampleVariance(double density, double rate) { return std::max(Sq(density) * rate, kMinMeasurementVariance); }
 
 }  // namespace
+
+void VisitEstimator(Archive& a, EstimatorParams& e, SensorSuiteParams& s) {
+  a.Enum("type", e.type,
+         std::vector<std::pair<const char*, EstimatorType>>{
+             {"truth", EstimatorType::kTruth}, {"simulink", EstimatorType::kSimulink}, {"mocap", EstimatorType::kMocap}},
+         false,
+         {"", "truth: the controller sees the true state (through sensor:); simulink: the Simulink flight software's "
+              "estimator on the sensors below; mocap: motion capture. The keys below need simulink or mocap"});
+  if (!a.Applies(e.type != EstimatorType::kTruth,
+                 "has no effect with estimator.type: truth (the controller sees the true state, through the sensor: "
+                 "section)"))
+    return;
+  a.Number("attitude_time_constant", e.attitude_time_constant, kPositive, false,
+           {"s", "complementary filter: roll and pitch pulled towards the accelerometer's gravity direction"});
+  a.Number("accelerometer_gate", e.accelerometer_gate, kPositive, false,
+           {"", "the accelerometer corrects the attitude only while | |f_B|/g − 1 | is below it"});
+  a.Number("mocap_yaw_time_constant", e.mocap_yaw_time_constant, kPositive, false,
+           {"s", "yaw pulled towards a fused motion-capture yaw (simulink)"});
+  a.Number("process_noise_density", e.process_noise_density, kNonNegative, false,
+           {"(m/s²)/√Hz", "extra white acceleration noise the Kalman filter allows"});
+  a.Number("baro_bias_sigma", e.baro_bias_sigma, kPositive, false, {"m", "prior 1σ of the barometer bias"});
+  a.OptionalNumber("ground_z", e.ground_z, kAnyNumber,
+                   {"m", "the floor the flight software measures altitude from; ~ = termination.ground_z", kOmitDefault});
+  a.OptionalNumber("floor_reset_height", e.floor_reset_height, kNonNegative,
+                   {"m", "an altitude estimate below the floor resets to resting this high (simulink); ~ = no reset",
+                    kOmitDefault});
+  a.OptionalNumber("min_height_for_acceleration", e.min_height_for_acceleration, kNonNegative,
+                   {"m", "below it the horizontal velocity is not propagated with the accelerometer (simulink); "
+                         "~ = always",
+                    kOmitDefault});
+  a.Bool("accelerometer_prefilter", e.accelerometer_prefilter, false,
+         {"", "the flight software's 6-tap FIR on every accelerometer sample", kOmitDefault});
+  VisitSensorSuiteParams(a, s);
+}
+
+std::string EstimatorProblem(const EstimatorParams& e, const SensorSuiteParams& s) {
+  if (e.type == EstimatorType::kMocap && !s.mocap.enabled)
+    return "estimator.type: mocap needs the motion-capture pose (estimator.mocap.enabled: true)";
+  return "";
+}
 
 StateEstimator::StateEstimator(const EstimatorParams& params, const SensorSuiteParams& sensors, double ts,
                                double gravity, double ground_z)

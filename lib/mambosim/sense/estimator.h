@@ -12,10 +12,12 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 #include <mambosim/sense/sensors.h>
 #include <mambosim/sense/truth.h>
 
@@ -58,6 +60,13 @@ struct EstimatorParams {
   // before the complementary filter and the Kalman filter. Off by default: it moves hardware_like.
   bool accelerometer_prefilter = false;
 };
+
+/// The scenario's `estimator` section, once: the type, the estimator's keys, then the sensor
+/// suite's (VisitSensorSuiteParams). With type truth no other key applies.
+void VisitEstimator(Archive& a, EstimatorParams& e, SensorSuiteParams& s);
+
+/// Why `e` cannot run on `s` ("" if it can): a mocap estimator needs the motion-capture pose.
+std::string EstimatorProblem(const EstimatorParams& e, const SensorSuiteParams& s);
 
 /// FIR_IMUaccel's taps (Estimator.IMU.filterAccel.Coefficients of the MathWorks minidrone flight
 /// software), newest sample first; symmetric, summing to 1.

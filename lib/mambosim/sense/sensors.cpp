@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include <mambosim/math/so3.h>
 
 namespace mambosim {
@@ -26,6 +28,108 @@ double Quantise(double v, double resolution) {
 constexpr double kTickTolerance = 1e-9;  // s
 
 }  // namespace
+
+void VisitVibrationParams(Archive& a, VibrationParams& v) {
+  a.Vec3("sigma", v.sigma, kNonNegative, true, {"unit", "1σ per axis at reference_speed"});
+  a.Number("frequency", v.frequency, kPositive, true, {"Hz", "centre of the sampled band (below rate/2)"});
+  a.Number("bandwidth", v.bandwidth, kPositive, true, {"Hz", "the resonance's width"});
+  a.Number("reference_speed", v.reference_speed, kPositive, true, {"rad/s", "mean rotor speed at which sigma holds"});
+}
+
+void VisitInertialSensorParams(Archive& a, InertialSensorParams& p) {
+  a.Number("rate", p.rate, kPositive, false, {"Hz", "sample rate (at most the control rate)"});
+  a.Number("noise_density", p.noise_density, kNonNegative, false,
+           {"unit/√Hz", "white noise; 1σ per sample = density·√rate"});
+  a.Vec3("bias", p.bias, kAnyNumber, false, {"unit", "constant bias (the residual after start-up calibration)"});
+  a.Number("bias_random_walk", p.bias_random_walk, kNonNegative, false, {"unit/√s", "bias random walk"});
+  a.NumberOrInfinity("range", p.range, kPositive, {"unit", "each axis saturates at ±range; ~ = none"});
+  a.Number("resolution", p.resolution, kNonNegative, false, {"unit", "quantisation step; 0 = none"});
+  a.Integer("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  a.Section("vibration", [&](Archive& s) { VisitVibrationParams(s, p.vibration); }, false,
+            {"", "in-flight vibration, a resonance scaled by the rotor speed (docs/design.md §13.4); absent = none",
+             kOmitDefault});
+}
+
+std::string InertialSensorProblem(const InertialSensorParams& p) {
+  if (!p.vibration.enabled() || p.vibration.frequency < 0.5 * p.rate) return "";
+  return fmt::format("vibration.frequency {} Hz is not below the sensor's Nyquist frequency {} Hz (give the band as "
+                     "sampled, folded)",
+                     p.vibration.frequency, 0.5 * p.rate);
+}
+
+void VisitStartupCalibration(Archive& a, StartupCalibration& c) {
+  a.Bool("enabled", c.enabled, false, {"", "average the sensors at rest before flight"});
+  a.Integer("samples", c.samples, 1, 1000000, false, {"", "readings averaged"});
+  a.Angle("floor_roll_deg", c.floor_tilt.x(), Range(-45.0, 45.0), false, {"deg", "roll of the floor it rests on"});
+  a.Angle("floor_pitch_deg", c.floor_tilt.y(), Range(-45.0, 45.0), false, {"deg", "pitch of the floor it rests on"});
+}
+
+void VisitRangeSensorParams(Archive& a, RangeSensorParams& p) {
+  a.Bool("enabled", p.enabled, false, {"", "the downward range sensor"});
+  a.Number("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+  a.Number("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+  a.Number("min_range", p.min_range, kNonNegative, false, {"m", "closer is invalid"});
+  a.NumberOrInfinity("max_range", p.max_range, kPositive, {"m", "farther is invalid; ~ = none"});
+  a.Angle("max_tilt_deg", p.max_tilt, Bounds{0.0, 90.0, true, false}, false, {"deg", "beyond it the echo is lost"});
+  a.Number("dropout_probability", p.dropout_probability, Range(0.0, 1.0), false, {"", "per sample"});
+  a.Number("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+  a.Integer("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  a.Vec3("position", p.position_B, kAnyNumber, false, {"m", "mounting point in B", kOmitDefault});
+}
+
+std::string RangeSensorProblem(const RangeSensorParams& p) {
+  if (p.min_range < p.max_range) return "";
+  return fmt::format("min_range ({} m) must be below max_range ({} m)", p.min_range, p.max_range);
+}
+
+void VisitFlowSensorParams(Archive& a, FlowSensorParams& p) {
+  a.Bool("enabled", p.enabled, false, {"", "the downward camera's optical flow"});
+  a.Number("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+  a.Number("noise_density", p.noise_density, kNonNegative, false, {"(rad/s)/√Hz", "white noise"});
+  a.Number("min_height", p.min_height, kNonNegative, false, {"m", "below it the image is out of focus (invalid)"});
+  a.NumberOrInfinity("max_flow", p.max_flow, kPositive, {"rad/s", "per axis, beyond it invalid; ~ = none"});
+  a.Integer("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+  a.Vec3("position", p.position_B, kAnyNumber, false, {"m", "mounting point in B", kOmitDefault});
+}
+
+void VisitBarometerParams(Archive& a, BarometerParams& p) {
+  a.Bool("enabled", p.enabled, false, {"", "the barometric altimeter"});
+  a.Number("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+  a.Number("noise_density", p.noise_density, kNonNegative, false, {"m/√Hz", "white noise"});
+  a.Number("bias", p.bias, kAnyNumber, false, {"m", "constant bias"});
+  a.Number("bias_random_walk", p.bias_random_walk, kNonNegative, false, {"m/√s", "bias random walk"});
+  a.Number("resolution", p.resolution, kNonNegative, false, {"m", "quantisation step; 0 = none"});
+  a.Integer("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+}
+
+void VisitMocapParams(Archive& a, MocapParams& p) {
+  a.Bool("enabled", p.enabled, false, {"", "a motion-capture pose"});
+  a.Number("rate", p.rate, kPositive, false, {"Hz", "sample rate"});
+  a.Number("position_noise_density", p.position_noise_density, kNonNegative, false,
+           {"m/√Hz", "white noise on the position"});
+  a.Number("attitude_noise_density", p.attitude_noise_density, kNonNegative, false,
+           {"rad/√Hz", "white noise on the attitude (a body-frame rotation vector)"});
+  a.Integer("delay_steps", p.delay_steps, 0, 1000, false, {"", "control periods of delay"});
+}
+
+void VisitSensorSuiteParams(Archive& a, SensorSuiteParams& s) {
+  a.UInt64("seed", s.seed, false, {"", "seed of the sensors' noise"});
+  a.Section("calibration", [&](Archive& g) { VisitStartupCalibration(g, s.calibration); }, false,
+            {"", "the start-up calibration (docs/design.md §13.3)", kOmitDefault});
+  a.Section("gyro", [&](Archive& g) { VisitInertialSensorParams(g, s.gyro); }, false, {"", "the gyroscope (unit: rad/s)"});
+  a.Section("accelerometer", [&](Archive& g) { VisitInertialSensorParams(g, s.accelerometer); }, false,
+            {"", "the accelerometer (unit: m/s²)"});
+  a.Section("sonar", [&](Archive& g) { VisitRangeSensorParams(g, s.sonar); }, false, {"", "the sonar"});
+  a.Section("optical_flow", [&](Archive& g) { VisitFlowSensorParams(g, s.optical_flow); }, false,
+            {"", "the optical flow"});
+  a.Section("barometer", [&](Archive& g) { VisitBarometerParams(g, s.barometer); }, false, {"", "the barometer"});
+  a.Section("mocap", [&](Archive& g) { VisitMocapParams(g, s.mocap); }, false, {"", "motion capture"});
+}
+
+std::vector<std::pair<const char*, double>> SensorRates(const SensorSuiteParams& s) {
+  return {{"gyro", s.gyro.rate},         {"accelerometer", s.accelerometer.rate}, {"sonar", s.sonar.rate},
+          {"optical_flow", s.optical_flow.rate}, {"barometer", s.barometer.rate},  {"mocap", s.mocap.rate}};
+}
 
 SensorSuiteInfo DescribeSensors(const SensorSuiteParams& p, double ground_z) {
   SensorSuiteInfo info;

@@ -8,12 +8,16 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include <mambosim/math/random.h>
 #include <mambosim/model/sensor_readings.h>
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -31,6 +35,9 @@ struct VibrationParams {
   bool enabled() const { return !sigma.isZero(); }
 };
 
+/// VibrationParams' keys: name, bounds, unit and doc line, once (schema/archive.h).
+void VisitVibrationParams(Archive& a, VibrationParams& v);
+
 /// A 3-axis inertial sensor (gyro in rad/s, accelerometer in m/s²).
 struct InertialSensorParams {
   double rate = 200.0;                  // Hz
@@ -42,6 +49,12 @@ struct InertialSensorParams {
   int delay_steps = 0;                  // control periods
   VibrationParams vibration;            // in flight, on top of the white noise
 };
+
+/// InertialSensorParams' keys, once (units "unit": rad/s for the gyro, m/s² for the accelerometer).
+void VisitInertialSensorParams(Archive& a, InertialSensorParams& p);
+
+/// Why `p` cannot be sampled ("" if it can): a vibration band at or above the Nyquist frequency.
+std::string InertialSensorProblem(const InertialSensorParams& p);
 
 /// The flight software's start-up calibration (docs/design.md §13.3): at rest on the floor, before
 /// take-off, it averages `samples` readings of each inertial sensor and takes the mean (the
@@ -55,6 +68,9 @@ struct StartupCalibration {
   int samples = 400;                    // readings averaged (the Rolling Spider: calibCycles = 400, 2 s)
   Vector2d floor_tilt = Vector2d::Zero();  // rad, the floor's roll and pitch under the vehicle
 };
+
+/// StartupCalibration's keys, once.
+void VisitStartupCalibration(Archive& a, StartupCalibration& c);
 
 /// Downward ultrasonic range sensor: the distance to the ground along z_B (down through the tilt).
 struct RangeSensorParams {
@@ -71,6 +87,12 @@ struct RangeSensorParams {
   Vector3d position_B = Vector3d::Zero();  // m
 };
 
+/// RangeSensorParams' keys, once.
+void VisitRangeSensorParams(Archive& a, RangeSensorParams& p);
+
+/// Why `p` measures nothing ("" if it does): min_range must be below max_range.
+std::string RangeSensorProblem(const RangeSensorParams& p);
+
 /// Downward optical flow: the angular rate (rad/s, in B) of the line of sight to the ground
 /// point under the camera, ω = −(e3 × v_B)/d − (w_B − (w_B·e3) e3) with d the distance along z_B.
 struct FlowSensorParams {
@@ -84,6 +106,9 @@ struct FlowSensorParams {
   Vector3d position_B = Vector3d::Zero();  // m
 };
 
+/// FlowSensorParams' keys, once.
+void VisitFlowSensorParams(Archive& a, FlowSensorParams& p);
+
 /// Barometric altitude above the start-up level (the flight software zeroes it on the ground).
 struct BarometerParams {
   bool enabled = true;
@@ -95,6 +120,9 @@ struct BarometerParams {
   int delay_steps = 0;
 };
 
+/// BarometerParams' keys, once.
+void VisitBarometerParams(Archive& a, BarometerParams& p);
+
 /// Motion-capture pose (position in I, attitude q_IB), as in lab flights.
 struct MocapParams {
   bool enabled = false;
@@ -104,6 +132,11 @@ struct MocapParams {
   int delay_steps = 0;
 };
 
+/// MocapParams' keys, once.
+void VisitMocapParams(Archive& a, MocapParams& p);
+
+/// The onboard sensors a non-truth estimator reads (the scenario's `estimator` section, below its
+/// own keys), each with its own noise stream from `seed`.
 struct SensorSuiteParams {
   InertialSensorParams gyro;
   InertialSensorParams accelerometer;
@@ -114,6 +147,13 @@ struct SensorSuiteParams {
   StartupCalibration calibration;
   std::uint64_t seed = 1;
 };
+
+/// SensorSuiteParams' keys, once: seed, calibration, then one section per sensor.
+void VisitSensorSuiteParams(Archive& a, SensorSuiteParams& s);
+
+/// Each sensor's section name and rate (Hz), in the suite's order: every one is sampled on the
+/// control grid, so none may be faster than the control rate.
+std::vector<std::pair<const char*, double>> SensorRates(const SensorSuiteParams& s);
 
 /// What a flight code reading these sensors is told of them (SensorSuiteInfo): the rates of the
 /// fitted sensors (0 for one switched off), their mounts, and `ground_z`, the floor the flight

@@ -6,6 +6,16 @@
 
 namespace mambosim {
 
+void VisitSensorOptions(Archive& a, SensorOptions& o) {
+  a.Integer("delay_steps", o.delay_steps, 0, 1000, false,
+            {"", "control periods the true state reaches the controller late"});
+  a.Number("position_noise", o.position_noise, kNonNegative, false, {"m", "1σ white noise on the position"});
+  a.Number("velocity_noise", o.velocity_noise, kNonNegative, false, {"m/s", "1σ white noise on the velocity"});
+  a.Number("attitude_noise", o.attitude_noise, kNonNegative, false, {"rad", "1σ white noise on the attitude"});
+  a.Number("rate_noise", o.rate_noise, kNonNegative, false, {"rad/s", "1σ white noise on the body rates"});
+  a.UInt64("seed", o.seed, false, {"", "seed of the noise"});
+}
+
 TruthEstimator::TruthEstimator(const SensorOptions& o)
     : o_(o),
       noisy_(o.position_noise > 0 || o.velocity_noise > 0 || o.attitude_noise > 0 || o.rate_noise > 0),

@@ -11,6 +11,7 @@
 
 #include <mambosim/math/random.h>
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 #include <mambosim/sense/sensors.h>
 
 namespace mambosim {
@@ -48,6 +49,9 @@ struct SensorOptions {
   double rate_noise = 0.0;       // rad/s
   std::uint64_t seed = 1;
 };
+
+/// SensorOptions' keys (the scenario's `sensor` section), once.
+void VisitSensorOptions(Archive& a, SensorOptions& o);
 
 /// The true state through a delay line, plus seeded Gaussian noise.
 class TruthEstimator final : public Estimator {

@@ -6,6 +6,13 @@
 
 namespace mambosim {
 
+void VisitDisturbanceOptions(Archive& a, DisturbanceOptions& d) {
+  a.Vec3("force", d.force_I, kAnyNumber, false, {"N", "constant force, in I"});
+  a.Vec3("torque", d.torque_B, kAnyNumber, false, {"N·m", "constant torque, in B"});
+  a.Vec3("wind", d.wind_I, kAnyNumber, false, {"m/s", "constant wind for drag_coefficient, in I"});
+  a.Number("drag_coefficient", d.drag_coefficient, kNonNegative, false, {"N/(m/s)", "f = −c (v − wind)"});
+}
+
 Eigen::VectorXd PackState(const State& x, bool with_rotors) {
   Eigen::VectorXd y(with_rotors ? layout::kFullSize : layout::kRigidSize);
   y.segment<3>(layout::kP) = x.p_I;

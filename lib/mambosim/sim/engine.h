@@ -35,6 +35,9 @@ struct DisturbanceOptions {
   double drag_coefficient = 0.0;          // N/(m/s), f = −c (v_I − wind_I)
 };
 
+/// DisturbanceOptions' keys (the scenario's `disturbance` section), once.
+void VisitDisturbanceOptions(Archive& a, DisturbanceOptions& d);
+
 /// The actuators: motor commands reach the motors whole control periods late.
 struct ActuatorOptions {
   int delay_steps = 0;  // control periods between a command and its zero-order hold on the motors

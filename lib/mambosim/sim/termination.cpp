@@ -7,6 +7,14 @@
 
 namespace mambosim {
 
+void VisitTerminationBounds(Archive& a, TerminationBounds& b) {
+  a.Number("max_position", b.max_position, kPositive, false, {"m", "|p_I| beyond it: diverged"});
+  a.Number("max_speed", b.max_speed, kPositive, false, {"m/s", "|v_I| beyond it: diverged"});
+  a.Number("max_rate", b.max_rate, kPositive, false, {"rad/s", "|w_B| beyond it: diverged"});
+  a.OptionalNumber("ground_z", b.ground_z, kAnyNumber,
+                   {"m", "the ground plane (NED: z > ground_z is a ground strike); ~ = none"});
+}
+
 namespace {
 
 // Why a state passes the bounds, if it does.

@@ -8,6 +8,7 @@
 
 #include <mambosim/model/ground.h>
 #include <mambosim/model/vehicle.h>
+#include <mambosim/schema/archive.h>
 #include <mambosim/sim/status.h>
 
 namespace mambosim {
@@ -19,6 +20,9 @@ struct TerminationBounds {
   double max_rate = 200.0;             // rad/s, |w_B|
   std::optional<double> ground_z = 0.0;  // m (NED): z > ground_z is a ground strike; none = off
 };
+
+/// TerminationBounds' keys (the scenario's `termination` section), once.
+void VisitTerminationBounds(Archive& a, TerminationBounds& b);
 
 /// Why a run ended.
 struct RunEnd {

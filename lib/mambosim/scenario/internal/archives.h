@@ -97,7 +97,6 @@ inline std::string Join(const std::string& path, const std::string& key) {
 class Reader final : public Archive {
  public:
   static constexpr bool kReading = true;
-  static constexpr bool kDocumenting = false;
 
   Reader(const yaml::Node& node, std::string path, const Provenance& prov)
       : node_(node), path_(std::move(path)), prov_(prov) {
@@ -214,6 +213,9 @@ class Reader final : public Archive {
     OptVec3(key, v, b);
   }
   void UInt64(const char* key, std::uint64_t& v, bool required, const Doc&) override { U64(key, v, required); }
+  void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc&) override {
+    Deg(key, radians, b, required);
+  }
   bool Visits(const char* key, bool) override {
     MarkKnown(key);
     return Has(key);
@@ -229,6 +231,13 @@ class Reader final : public Archive {
     if (ok) return;
     const yaml::Node& n = node_[key];
     Fail(Join(path_, key), n.IsDefined() ? n : node_, message);
+  }
+  bool Applies(bool applies, const std::string& why_not) override {
+    if (!applies)
+      for (const auto& kv : node_.entries())
+        if (std::find(known_.begin(), known_.end(), std::string_view(kv.key.Scalar())) == known_.end())
+          Fail(Join(path_, kv.key.Scalar()), kv.key, why_not);
+    return applies;
   }
   /// `controller.type`: a registered controller type (control/registry.h).
   void RegisteredType(const char* key, std::string& v) {
@@ -372,11 +381,6 @@ class Reader final : public Archive {
     visit(sub, value);
     sub.Finish();
   }
-  /// Reject every key but `keep`, saying why they cannot be given.
-  void RejectAllBut(const char* keep, const std::string& why) const {
-    for (const auto& kv : node_.entries())
-      if (kv.key.Scalar() != keep) Fail(Join(path_, kv.key.Scalar()), kv.key, why);
-  }
   /// Reject keys nobody asked for (a key given twice was refused when its file was parsed).
   void Finish() const {
     for (const auto& kv : node_.entries()) {
@@ -459,7 +463,6 @@ class Documenter;
 class Writer final : public Archive {
  public:
   static constexpr bool kReading = false;
-  static constexpr bool kDocumenting = false;
   /// The text each key of the default configuration is written with, by dotted key path.
   using Defaults = std::map<std::string, std::string, std::less<>>;
   /// Writes to `out`, leaving out what holds its default according to `defaults` (none: writes
@@ -499,6 +502,9 @@ class Writer final : public Archive {
     OptVec3(key, v, b, doc);
   }
   void UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) override { U64(key, v, required, doc); }
+  void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) override {
+    Deg(key, radians, b, required, doc);
+  }
   bool Visits(const char*, bool present) override { return present; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc& doc) override {
     WriteSection(key, doc, [&] { visit(*this); });
@@ -672,12 +678,11 @@ class Writer final : public Archive {
 };
 
 /// The configuration reference: visits a struct as a reader would (every key a file may hold,
-/// whatever the values: kReading, kDocumenting) without a file, recording each key's dotted path,
+/// whatever the values: kReading) without a file, recording each key's dotted path,
 /// kind, default (the member's value before reading), what is allowed, unit and doc line.
 class Documenter final : public Archive {
  public:
   static constexpr bool kReading = true;  // every key a file may hold
-  static constexpr bool kDocumenting = true;
   struct Row {
     std::string key, kind, default_value, allowed, unit, doc;
     bool section = false;
@@ -719,6 +724,9 @@ class Documenter final : public Archive {
     OptVec3(key, v, b, doc);
   }
   void UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) override { U64(key, v, required, doc); }
+  void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) override {
+    Deg(key, radians, b, required, doc);
+  }
   bool Visits(const char*, bool) override { return true; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc& doc) override {
     AddSection(key, required, doc);
@@ -726,6 +734,7 @@ class Documenter final : public Archive {
     visit(sub);
   }
   void Check(bool, const char*, const std::string&) override {}
+  bool Applies(bool, const std::string&) override { return true; }  // every key a file may hold
 
   // ---- The scenario schema's kinds ----
   bool Has(const char*) const { return true; }
@@ -736,7 +745,6 @@ class Documenter final : public Archive {
     Add(key, "choice", "required", "a registered controller type (below)", {"", "the controller"});
     (void)v;
   }
-  void RejectAllBut(const char*, const std::string&) const {}
   void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true, const Doc& doc = {}) {
     Add(key, "number", required ? "required" : Writer::Fmt(v), Allowed(b), doc);
   }
