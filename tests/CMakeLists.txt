@@ -44,7 +44,8 @@ mambosim_add_test(test_metric_table SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/m
 mambosim_add_test(test_hardware_plant SOURCES test_hardware_plant.cpp DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_wind SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/model/test/test_wind.cpp DEPS mambosim::model LABELS physics)
 mambosim_add_test(test_wind_flight SOURCES test_wind_flight.cpp DEPS mambosim::scenario LABELS physics)
-mambosim_add_test(test_aerodynamics SOURCES test_aerodynamics.cpp DEPS mambosim::scenario LABELS physics)
+mambosim_add_test(test_aerodynamics SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/model/test/test_aerodynamics.cpp DEPS mambosim::model LABELS physics)
+mambosim_add_test(test_aerodynamics_flight SOURCES test_aerodynamics_flight.cpp DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_ground SOURCES test_ground.cpp DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_reference_samples SOURCES test_reference_samples.cpp DEPS mambosim::scenario LABELS physics)
 
