@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "generated_docs.h"
+
 #include <mambosim/io/config_error.h>
 #include <mambosim/log/flight_log.h>
 #include <mambosim/log/replay.h>
@@ -299,6 +301,58 @@ TEST_F(FlightLogErrors, MappingErrorsNameFileLineAndKey) {
                 .find("signal 'motors_refout' has 4 column(s), no column 4"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, with("rate: 200", "rate: 100")); }).find("not 1/rate = 0.01 s"), std::string::npos);
+}
+
+TEST_F(FlightLogErrors, AMappingsShapesReadAsDeclared) {
+  // GIVEN the shipped mapping with the accelerometer's signals as a block list, the gyro gain as
+  // one number for every axis and the flow's scale one per column
+  std::string text = testing::ReadFile(kMapping);
+  auto replace = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("  accelerometer: {signals: [ddxb, ddyb, ddzb], unit: m/s^2}",
+          "  accelerometer:\n    signals:\n      - ddxb\n      - ddyb\n      - ddzq\n    unit: m/s^2");
+  replace("gyro_gain: {value: [0.99861, 1.00644, 0.99997]}", "gyro_gain: {value: 2}");
+  replace("scale: 20", "scale: [20, -10]");
+  // THEN a missing signal of the block list is named at its own line
+  const std::string bad = WriteText("block.yaml", text);
+  EXPECT_NE(ErrorOf([&] { LoadFlightLog(kLog, bad); }).find("block.yaml:19: sensors.accelerometer.signals[2]: no signal 'ddzq'"),
+            std::string::npos);
+  // AND, that signal named right, the constant and the scales are the channels' columns
+  replace("      - ddzq", "      - ddzb");
+  const FlightLog log = LoadFlightLog(kLog, WriteText("shapes.yaml", text));
+  const FlightLog shipped = LoadFlightLog(kLog, kMapping);
+  EXPECT_EQ(log.Channel("calibration.gyro_gain", "test").row(0), Eigen::RowVector3d(2, 2, 2));
+  EXPECT_EQ(log.Channel("sensors.accelerometer", "test"), shipped.Channel("sensors.accelerometer", "test"));
+  const Eigen::MatrixXd& flow = log.Channel("sensors.optical_flow", "test");
+  EXPECT_EQ(flow.col(0), shipped.Channel("sensors.optical_flow", "test").col(0));
+  EXPECT_EQ(flow.col(1), -0.5 * shipped.Channel("sensors.optical_flow", "test").col(1));  // exact: a power of 2
+}
+
+// docs/hardware.md's "Every key of a mapping file" is generated from VisitLogMapping and
+// VisitLogChannel (LogMappingReference): every channel is in it with its width and units, and
+// the committed file matches (MAMBOSIM_WRITE_DOCS=1 build/release/tests/test_log rewrites it).
+TEST(MappingDocs, TheReferenceListsEveryChannelAndKey) {
+  const std::string doc = LogMappingReference();
+  for (const LogChannelSpec& s : LogChannelSpecs())
+    EXPECT_NE(doc.find(std::string("| `") + s.name + "` | section | "), std::string::npos) << s.name;
+  for (const char* key : {"signal", "signals", "columns", "value", "scale", "unit"})
+    EXPECT_NE(doc.find(std::string("| `") + key + "` | "), std::string::npos) << key;
+  EXPECT_NE(doc.find("| `rate` | number | required | &gt; 0 | Hz |"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("| `time` | section | required | | | 1 column (s, ms): sample time stamps |"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("| `sensors.gyro` | section | optional | | | 3 columns (rad/s, deg/s): raw angular rate in B (FRD) |"),
+            std::string::npos)
+      << doc;
+  EXPECT_NE(doc.find("| `columns` | list of integers |  | [0, 1048576] |"), std::string::npos) << doc;
+  // Rows under a channel are in the channel table only.
+  EXPECT_EQ(doc.find("`sensors.gyro.signal`"), std::string::npos);
+}
+
+TEST(MappingDocs, TheCommittedFileMatchesTheDeclarations) {
+  testing::ExpectGeneratedPart(SourcePath("docs/hardware.md"), "<!-- Generated from the mapping file's visit functions",
+                               LogMappingReference(), "test_log");
 }
 
 TEST_F(FlightLogErrors, CsvLogs) {

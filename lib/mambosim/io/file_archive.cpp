@@ -125,6 +125,33 @@ void FileReader::Integers(const char* key, std::vector<long long>& v, std::size_
   for (std::size_t i = 0; i < count; ++i) v.push_back(reader_.Integer((*n)[i], fmt::format("{}[{}]", Join(key), i), lo, hi));
 }
 
+void FileReader::Strings(const char* key, std::vector<std::string>& v, std::size_t count, bool required,
+                         const Doc& doc) {
+  const yaml::Node* n = Take(key, required, doc);
+  if (!n) return;
+  if (!n->IsSequence() || n->size() != count)
+    reader_.Fail(*n, Join(key),
+                 fmt::format("expected a list of {} names, got {}", count,
+                             n->IsSequence() ? std::to_string(n->size()) + " items" : yaml::Show(*n)));
+  v.clear();
+  for (std::size_t i = 0; i < count; ++i) v.push_back(reader_.String((*n)[i], fmt::format("{}[{}]", Join(key), i)));
+}
+
+void FileReader::NumberOrNumbers(const char* key, std::vector<double>& v, std::size_t count, const Bounds& b,
+                                 bool required, const Doc& doc) {
+  const yaml::Node* n = Take(key, required, doc);
+  if (!n) return;
+  if (!n->IsSequence()) {
+    double x = 0.0;
+    Number(key, x, b, true, doc);
+    v.assign(count, x);
+    return;
+  }
+  if (n->size() != count)
+    reader_.Fail(*n, Join(key), fmt::format("expected a number or a list of {} numbers, got {} items", count, n->size()));
+  Numbers(key, v, std::vector<Bounds>(count, b), true, doc);
+}
+
 void FileReader::Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc& doc) {
   std::vector<double> x;
   Numbers(key, x, {b, b, b}, required, doc);
@@ -234,6 +261,11 @@ void FileReader::ConfigKey(const std::string& key) const { reader_.CheckKey(node
 
 int FileReader::Line(const std::string& key) const { return key.empty() ? node_.Line() : node_[key].Line(); }
 
+int FileReader::Line(const std::string& key, std::size_t i) const {
+  const yaml::Node& n = node_[key];
+  return n.IsSequence() && i < n.size() ? n[i].Line() : n.Line();
+}
+
 void FileReader::Finish() const {
   for (const yaml::Node::Entry& e : node_.entries()) {
     const std::string& k = e.key.Scalar();
@@ -284,7 +316,17 @@ void FileDocumenter::Numbers(const char* key, std::vector<double>&, const std::v
 }
 void FileDocumenter::Integers(const char* key, std::vector<long long>&, std::size_t count, long long lo, long long hi,
                               bool required, const Doc& doc) {
-  Add(key, fmt::format("{} integers", count), required ? "required" : "", fmt::format("[{}, {}]", lo, hi), doc);
+  Add(key, count ? fmt::format("{} integers", count) : "list of integers", required ? "required" : "",
+      fmt::format("[{}, {}]", lo, hi), doc);
+}
+void FileDocumenter::Strings(const char* key, std::vector<std::string>&, std::size_t count, bool required,
+                             const Doc& doc) {
+  Add(key, count ? fmt::format("{} strings", count) : "list of strings", required ? "required" : "", "non-empty", doc);
+}
+void FileDocumenter::NumberOrNumbers(const char* key, std::vector<double>&, std::size_t count, const Bounds& b,
+                                     bool required, const Doc& doc) {
+  Add(key, count ? fmt::format("number or {} numbers", count) : "number or list of numbers", required ? "required" : "",
+      Allowed(b), doc);
 }
 void FileDocumenter::Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc& doc) {
   Add(key, "[x, y, z]", required ? "required" : FlowList({v.x(), v.y(), v.z()}), Allowed(b), doc);

@@ -1,17 +1,18 @@
 #pragma once
 /// One YAML file read and documented through the Archive of mambosim/schema/archive.h: a file
-/// format (the sweep, tune and baseline files) is a struct whose visit function declares its keys
+/// format (the sweep, tune and baseline files, flight-log mappings) is a struct whose visit function declares its keys
 /// once (kind, required or not, bounds, unit, doc line) with its invariants beside them (Check).
 /// FileReader reads one file's mapping through it, every error a ConfigError naming the file, the
 /// line and the key path, in the words of yaml::Reader; FileDocumenter lists the keys for the
-/// reference (docs/sweeps.md). A loader is: load the YAML, visit, Finish, validate what spans
+/// reference (docs/sweeps.md, docs/hardware.md). A loader is: load the YAML, visit, Finish, validate what spans
 /// sections. (Scenario files, composed from several files and --set, have their own archives in
 /// lib/mambosim/scenario, which blame each value on its origin.)
 ///
 /// Besides the Archive's kinds these files hold keys that the file names itself (a sweep's config
 /// keys, a baseline's metrics: Keys), any YAML value passed on as --set text (Value, Values),
-/// integers of up to 53 bits (Long), fixed-length number lists (Numbers), and a mapping or a list
-/// of mappings (Sections). Check(ok, "", message) is an error at the section being visited.
+/// integers of up to 53 bits (Long), fixed-length lists of numbers, integers and names (Numbers,
+/// Integers, Strings; NumberOrNumbers: or one number for all), and a mapping or a list of
+/// mappings (Sections). Check(ok, "", message) is an error at the section being visited.
 /// A mapping's errors come in this order: a bad value as it is read, then (Finish) an unknown key
 /// (a misspelt key is named as such, not as the key it was meant to be), a missing required key,
 /// a broken invariant (judged once every key was read).
@@ -74,6 +75,11 @@ class FileReader final : public Archive {
   /// A list of `count` integers in [lo, hi].
   void Integers(const char* key, std::vector<long long>& v, std::size_t count, long long lo, long long hi,
                 bool required = true, const Doc& doc = {});
+  /// A list of `count` strings (names).
+  void Strings(const char* key, std::vector<std::string>& v, std::size_t count, bool required = true, const Doc& doc = {});
+  /// A number, which stands for all `count` items, or a list of `count` numbers, each within `b`.
+  void NumberOrNumbers(const char* key, std::vector<double>& v, std::size_t count, const Bounds& b = kAnyNumber,
+                       bool required = true, const Doc& doc = {});
   /// Any value (number, string, list, mapping) as one-line YAML text, as --set takes it.
   void Value(const char* key, std::string& text, bool required = true, const Doc& doc = {});
   /// A non-empty list of values, each as Value's text.
@@ -110,6 +116,8 @@ class FileReader final : public Archive {
   void ConfigKey(const std::string& key) const;
   /// The line of `key`'s value ("": of this mapping); 0 when absent.
   int Line(const std::string& key) const;
+  /// The line of item `i` of `key`'s list (of its value when that is no list this long); 0 when absent.
+  int Line(const std::string& key, std::size_t i) const;
   /// Refuse the keys no visit declared, then a missing required key, then a failed Check.
   void Finish() const;
 
@@ -172,6 +180,9 @@ class FileDocumenter final : public Archive {
                const Doc& doc = {});
   void Integers(const char* key, std::vector<long long>& v, std::size_t count, long long lo, long long hi,
                 bool required = true, const Doc& doc = {});
+  void Strings(const char* key, std::vector<std::string>& v, std::size_t count, bool required = true, const Doc& doc = {});
+  void NumberOrNumbers(const char* key, std::vector<double>& v, std::size_t count, const Bounds& b = kAnyNumber,
+                       bool required = true, const Doc& doc = {});
   void Value(const char* key, std::string& text, bool required = true, const Doc& doc = {});
   void Values(const char* key, std::vector<std::string>& texts, bool required = true, const Doc& doc = {});
   template <class T, class F>
@@ -192,6 +203,7 @@ class FileDocumenter final : public Archive {
   }
   void ConfigKey(const std::string&) const {}
   int Line(const std::string&) const { return 0; }
+  int Line(const std::string&, std::size_t) const { return 0; }
   void Finish() const {}
 
  private:

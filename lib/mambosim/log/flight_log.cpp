@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <mambosim/io/config_error.h>
+#include <mambosim/io/file_archive.h>
 #include <mambosim/io/number_format.h>
 #include <mambosim/io/yaml.h>
 #include <mambosim/log/signals.h>
@@ -56,18 +57,11 @@ constexpr Unit kUnits[] = {
     {"none", "1", 1.0},
 };
 
-std::string UnitsOf(const std::string& kind) {
-  std::string out;
-  for (const Unit& u : kUnits)
-    if (kind == u.kind) out += (out.empty() ? "" : ", ") + std::string(u.name);
-  return out;
-}
-
 // Where a channel's columns come from, with the mapping's position for errors.
 struct Source {
   std::string signal;      // empty for a constant
   Eigen::Index column = 0;
-  const yaml::Node* at = nullptr;  // the node naming the signal
+  int line = 0;            // the line naming the signal
   std::string key;         // its dotted key
   double scale = 1.0;
   double constant = 0.0;
@@ -79,78 +73,72 @@ struct ChannelMap {
   double unit = 1.0;
 };
 
-std::string Where(const yaml::Reader& r, const Source& s) {
-  return fmt::format("{}:{}: {}", r.file(), s.at ? s.at->Line() : 0, s.key);
-}
+std::string Where(const std::string& mapping, const Source& s) { return fmt::format("{}:{}: {}", mapping, s.line, s.key); }
 
-ChannelMap ReadChannel(const yaml::Reader& r, const LogChannelSpec& spec, const yaml::Node& n, const std::string& key) {
-  ChannelMap c{&spec, {}, 1.0};
-  const auto entries = r.Entries(n, key, {"signal", "signals", "columns", "value", "scale", "unit"});
-  const yaml::Node &signal = n["signal"], &signals = n["signals"], &columns = n["columns"], &value = n["value"],
-                   &scale = n["scale"], &unit = n["unit"];
-  const int given = signal.IsDefined() + signals.IsDefined() + value.IsDefined();
-  if (given != 1) r.Fail(n, key, "expected exactly one of signal, signals or value");
-  const std::size_t w = static_cast<std::size_t>(spec.width);
-  auto ListOf = [&](const yaml::Node& list, const std::string& k) {
-    if (!list.IsSequence() || list.size() != w) r.Fail(list, k, fmt::format("expected a list of {} (the channel's width)", w));
-  };
-  if (signal.IsDefined()) {
-    const std::string name = r.String(signal, key + ".signal");
-    std::vector<Eigen::Index> cols;
-    if (columns.IsDefined()) {
-      ListOf(columns, key + ".columns");
-      for (std::size_t i = 0; i < w; ++i)
-        cols.push_back(static_cast<Eigen::Index>(r.Integer(columns[i], fmt::format("{}.columns[{}]", key, i), 0, 1 << 20)));
+/// The columns of the channel `spec` as `c` maps them (VisitLogChannel checked its shape).
+ChannelMap Sources(const LogChannelSpec& spec, const LogChannelMapping& c) {
+  ChannelMap m{&spec, {}, c.unit_factor};
+  const std::string key = spec.name;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width); ++i) {
+    Source s;
+    if (!c.signal.empty()) {
+      s = {c.signal, c.columns.empty() ? static_cast<Eigen::Index>(i) : static_cast<Eigen::Index>(c.columns[i]), c.line,
+           key + ".signal"};
+    } else if (!c.signals.empty()) {
+      s = {c.signals[i], 0, c.signal_lines[i], fmt::format("{}.signals[{}]", key, i)};
     } else {
-      for (std::size_t i = 0; i < w; ++i) cols.push_back(static_cast<Eigen::Index>(i));
-    }
-    for (std::size_t i = 0; i < w; ++i) c.sources.push_back({name, cols[i], &signal, key + ".signal"});
-  } else if (signals.IsDefined()) {
-    if (columns.IsDefined()) r.Fail(columns, key + ".columns", "not with signals (each is one column)");
-    ListOf(signals, key + ".signals");
-    for (std::size_t i = 0; i < w; ++i) {
-      const std::string k = fmt::format("{}.signals[{}]", key, i);
-      c.sources.push_back({r.String(signals[i], k), 0, &signals[i], k});
-    }
-  } else {
-    if (columns.IsDefined()) r.Fail(columns, key + ".columns", "not with value");
-    for (std::size_t i = 0; i < w; ++i) {
-      const yaml::Node& v = w == 1 && value.IsScalar() ? value : value[i];
-      if (!(w == 1 && value.IsScalar())) ListOf(value, key + ".value");
-      Source s;
-      s.at = &value;
+      s.line = c.line;
       s.key = key + ".value";
-      s.constant = r.Number(v, w == 1 ? key + ".value" : fmt::format("{}.value[{}]", key, i));
-      c.sources.push_back(s);
+      s.constant = c.value[i];
     }
+    if (!c.scale.empty()) s.scale = c.scale[i];
+    m.sources.push_back(std::move(s));
   }
-  if (scale.IsDefined()) {
-    for (std::size_t i = 0; i < w; ++i) {
-      if (scale.IsScalar()) {
-        c.sources[i].scale = r.Number(scale, key + ".scale");
-      } else {
-        ListOf(scale, key + ".scale");
-        c.sources[i].scale = r.Number(scale[i], fmt::format("{}.scale[{}]", key, i));
-      }
-    }
-  }
-  const std::string kind = spec.unit_kind;
-  if (unit.IsDefined()) {
-    const std::string u = r.String(unit, key + ".unit");
-    bool found = false;
-    for (const Unit& x : kUnits)
-      if (kind == x.kind && u == x.name) {
-        c.unit = x.factor;
-        found = true;
-      }
-    if (!found) r.Fail(unit, key + ".unit", fmt::format("unknown {} unit '{}' (known: {})", kind, u, UnitsOf(kind)));
-  } else if (kind != "none") {
-    r.Fail(n, key, fmt::format("needs a unit ({} in: {})", kind, UnitsOf(kind)));
-  }
-  return c;
+  return m;
 }
 
 }  // namespace
+
+std::string LogUnitNames(const std::string& unit_kind) {
+  std::string out;
+  for (const Unit& u : kUnits)
+    if (unit_kind == u.kind) out += (out.empty() ? "" : ", ") + std::string(u.name);
+  return out;
+}
+
+double LogUnitFactor(const std::string& unit_kind, const std::string& unit) {
+  for (const Unit& u : kUnits)
+    if (unit_kind == u.kind && unit == u.name) return u.factor;
+  return 0.0;
+}
+
+std::string LogMappingReference() {
+  std::vector<FileDocumenter::Row> rows, channel_rows;
+  LogMapping m;
+  FileDocumenter d(rows, "");
+  VisitLogMapping(d, m);
+  // The mapping's own keys and its channels; a channel's keys are one table for all of them.
+  std::vector<FileDocumenter::Row> top;
+  for (const FileDocumenter::Row& row : rows) {
+    bool in_channel = false;
+    for (const LogChannelSpec& s : LogChannelSpecs()) in_channel |= row.key.rfind(std::string(s.name) + ".", 0) == 0;
+    if (!in_channel) top.push_back(row);
+  }
+  LogChannelMapping c;
+  FileDocumenter channel(channel_rows, "");
+  VisitLogChannel(channel, c, LogChannelSpec{"CHANNEL", 0, nullptr, ""});
+  return "<!-- Generated from the mapping file's visit functions (LogMappingReference,\n"
+         "     lib/mambosim/log/flight_log.cpp). MAMBOSIM_WRITE_DOCS=1 build/release/tests/test_log rewrites\n"
+         "     this part, and that test fails when it and the declarations differ. Do not edit it by hand. -->\n\n"
+         "### Every key of a mapping file\n\n"
+         "The mapping's keys in the order they are read, each channel with its width, the units it may be\n"
+         "given in and its meaning (frames: B is FRD, I is NED). Every channel but `time` is optional; a\n"
+         "command that needs one the mapping lacks says so. An error names the mapping's file, line and\n"
+         "key: a bad value as it is read, then an unknown key, a missing one, and a relation between keys.\n\n" +
+         FileKeyTable(top) +
+         "\nEach channel above takes exactly one of `signal`, `signals` and `value`; its keys:\n\n" +
+         FileKeyTable(channel_rows) + "\n";
+}
 
 const Eigen::MatrixXd& FlightLog::Channel(const std::string& channel, const std::string& needed_by) const {
   const auto it = channels.find(channel);
@@ -167,39 +155,17 @@ Eigen::Index FlightLog::IndexAt(double t0) const {
 FlightLog LoadFlightLog(const std::string& log_path, const std::string& mapping_path) {
   const yaml::Reader r(mapping_path);
   const yaml::Node root = r.LoadFile();
-  std::vector<std::string> top = {"name", "source", "rate"};
-  for (const LogChannelSpec& s : LogChannelSpecs()) {
-    const std::string group = std::string(s.name).substr(0, std::string(s.name).find('.'));
-    if (std::find(top.begin(), top.end(), group) == top.end()) top.push_back(group);
-  }
+  LogMapping mapping;
+  FileReader a(r, root, "");
+  VisitLogMapping(a, mapping);
+  a.Finish();
   FlightLog log;
   log.file = log_path;
   log.mapping = mapping_path;
-  std::vector<ChannelMap> maps;
-  for (const auto& [key, value] : r.Entries(root, "", top)) {
-    if (key == "name") {
-      log.name = r.String(value, key);
-    } else if (key == "source") {
-      r.String(value, key);
-    } else if (key == "rate") {
-      log.rate = r.Number(value, key);
-      if (!(log.rate > 0.0)) r.Fail(value, key, "expected a rate > 0 Hz");
-    } else if (key == "time") {
-      maps.push_back(ReadChannel(r, LogChannelSpecs()[0], value, key));
-    } else {
-      std::vector<std::string> known;
-      for (const LogChannelSpec& s : LogChannelSpecs())
-        if (std::string(s.name).rfind(key + ".", 0) == 0) known.push_back(std::string(s.name).substr(key.size() + 1));
-      for (const auto& [ckey, cvalue] : r.Entries(value, key, known)) {
-        const std::string full = key + "." + ckey;
-        for (const LogChannelSpec& s : LogChannelSpecs())
-          if (full == s.name) maps.push_back(ReadChannel(r, s, cvalue, full));
-      }
-    }
-  }
-  if (maps.empty() || std::string(maps.front().spec->name) != "time")
-    r.Fail(root, "time", "the mapping needs time: {signal: NAME, unit: s}");
-  if (!(log.rate > 0.0)) r.Fail(root, "rate", "the mapping needs rate: the log's sample rate in Hz");
+  log.name = mapping.name;
+  log.rate = mapping.rate;
+  std::vector<ChannelMap> maps;  // time first
+  for (const auto& [spec, c] : mapping.channels) maps.push_back(Sources(*spec, c));
 
   // Every signal named exists, has as many samples as the time, and holds only finite values.
   const SignalTable table = ReadLogSignals(log_path);
@@ -211,18 +177,19 @@ FlightLog LoadFlightLog(const std::string& log_path, const std::string& mapping_
       if (s.signal.empty()) continue;
       const LogSignal* sig = table.Find(s.signal);
       if (sig == nullptr)
-        r.Fail(*s.at, s.key, fmt::format("no signal '{}' in {} (it has: {})", s.signal, log_path, table.Names()));
+        throw ConfigError(mapping_path, s.line, s.key, fmt::format("no signal '{}' in {} (it has: {})", s.signal, log_path, table.Names()));
       if (s.column >= sig->values.cols())
-        r.Fail(*s.at, s.key, fmt::format("signal '{}' has {} column(s), no column {}", s.signal, sig->values.cols(), s.column));
+        throw ConfigError(mapping_path, s.line, s.key,
+                          fmt::format("signal '{}' has {} column(s), no column {}", s.signal, sig->values.cols(), s.column));
       if (n < 0) n = sig->values.rows();
       if (sig->values.rows() != n)
         throw ConfigError(log_path, 0, s.signal,
-                          fmt::format("{} samples where time has {} (mapped at {})", sig->values.rows(), n, Where(r, s)));
+                          fmt::format("{} samples where time has {} (mapped at {})", sig->values.rows(), n, Where(mapping_path, s)));
       for (Eigen::Index k = 0; k < n; ++k)
         if (!std::isfinite(sig->values(k, s.column)))
           throw ConfigError(log_path, 0, s.signal,
                             fmt::format("{} at sample {} (column {}; mapped at {})", FormatShortestString(sig->values(k, s.column)), k,
-                                        s.column, Where(r, s)));
+                                        s.column, Where(mapping_path, s)));
     }
   }
   if (n < 2) throw ConfigError(log_path, 0, "time", "fewer than 2 samples");

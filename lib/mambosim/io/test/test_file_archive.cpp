@@ -32,6 +32,9 @@ struct Format {
   std::vector<double> range;
   std::vector<Part> parts;  // keys the file names
   std::vector<std::vector<std::string>> blocks;
+  std::vector<std::string> names;
+  std::vector<int> name_lines;
+  std::vector<double> weights;
 };
 
 template <class A>
@@ -53,6 +56,9 @@ void VisitFormat(A& a, Format& f) {
   a.Sections(
       "blocks", f.blocks, [](auto& s, std::vector<std::string>& b) { s.Values("v", b, true, {"", "values"}); }, false,
       {"", "a block or a list of them"});
+  a.Strings("names", f.names, 2, false, {"", "two names"});
+  f.name_lines = {a.Line("names", 0), a.Line("names", 1)};
+  a.NumberOrNumbers("weights", f.weights, 3, kNonNegative, false, {"", "one weight for all, or three"});
   a.Check(f.gain < 100.0 * static_cast<double>(f.count), "gain", "must be below 100 count");
 }
 
@@ -103,6 +109,17 @@ TEST_F(FileArchiveTest, ReadsEachKindAndKeepsTheDefaultsOfAbsentKeys) {
   EXPECT_EQ(Read("gain: 1\nblocks: {v: [3]}\n").blocks.size(), 1u);
 }
 
+TEST_F(FileArchiveTest, NamesKeepTheirItemsLinesAndOneNumberStandsForEveryItem) {
+  const Format f = Read("gain: 1\nnames:\n  - a\n  - b\nweights: 2\n");
+  EXPECT_EQ(f.names, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(f.name_lines, (std::vector<int>{3, 4}));  // a block list: each item its own line
+  EXPECT_EQ(f.weights, (std::vector<double>{2, 2, 2}));
+  const Format g = Read("gain: 1\nnames: [a, b]\nweights: [1, 0, 3]\n");
+  EXPECT_EQ(g.name_lines, (std::vector<int>{2, 2}));
+  EXPECT_EQ(g.weights, (std::vector<double>{1, 0, 3}));
+  EXPECT_EQ(Read("gain: 1\n").name_lines, (std::vector<int>{0, 0}));  // absent
+}
+
 TEST_F(FileArchiveTest, AnErrorNamesTheLineAndTheKeyPath) {
   struct Case {
     std::string text, key;
@@ -119,6 +136,12 @@ TEST_F(FileArchiveTest, AnErrorNamesTheLineAndTheKeyPath) {
       {"gain: 1\nblocks: []\n", "blocks", 2, "a non-empty list of mappings"},
       {"gain: 1\nparts: 3\n", "parts", 2, "expected a mapping of keys"},
       {"count: 1\n", "gain", 1, "missing required key (the gain)"},
+      {"gain: 1\nnames: [a]\n", "names", 2, "expected a list of 2 names, got 1 items"},
+      {"gain: 1\nnames: a\n", "names", 2, "expected a list of 2 names, got 'a'"},
+      {"gain: 1\nnames:\n  - a\n  - [b]\n", "names[1]", 4, "expected a string, got a list"},
+      {"gain: 1\nweights: -1\n", "weights", 2, "expected a number ≥ 0, got -1"},
+      {"gain: 1\nweights: [1, -1, 2]\n", "weights[1]", 2, "expected a number ≥ 0, got -1"},
+      {"gain: 1\nweights: [1, 2]\n", "weights", 2, "expected a number or a list of 3 numbers, got 2 items"},
       {"gain: 150\ncount: 1\n", "gain", 1, "must be below 100 count"},
   };
   for (const Case& c : cases) {
@@ -151,6 +174,9 @@ TEST(FileDocumenter, ListsEveryKeyWithItsKindDefaultBoundsAndUnit) {
   EXPECT_NE(table.find("| `range` | 2 numbers |  | any; &gt; 0 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| `parts.NAME` | value | required |"), std::string::npos) << table;
   EXPECT_NE(table.find("| `blocks.v` | list of values | required |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `names` | 2 strings |  | non-empty |  | two names |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `weights` | number or 3 numbers |  | ≥ 0 |  | one weight for all, or three |"), std::string::npos)
+      << table;
 }
 
 }  // namespace
