@@ -70,15 +70,6 @@ void FileReader::Number(const char* key, double& v, const Bounds& b, bool requir
   v = x;
 }
 
-void FileReader::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
-  const yaml::Node* n = Take(key, required, doc);
-  if (!n) return;
-  const double degrees = reader_.Number(*n, Join(key));
-  if (!b.Contains(degrees))
-    reader_.Fail(*n, Join(key), fmt::format("expected {}, got {}", Describe(b), n->Scalar()));
-  radians = degrees * M_PI / 180.0;
-}
-
 void FileReader::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
   long long x = v;
   Long(key, x, lo, hi, required, doc);
@@ -219,6 +210,43 @@ void FileReader::UInt64(const char* key, std::uint64_t& v, bool required, const 
   if (n) v = reader_.Seed(*n, Join(key));
 }
 
+void FileReader::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
+  double degrees = std::numeric_limits<double>::quiet_NaN();  // stays NaN without the key
+  Number(key, degrees, b, required, doc);
+  if (!std::isnan(degrees)) radians = degrees * kRadiansPerDegree;
+}
+
+void FileReader::NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required, const Doc& doc) {
+  const yaml::Node* n = Take(key, required, doc);
+  if (!n) return;
+  if (!n->IsSequence()) reader_.Fail(*n, Join(key), fmt::format("expected a list of numbers, got {}", yaml::Show(*n)));
+  Numbers(key, v, std::vector<Bounds>(n->size(), b), required, doc);
+}
+
+void FileReader::AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required,
+                           const Doc& doc) {
+  std::vector<double> degrees;
+  const bool given = node_[key].IsDefined();
+  NumberList(key, degrees, b, required, doc);
+  if (!given) return;
+  radians.clear();
+  for (const double d : degrees) radians.push_back(d * kRadiansPerDegree);
+}
+
+void FileReader::Vec3List(const char* key, std::vector<Vector3d>& v, bool required, const Doc& doc) {
+  const yaml::Node* n = Take(key, required, doc);
+  if (!n) return;
+  if (!n->IsSequence())
+    reader_.Fail(*n, Join(key), fmt::format("expected a list of [x, y, z] points, got {}", yaml::Show(*n)));
+  v.clear();
+  for (std::size_t i = 0; i < n->size(); ++i) {
+    const yaml::Node& p = (*n)[i];
+    const std::string path = fmt::format("{}[{}]", Join(key), i);
+    if (!p.IsSequence() || p.size() != 3) reader_.Fail(p, path, fmt::format("expected [x, y, z], got {}", yaml::Show(p)));
+    v.emplace_back(reader_.Number(p[0], path + "[0]"), reader_.Number(p[1], path + "[1]"), reader_.Number(p[2], path + "[2]"));
+  }
+}
+
 void FileReader::Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc& doc) {
   const yaml::Node* n = Take(key, required, doc);
   if (!n) return;
@@ -293,9 +321,6 @@ void FileDocumenter::AddSection(const char* key, bool required, const Doc& doc) 
 void FileDocumenter::Number(const char* key, double& v, const Bounds& b, bool required, const Doc& doc) {
   Add(key, "number", required ? "required" : FormatShortestString(v), Allowed(b), doc);
 }
-void FileDocumenter::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
-  Add(key, "number", required ? "required" : FormatShortestString(radians * 180.0 / M_PI), Allowed(b), doc);
-}
 void FileDocumenter::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
   long long x = v;
   Long(key, x, lo, hi, required, doc);
@@ -353,6 +378,24 @@ void FileDocumenter::OptionalVec3(const char* key, std::optional<Vector3d>& v, c
 }
 void FileDocumenter::UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) {
   Add(key, "integer", required ? "required" : std::to_string(v), "[0, 2⁶⁴ − 1]", doc);
+}
+void FileDocumenter::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
+  Add(key, "number", required ? "required" : FormatShortestString(DegreesOf(radians)), Allowed(b), doc);
+}
+void FileDocumenter::NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required,
+                                const Doc& doc) {
+  Add(key, "list of numbers", required ? "required" : FlowList(v), Allowed(b), doc);
+}
+void FileDocumenter::AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required,
+                               const Doc& doc) {
+  std::vector<double> degrees;
+  for (const double r : radians) degrees.push_back(DegreesOf(r));
+  Add(key, "list of numbers", required ? "required" : FlowList(degrees), Allowed(b), doc);
+}
+void FileDocumenter::Vec3List(const char* key, std::vector<Vector3d>& v, bool required, const Doc& doc) {
+  std::string points;
+  for (const Vector3d& p : v) points += (points.empty() ? "" : ", ") + FlowList({p.x(), p.y(), p.z()});
+  Add(key, "list of [x, y, z]", required ? "required" : "[" + points + "]", "any numbers", doc);
 }
 void FileDocumenter::Section(const char* key, const std::function<void(Archive&)>& visit, bool required,
                              const Doc& doc) {

@@ -60,6 +60,11 @@ class FileReader final : public Archive {
   void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) override;
   void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
              const Doc& doc = {}) override;
+  void NumberList(const char* key, std::vector<double>& v, const Bounds& b = kAnyNumber, bool required = true,
+                  const Doc& doc = {}) override;
+  void AngleList(const char* key, std::vector<double>& radians, const Bounds& b = kAnyNumber, bool required = true,
+                 const Doc& doc = {}) override;
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true, const Doc& doc = {}) override;
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                const Doc& doc = {}) override;
   /// Whether the file holds `key` (a null value too: the section's reader refuses it).
@@ -170,6 +175,11 @@ class FileDocumenter final : public Archive {
   void UInt64(const char* key, std::uint64_t& v, bool required = true, const Doc& doc = {}) override;
   void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
              const Doc& doc = {}) override;
+  void NumberList(const char* key, std::vector<double>& v, const Bounds& b = kAnyNumber, bool required = true,
+                  const Doc& doc = {}) override;
+  void AngleList(const char* key, std::vector<double>& radians, const Bounds& b = kAnyNumber, bool required = true,
+                 const Doc& doc = {}) override;
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true, const Doc& doc = {}) override;
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                const Doc& doc = {}) override;
   bool Visits(const char*, bool) override { return true; }

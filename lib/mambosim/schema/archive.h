@@ -46,6 +46,12 @@ inline const Bounds kNonNegative{0.0, std::numeric_limits<double>::infinity(), f
 /// [lo, hi], both ends included.
 inline Bounds Range(double lo, double hi) { return Bounds{lo, hi, false, false}; }
 
+/// Radians per degree: an Angle read as d degrees is d · kRadiansPerDegree.
+inline constexpr double kRadiansPerDegree = M_PI / 180.0;
+/// The degrees whose conversion (· kRadiansPerDegree) gives back exactly `radians` (radians /
+/// kRadiansPerDegree can be 1 ulp off), so an angle written in degrees reads back bit for bit.
+double DegreesOf(double radians);
+
 /// What a key means, for the configuration reference: its unit ("" if none) and one line.
 struct Doc {
   const char* unit = "";
@@ -97,6 +103,14 @@ class Archive {
   /// degrees. Written back as the degrees that convert to exactly `radians`.
   virtual void Angle(const char* key, double& radians, const Bounds& b = kAnyNumber, bool required = true,
                      const Doc& doc = {}) = 0;
+  /// A list of numbers, each within `b`: [a, b, ...] (may be empty).
+  virtual void NumberList(const char* key, std::vector<double>& v, const Bounds& b = kAnyNumber,
+                          bool required = true, const Doc& doc = {}) = 0;
+  /// A list of angles, degrees in the file, radians in `radians`; `b` bounds the degrees.
+  virtual void AngleList(const char* key, std::vector<double>& radians, const Bounds& b = kAnyNumber,
+                         bool required = true, const Doc& doc = {}) = 0;
+  /// A list of points [x, y, z] (any numbers; may be empty).
+  virtual void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true, const Doc& doc = {}) = 0;
   /// A nested mapping whose keys `visit` declares (an unknown key in it is an error).
   virtual void Section(const char* key, const std::function<void(Archive&)>& visit, bool required = true,
                        const Doc& doc = {}) = 0;

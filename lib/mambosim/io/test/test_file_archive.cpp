@@ -1,5 +1,6 @@
 // FileReader and FileDocumenter (io/file_archive.h) over one visit function: what is read, where
-// errors point (file, line, key path) and in which order, and what the documenter lists.
+// errors point (file, line, key path) and in which order, and what the documenter lists; then the
+// Archive's angle and list kinds.
 #include <mambosim/io/file_archive.h>
 
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <mambosim/io/config_error.h>
+#include <mambosim/io/yaml.h>
 
 namespace mambosim {
 namespace {
@@ -177,6 +179,90 @@ TEST(FileDocumenter, ListsEveryKeyWithItsKindDefaultBoundsAndUnit) {
   EXPECT_NE(table.find("| `names` | 2 strings |  | non-empty |  | two names |"), std::string::npos) << table;
   EXPECT_NE(table.find("| `weights` | number or 3 numbers |  | ≥ 0 |  | one weight for all, or three |"), std::string::npos)
       << table;
+}
+
+// ---- The Archive's angle and list kinds ----
+
+struct Kinds {
+  double heading = 0.0;  // rad
+  std::vector<double> times;
+  std::vector<double> yaws;  // rad
+  std::vector<Vector3d> points;
+};
+
+void VisitKinds(Archive& a, Kinds& k) {
+  a.Angle("heading_deg", k.heading, Range(-180.0, 180.0), false, {"deg", "a heading"});
+  a.NumberList("times", k.times, kNonNegative, false, {"s", "times"});
+  a.AngleList("yaw_deg", k.yaws, kAnyNumber, false, {"deg", "headings"});
+  a.Vec3List("points", k.points, true, {"m", "points"});
+}
+
+Kinds Read(const std::string& text) {
+  const yaml::Node root = yaml::ParseDocument(text, "study.yaml");
+  const yaml::Reader reader("study.yaml");
+  FileReader a(reader, root, "");
+  Kinds k;
+  VisitKinds(a, k);
+  a.Finish();
+  return k;
+}
+
+ConfigError ReadError(const std::string& text) {
+  try {
+    Read(text);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return ConfigError("", 0, "", "");
+}
+
+TEST(FileArchive, ReadsAnglesInDegreesListsAndPoints) {
+  const Kinds k = Read("heading_deg: 90\ntimes: [0, 1.5]\nyaw_deg: [45, -30]\npoints:\n  - [1, 2, 3]\n  - [4, 5, -6]\n");
+  EXPECT_EQ(k.heading, 90.0 * kRadiansPerDegree);
+  EXPECT_EQ(DegreesOf(k.heading), 90.0);
+  EXPECT_EQ(k.times, (std::vector<double>{0.0, 1.5}));
+  EXPECT_EQ(k.yaws, (std::vector<double>{45.0 * kRadiansPerDegree, -30.0 * kRadiansPerDegree}));
+  ASSERT_EQ(k.points.size(), 2u);
+  EXPECT_EQ(k.points[1], Vector3d(4.0, 5.0, -6.0));
+  // Absent optional keys keep their defaults; an empty list is a list.
+  const Kinds bare = Read("points: []\n");
+  EXPECT_EQ(bare.heading, 0.0);
+  EXPECT_TRUE(bare.yaws.empty() && bare.points.empty());
+}
+
+TEST(FileArchive, ErrorsNameTheKeyPathAndLine) {
+  ConfigError e = ReadError("heading_deg: 200\npoints: []\n");
+  EXPECT_EQ(e.key(), "heading_deg");
+  EXPECT_EQ(e.line(), 1);
+  e = ReadError("times: [0, -1]\npoints: []\n");
+  EXPECT_EQ(e.key(), "times[1]");
+  e = ReadError("points:\n  - [1, 2, 3]\n  - [1, 2]\n");
+  EXPECT_EQ(e.key(), "points[1]");
+  EXPECT_EQ(e.line(), 3);
+  e = ReadError("points: [[1, 2, x]]\n");
+  EXPECT_EQ(e.key(), "points[0][2]");
+  e = ReadError("times: 3\npoints: []\n");
+  EXPECT_EQ(e.key(), "times");
+  e = ReadError("heading_deg: 10\n");
+  EXPECT_EQ(e.key(), "points");  // required
+}
+
+TEST(FileArchive, DocumentsAnglesInDegrees) {
+  Kinds k;
+  k.heading = 30.0 * kRadiansPerDegree;
+  k.yaws = {90.0 * kRadiansPerDegree};
+  k.points = {Vector3d(1.0, 2.0, 3.0)};
+  std::vector<FileDocumenter::Row> rows;
+  FileDocumenter d(rows, "");
+  VisitKinds(d, k);
+  ASSERT_EQ(rows.size(), 4u);
+  // The degrees shown read back as exactly the radians (DegreesOf: 30° may show as 29.999999999999996).
+  EXPECT_EQ(std::stod(rows[0].default_value) * kRadiansPerDegree, k.heading) << rows[0].default_value;
+  EXPECT_NEAR(std::stod(rows[0].default_value), 30.0, 1e-12);
+  EXPECT_EQ(rows[0].allowed, "[-180, 180]");
+  EXPECT_EQ(rows[2].default_value, "[90]");
+  EXPECT_EQ(rows[3].default_value, "required");
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ namespace mambosim::detail {
 namespace fs = std::filesystem;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
-inline constexpr double kDeg = M_PI / 180.0;
+inline constexpr double kDeg = kRadiansPerDegree;
 
 /// How a number's bounds read in errors.
 inline std::string Describe(const Bounds& b) {
@@ -216,6 +216,12 @@ class Reader final : public Archive {
   void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc&) override {
     Deg(key, radians, b, required);
   }
+  void NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required, const Doc&) override {
+    List(key, v, b, required, 1.0);
+  }
+  void AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required, const Doc&) override {
+    List(key, radians, b, required, kDeg);
+  }
   bool Visits(const char* key, bool) override {
     MarkKnown(key);
     return Has(key);
@@ -343,7 +349,7 @@ class Reader final : public Archive {
     const yaml::Node& n = *found;
     v = ParseList(n, At(key), b, scale);
   }
-  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required = true, const Doc& = {}) {
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool required, const Doc&) override {
     const yaml::Node* found = Take(key, required);
     if (!found) return;
     const yaml::Node& n = *found;
@@ -505,6 +511,13 @@ class Writer final : public Archive {
   void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) override {
     Deg(key, radians, b, required, doc);
   }
+  void NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required, const Doc& doc) override {
+    List(key, v, b, required, 1.0, doc);
+  }
+  void AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required,
+                 const Doc& doc) override {
+    List(key, radians, b, required, kDeg, doc);
+  }
   bool Visits(const char*, bool present) override { return present; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool, const Doc& doc) override {
     WriteSection(key, doc, [&] { visit(*this); });
@@ -543,7 +556,7 @@ class Writer final : public Archive {
     if (scale == kDeg) PutDegList(key, v, doc);
     else PutList(key, v, 1.0 / scale, doc);
   }
-  void Vec3List(const char* key, std::vector<Vector3d>& v, bool = true, const Doc& = {}) {
+  void Vec3List(const char* key, std::vector<Vector3d>& v, bool, const Doc&) override {
     if (v.empty()) {
       Put(key, "[]");
       return;
@@ -567,18 +580,9 @@ class Writer final : public Archive {
  private:
   friend class Documenter;  // writes defaults as resolved.yaml does
   static std::string Fmt(double v) { return FormatShortestString(v); }
-  /// The degree value whose conversion (deg · π/180) gives back exactly v_rad, so resolved.yaml
-  /// reproduces runs bit for bit: v/kDeg can be 1 ulp off the value read from the file.
-  static double ToDegrees(double v_rad) {
-    double up = v_rad / kDeg, down = up;
-    for (int i = 0; i < 8; ++i) {
-      if (up * kDeg == v_rad) return up;
-      if (down * kDeg == v_rad) return down;
-      up = std::nextafter(up, kInf);
-      down = std::nextafter(down, -kInf);
-    }
-    return v_rad / kDeg;
-  }
+  /// The degrees that read back as exactly v_rad (schema/archive.h), so resolved.yaml reproduces
+  /// runs bit for bit.
+  static double ToDegrees(double v_rad) { return DegreesOf(v_rad); }
   /// A YAML double-quoted scalar: backslash escapes for the quote, the backslash and control
   /// characters; other bytes (UTF-8 included) as they are.
   static std::string DoubleQuoted(const std::string& s) {
@@ -727,6 +731,13 @@ class Documenter final : public Archive {
   void Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) override {
     Deg(key, radians, b, required, doc);
   }
+  void NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required, const Doc& doc) override {
+    List(key, v, b, required, 1.0, doc);
+  }
+  void AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required,
+                 const Doc& doc) override {
+    List(key, radians, b, required, kDeg, doc);
+  }
   bool Visits(const char*, bool) override { return true; }
   void Section(const char* key, const std::function<void(Archive&)>& visit, bool required, const Doc& doc) override {
     AddSection(key, required, doc);
@@ -791,7 +802,7 @@ class Documenter final : public Archive {
     Add(key, "list of numbers", required ? "required" : (scale == kDeg ? DegList(v) : Writer::FlowList(shown)),
         Allowed(b), doc);
   }
-  void Vec3List(const char* key, std::vector<Vector3d>&, bool required = true, const Doc& doc = {}) {
+  void Vec3List(const char* key, std::vector<Vector3d>&, bool required, const Doc& doc) override {
     Add(key, "list of [x, y, z]", required ? "required" : "[]", "any numbers", doc);
   }
   void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& doc = {}) {
