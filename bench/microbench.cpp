@@ -34,7 +34,7 @@ ScenarioConfig Load(const std::string& name, const std::string& controller = "")
 void BM_PlantDerivative(benchmark::State& st) {
   const ScenarioConfig c = Load("paper_lemniscate");
   const VehicleParams v = BuildVehicle(c.vehicle);
-  const auto ref = BuildReference(c.reference);
+  const auto ref = MakeReference(c.reference);
   const State x = BuildInitialState(c, v, *ref);
   const Vector4d cmd = Vector4d::Constant(Hover(v).command);
   for (auto _ : st) {
@@ -52,7 +52,7 @@ void ControllerStep(benchmark::State& st, const std::string& controller,
   o.search_dirs = {MAMBOSIM_SOURCE_DIR};
   const ScenarioConfig c = LoadScenarioConfig(std::string(MAMBOSIM_SOURCE_DIR) + "/scenarios/paper_lemniscate.yaml", o);
   const VehicleParams v = BuildVehicle(c.vehicle);
-  const auto ref = BuildReference(c.reference);
+  const auto ref = MakeReference(c.reference);
   auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts, OnboardSensors(c.sim)});
   const State x = BuildInitialState(c, v, *ref);
   double t = 0.0;
@@ -99,7 +99,7 @@ BENCHMARK_CAPTURE(BM_EngineRun, tgelqr, std::string("tgelqr"))->Unit(benchmark::
 void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
   const ScenarioConfig c = Load("paper_lemniscate", controller);
   const VehicleParams v = BuildVehicle(c.vehicle);
-  const auto ref = BuildReference(c.reference);
+  const auto ref = MakeReference(c.reference);
   auto ctrl = BuildController(c.controller, ControllerContext{BuildControllerModel(v, c.controller.model), c.sim.ts, OnboardSensors(c.sim)});
   const State x0 = BuildInitialState(c, v, *ref);
   const bool with_rotors = v.motor_time_constant > 0.0;

@@ -107,7 +107,7 @@ int Fly(const Args& a) {
   }
   const VehicleParams plant = BuildPlant(c);  // as lib/mambosim/scenario/output.cpp builds the flight
   const VehicleParams model = BuildControllerModel(BuildVehicle(c.vehicle), c.controller.model);
-  const auto ref = BuildReference(c.reference);
+  const auto ref = MakeReference(c.reference);
   const auto controller = BuildController(c.controller, ControllerContext{model, c.sim.ts, OnboardSensors(c.sim)});
   const Allocator allocator(controller->model(), plant);
   State x = BuildInitialState(c, plant, *ref);

@@ -267,9 +267,10 @@ mambosim_add_test(test_controller_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mam
                   DEPS mambosim::scenario LABELS config)
 target_compile_definitions(test_controller_contract PRIVATE MAMBOSIM_TEST_PLUGIN_DIR="${MAMBOSIM_TEST_PLUGIN_DIR}")
 add_dependencies(test_controller_contract geometric_c)
-# The Reference contract over every implementation (lib/mambosim/trajectory/test).
+# The Reference contract over every registered reference type (lib/mambosim/trajectory/test); its
+# round trip through resolved.yaml needs the scenario schema.
 mambosim_add_test(test_reference_contract SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/trajectory/test/test_reference_contract.cpp
-                  DEPS mambosim::trajectory LABELS physics)
+                  DEPS mambosim::scenario LABELS physics)
 mambosim_add_test(test_scenario_edits SOURCES ${PROJECT_SOURCE_DIR}/lib/mambosim/scenario/test/test_scenario_edits.cpp
                   DEPS mambosim::scenario LABELS config)
 # scripts/drift-test: its per-period RMSE recomputed from the run's timeseries, and the drift it shows

@@ -118,7 +118,7 @@ TEST(Baselines, PositionOffsetGivesThePitchMomentOfTheClosedForm) {
 TEST(Baselines, MellingerRateFeedForwardIsTheFlatnessMapOfTheJerk) {
   // GIVEN the vehicle exactly on the aggressive lemniscate's flat state at t = 1.3 s
   const ScenarioConfig c = testing::LoadShipped("lemniscate_aggressive");
-  const std::unique_ptr<Reference> ref = BuildReference(c.reference);
+  const std::unique_ptr<Reference> ref = MakeReference(c.reference);
   const FlatOutput f = ref->Evaluate(1.3);
   const VehicleParams& v = Mambo();
   const FlatState fs = FlatToState(f, v.mass, v.gravity);

@@ -124,7 +124,7 @@ TEST(Ground, AGentleTouchDownLands) {
 
 TEST(Ground, TheTakeoffSegmentJoinsTheFlightSmoothly) {
   // GIVEN the paper lemniscate after a 3 s take-off from the ground below its start
-  LemniscateReference::Params lp;
+  LemniscateParams lp;
   const Vector3d start(0.0, 0.0, -0.02);
   const TakeoffReference ref(std::make_unique<LemniscateReference>(lp), start, 3.0);
   const LemniscateReference flight(lp);

@@ -47,18 +47,6 @@ VehicleParams BuildControllerModel(const VehicleParams& vehicle, const ModelOver
   return m;
 }
 
-std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c) {
-  switch (c.type) {
-    case ReferenceType::kHover: return std::make_unique<HoverReference>(c.position_I, c.yaw);
-    case ReferenceType::kStep:
-      return std::make_unique<StepReference>(c.position_I, c.yaw, c.step_I, c.step_yaw, c.step_time);
-    case ReferenceType::kLemniscate: return std::make_unique<LemniscateReference>(c.lemniscate);
-    case ReferenceType::kCircle: return std::make_unique<CircleReference>(c.circle);
-    case ReferenceType::kWaypoints: return std::make_unique<WaypointReference>(c.waypoints);
-  }
-  throw std::invalid_argument("unknown reference type");
-}
-
 GroundPlane BuildGround(const ScenarioConfig& c) {
   if (!c.ground) throw std::invalid_argument("BuildGround: no ground section");
   if (!c.sim.bounds.ground_z) throw std::invalid_argument("ground contact needs the plane: termination.ground_z is null");

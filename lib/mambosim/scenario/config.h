@@ -21,6 +21,7 @@
 #include <mambosim/sim/engine.h>
 #include <mambosim/trajectory/min_snap.h>
 #include <mambosim/trajectory/reference.h>
+#include <mambosim/trajectory/reference_types.h>
 
 namespace mambosim {
 
@@ -68,20 +69,6 @@ struct ModelOverride {
   /// written, before the scenario's own keys beside `file:`, --set and sweep values); resolved.yaml
   /// holds them as numbers.
   bool nominal = false;
-};
-
-enum class ReferenceType { kHover, kStep, kLemniscate, kCircle, kWaypoints };
-
-struct ReferenceConfig {
-  ReferenceType type = ReferenceType::kHover;
-  Vector3d position_I = Vector3d(0.0, 0.0, -1.0);  // hover / step start, m
-  double yaw = 0.0;                                // rad
-  Vector3d step_I = Vector3d::Zero();              // m
-  double step_yaw = 0.0;                           // rad
-  double step_time = 1.0;                          // s
-  LemniscateReference::Params lemniscate;
-  CircleReference::Params circle;
-  WaypointParams waypoints;
 };
 
 enum class InitialMode {
@@ -132,7 +119,7 @@ struct ScenarioConfig {
   std::string source_file;   // where it was loaded from
   VehicleConfig vehicle;
   ControllerConfig controller;
-  ReferenceConfig reference;
+  ReferenceParams reference;  // the `reference` section: its type's parameters (trajectory/reference_types.h)
   InitialStateConfig initial_state;
   PlantMismatch plant_mismatch;  // the flown plant relative to `vehicle` (what the controller believes)
   std::optional<WindParams> wind;      // the `wind` section (model/wind.h)
@@ -174,9 +161,6 @@ VehicleParams BuildPlant(const ScenarioConfig& c);
 /// The controller's model: the vehicle (BuildVehicle, not the mismatched plant) with the override
 /// applied.
 VehicleParams BuildControllerModel(const VehicleParams& vehicle, const ModelOverride& o);
-
-/// Reference object for the config (throws ConfigError-free std::invalid_argument on bad data).
-std::unique_ptr<Reference> BuildReference(const ReferenceConfig& c);
 
 
 /// The reference a scenario flies, with what identifies it: the duration, control period and

@@ -1,7 +1,7 @@
 // The documentation writer: docs/configuration.md's "Every key", generated from the schema.
 #include <mambosim/scenario/config.h>
 
-#include <map>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -60,13 +60,6 @@ std::vector<Documenter::Row> RowsBelow(const std::vector<Documenter::Row>& rows,
   return out;
 }
 
-const std::map<std::string, std::string> kReferenceDocs = {
-    {"hover", "a fixed point and heading"},
-    {"step", "hover at `position`, then the step added at `step_time`"},
-    {"lemniscate", "the paper's benchmark figure eight"},
-    {"circle", "a horizontal circle with a constant yaw rate"},
-    {"waypoints", "minimum-snap polynomials through waypoints, minimum-jerk yaw (below)"}};
-
 }  // namespace
 
 std::string ConfigurationReference() {
@@ -103,14 +96,14 @@ std::string ConfigurationReference() {
       for (const Row& r : below)
         if (r.key == "reference.type") type.push_back(r);
       out += KeyTable(type, "reference.") + "\n";
-      for (const auto& [name, value] : ReferenceTypeNames()) {
+      // Each registered reference type's own keys (trajectory/reference_types.h).
+      for (std::size_t i = 0; i < ReferenceTypeNames().size(); ++i) {
         std::vector<Row> typed;
-        ReferenceConfig rc;
-        rc.type = value;
+        ReferenceParams rc = DefaultReferenceParams(i);
         Documenter d(typed, "reference");
-        VisitReference(d, rc);
+        VisitReferenceParams(d, rc);
         typed.erase(typed.begin());  // `type` itself
-        out += fmt::format("#### `type: {}`\n\n{}\n\n", name, Sentence(kReferenceDocs.at(name))) +
+        out += fmt::format("#### `type: {}`\n\n{}\n\n", ReferenceTypeNames()[i], Sentence(ReferenceTypeDoc(i))) +
                KeyTable(typed, "reference.") + "\n";
       }
       continue;

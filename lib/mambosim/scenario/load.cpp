@@ -36,9 +36,9 @@ using namespace detail;
 /// checked and sampled on: the duration, control period and gravity, and the reference section.
 std::string FlightKey(const ScenarioConfig& c) {
   std::string key = fmt::format("{} {} {}\n", c.sim.duration, c.sim.ts, BuildPlant(c).gravity);
-  ReferenceConfig rc = c.reference;
+  ReferenceParams rc = c.reference;
   Writer w(key);
-  VisitReference(w, rc);
+  VisitReferenceParams(w, rc);
   return key;
 }
 
@@ -55,7 +55,7 @@ template <typename Share>
 FlownReference AssembleFlownReference(const ScenarioConfig& c, const Share& share) {
   std::string key = FlightKey(c);
   std::shared_ptr<const Reference> flight =
-      share(key, [&c] { return std::shared_ptr<const Reference>(BuildReference(c.reference)); });
+      share(key, [&c] { return std::shared_ptr<const Reference>(MakeReference(c.reference)); });
   if (!c.takeoff) return {std::move(flight), std::move(key)};
   const Vector3d start = GroundStartPosition(c, BuildPlant(c), *flight);
   key += TakeoffKey(c, start);

@@ -80,63 +80,6 @@ void VisitController(A& a, ControllerConfig& c) {
   r->visit(a, c.params);
 }
 
-const std::vector<std::pair<const char*, ReferenceType>> kReferenceTypes = {
-    {"hover", ReferenceType::kHover}, {"step", ReferenceType::kStep},
-    {"lemniscate", ReferenceType::kLemniscate}, {"circle", ReferenceType::kCircle},
-    {"waypoints", ReferenceType::kWaypoints}};
-
-template <class A>
-void VisitReference(A& a, ReferenceConfig& c) {
-  a.Enum("type", c.type, kReferenceTypes, true, {"", "the reference trajectory"});
-  switch (c.type) {
-    case ReferenceType::kHover:
-      a.Vec3("position", c.position_I, kAny, true, {"m", "the point held, in I (NED)"});
-      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading"});
-      break;
-    case ReferenceType::kStep:
-      a.Vec3("position", c.position_I, kAny, true, {"m", "the start, in I (NED)"});
-      a.Deg("yaw_deg", c.yaw, kAny, false, {"deg", "heading at the start"});
-      a.Vec3("step", c.step_I, kAny, false, {"m", "added to the position at step_time"});
-      a.Deg("step_yaw_deg", c.step_yaw, kAny, false, {"deg", "added to the heading at step_time"});
-      a.Num("step_time", c.step_time, kNonNegative, true, {"s", "when the step is taken"});
-      break;
-    case ReferenceType::kLemniscate: {
-      auto& l = c.lemniscate;
-      a.Vec3("center", l.center_I, kAny, true, {"m", "[cx, cy, z0]: x = cx + A sin ωt, y = cy + A sin ωt cos ωt, z = z0 + Az sin ωz t"});
-      a.Num("amplitude", l.amplitude, kNonNegative, true, {"m", "A"});
-      a.Num("frequency", l.frequency, kNonNegative, true, {"rad/s", "ω"});
-      a.Num("z_amplitude", l.z_amplitude, kNonNegative, true, {"m", "Az"});
-      a.Num("z_frequency", l.z_frequency, kNonNegative, true, {"rad/s", "ωz"});
-      a.Deg("yaw_deg", l.yaw, kAny, false, {"deg", "constant heading"});
-      break;
-    }
-    case ReferenceType::kCircle: {
-      auto& ci = c.circle;
-      a.Vec3("center", ci.center_I, kAny, true, {"m", "centre: x = cx + R cos(ωt + φ), y = cy + R sin(ωt + φ)"});
-      a.Num("radius", ci.radius, kNonNegative, true, {"m", "R"});
-      a.Num("frequency", ci.frequency, kAny, true, {"rad/s", "ω (positive: clockwise seen from above)"});
-      a.Deg("phase_deg", ci.phase, kAny, false, {"deg", "φ"});
-      a.Deg("yaw_deg", ci.yaw, kAny, false, {"deg", "initial heading"});
-      a.Deg("yaw_rate_deg", ci.yaw_rate, kAny, false, {"deg/s", "constant yaw rate"});
-      break;
-    }
-    case ReferenceType::kWaypoints: {
-      auto& w = c.waypoints;
-      a.Vec3List("waypoints", w.waypoints_I, true, {"m", "at least 2 points [x, y, z] in I, no two consecutive equal"});
-      a.List("yaw_deg", w.yaw, kAny, false, kDeg, {"deg", "one heading per waypoint; [] = 0 throughout"});
-      a.List("times", w.times, kNonNegative, false, 1.0,
-             {"s", "arrival times, the first 0, increasing; [] = allocated from max_speed and max_acceleration"});
-      a.Num("max_speed", w.max_speed, kPositive, false, {"m/s", "v_max of the time allocation"});
-      a.Num("max_acceleration", w.max_acceleration, kPositive, false, {"m/s²", "a_max of the time allocation"});
-      a.OptNum("time_factor", w.time_factor, kPositive,
-               {"", "~: stretch the times to meet the binding limit exactly; else a fixed factor on the trapezoid times"});
-      a.Num("min_segment_time", w.min_segment_time, kPositive, false, {"s", "floor on an allocated segment time"});
-      a.Bool("free_end_snap", w.free_end_snap, false, {"", "false: snap 0 at both ends"});
-      break;
-    }
-  }
-}
-
 template <class A>
 void VisitInitialState(A& a, InitialStateConfig& c) {
   a.Enum("mode", c.mode,
@@ -192,7 +135,9 @@ void VisitScenario(A& a, ScenarioConfig& c) {
             {"", "the vehicle (a file name, a mapping, or a mapping with file: and keys that replace the file's)"});
   a.Section("controller", c.controller, [](auto& s, ControllerConfig& v) { VisitController(s, v); }, true,
             {"", "the controller: a registered type and its keys (file, mapping or file: as for vehicle)"});
-  a.Section("reference", c.reference, [](auto& s, ReferenceConfig& v) { VisitReference(s, v); }, true,
+  // `type` and the keys of the type it names, declared with the registered types
+  // (trajectory/reference_types.h).
+  a.Section("reference", c.reference, [](Archive& s, ReferenceParams& v) { VisitReferenceParams(s, v); }, true,
             {"", "the reference trajectory"});
   a.Enum("reference_attitude", c.sim.reference_attitude, kAttitudeModes, false,
          {"", "the reference attitude the metrics and the initial state use"});
@@ -243,10 +188,7 @@ void VisitScenario(Reader& a, ScenarioConfig& c) { VisitScenario<Reader>(a, c); 
 void VisitScenario(Writer& a, ScenarioConfig& c) { VisitScenario<Writer>(a, c); }
 void VisitScenario(Documenter& a, ScenarioConfig& c) { VisitScenario<Documenter>(a, c); }
 void VisitVehicle(Reader& a, VehicleConfig& c) { VisitVehicle<Reader>(a, c); }
-void VisitReference(Writer& a, ReferenceConfig& c) { VisitReference<Writer>(a, c); }
-void VisitReference(Documenter& a, ReferenceConfig& c) { VisitReference<Documenter>(a, c); }
 void VisitController(Documenter& a, ControllerConfig& c) { VisitController<Documenter>(a, c); }
-const std::vector<std::pair<const char*, ReferenceType>>& ReferenceTypeNames() { return kReferenceTypes; }
 
 const Writer::Defaults& ScenarioDefaults() {
   static const Writer::Defaults defaults = [] {

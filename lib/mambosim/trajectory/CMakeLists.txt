@@ -1,3 +1,3 @@
 mambosim_add_library(trajectory
-  SOURCES reference.cpp min_snap.cpp takeoff.cpp
-  DEPS mambosim::math)
+  SOURCES reference.cpp reference_types.cpp min_snap.cpp takeoff.cpp
+  DEPS mambosim::math mambosim::schema)

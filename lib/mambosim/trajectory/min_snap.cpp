@@ -519,6 +519,19 @@ std::vector<double> AllocateArrivalTimes(const WaypointParams& params) {
 // ---------------------------------------------------------------------------------------------
 // WaypointReference
 
+void VisitWaypointParams(Archive& a, WaypointParams& p) {
+  a.Vec3List("waypoints", p.waypoints_I, true, {"m", "at least 2 points [x, y, z] in I, no two consecutive equal"});
+  a.AngleList("yaw_deg", p.yaw, kAnyNumber, false, {"deg", "one heading per waypoint; [] = 0 throughout"});
+  a.NumberList("times", p.times, kNonNegative, false,
+               {"s", "arrival times, the first 0, increasing; [] = allocated from max_speed and max_acceleration"});
+  a.Number("max_speed", p.max_speed, kPositive, false, {"m/s", "v_max of the time allocation"});
+  a.Number("max_acceleration", p.max_acceleration, kPositive, false, {"m/s²", "a_max of the time allocation"});
+  a.OptionalNumber("time_factor", p.time_factor, kPositive,
+                   {"", "~: stretch the times to meet the binding limit exactly; else a fixed factor on the trapezoid times"});
+  a.Number("min_segment_time", p.min_segment_time, kPositive, false, {"s", "floor on an allocated segment time"});
+  a.Bool("free_end_snap", p.free_end_snap, false, {"", "false: snap 0 at both ends"});
+}
+
 namespace {
 
 std::vector<double> UnwrapYaws(const WaypointParams& p) {

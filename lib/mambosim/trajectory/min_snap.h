@@ -161,6 +161,11 @@ struct WaypointParams {
                                       // the hover before and after (∫ snap² × 1.64 for 1 segment)
 };
 
+/// WaypointParams' keys: name, bounds, unit and doc line, once (schema/archive.h). Its invariants
+/// (at least 2 waypoints, no consecutive duplicates, one yaw per waypoint, increasing times from 0,
+/// finite positive limits) are WaypointReference's, checked when it is made.
+void VisitWaypointParams(Archive& a, WaypointParams& p);
+
 /// Arrival times (s) from the allocation rule above; throws std::invalid_argument as
 /// WaypointReference does.
 std::vector<double> AllocateArrivalTimes(const WaypointParams& params);

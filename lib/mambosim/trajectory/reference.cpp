@@ -16,6 +16,38 @@ std::array<double, 5> SinDerivatives(double amp, double w, double phi, double t)
 
 }  // namespace
 
+void VisitHoverParams(Archive& a, HoverParams& p) {
+  a.Vec3("position", p.position_I, kAnyNumber, true, {"m", "the point held, in I (NED)"});
+  a.Angle("yaw_deg", p.yaw, kAnyNumber, false, {"deg", "heading"});
+}
+
+void VisitStepParams(Archive& a, StepParams& p) {
+  a.Vec3("position", p.position_I, kAnyNumber, true, {"m", "the start, in I (NED)"});
+  a.Angle("yaw_deg", p.yaw, kAnyNumber, false, {"deg", "heading at the start"});
+  a.Vec3("step", p.step_I, kAnyNumber, false, {"m", "added to the position at step_time"});
+  a.Angle("step_yaw_deg", p.step_yaw, kAnyNumber, false, {"deg", "added to the heading at step_time"});
+  a.Number("step_time", p.step_time, kNonNegative, true, {"s", "when the step is taken"});
+}
+
+void VisitLemniscateParams(Archive& a, LemniscateParams& p) {
+  a.Vec3("center", p.center_I, kAnyNumber, true,
+         {"m", "[cx, cy, z0]: x = cx + A sin ωt, y = cy + A sin ωt cos ωt, z = z0 + Az sin ωz t"});
+  a.Number("amplitude", p.amplitude, kNonNegative, true, {"m", "A"});
+  a.Number("frequency", p.frequency, kNonNegative, true, {"rad/s", "ω"});
+  a.Number("z_amplitude", p.z_amplitude, kNonNegative, true, {"m", "Az"});
+  a.Number("z_frequency", p.z_frequency, kNonNegative, true, {"rad/s", "ωz"});
+  a.Angle("yaw_deg", p.yaw, kAnyNumber, false, {"deg", "constant heading"});
+}
+
+void VisitCircleParams(Archive& a, CircleParams& p) {
+  a.Vec3("center", p.center_I, kAnyNumber, true, {"m", "centre: x = cx + R cos(ωt + φ), y = cy + R sin(ωt + φ)"});
+  a.Number("radius", p.radius, kNonNegative, true, {"m", "R"});
+  a.Number("frequency", p.frequency, kAnyNumber, true, {"rad/s", "ω (positive: clockwise seen from above)"});
+  a.Angle("phase_deg", p.phase, kAnyNumber, false, {"deg", "φ"});
+  a.Angle("yaw_deg", p.yaw, kAnyNumber, false, {"deg", "initial heading"});
+  a.Angle("yaw_rate_deg", p.yaw_rate, kAnyNumber, false, {"deg/s", "constant yaw rate"});
+}
+
 HoverReference::HoverReference(const Vector3d& p_I, double yaw) : p_I_(p_I), yaw_(yaw) {}
 
 FlatOutput HoverReference::Evaluate(double /*t*/) const {

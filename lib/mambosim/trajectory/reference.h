@@ -1,12 +1,15 @@
 #pragma once
 /// References: what a controller is asked to follow (docs/design.md §4). Each returns the flat outputs
-/// analytically at any t.
+/// analytically at any t. Each is configured by a parameter struct beside it, whose keys its visit
+/// declares once (schema/archive.h); trajectory/reference_types.h registers them by `type:` name.
 
 #include <memory>
 #include <optional>
 #include <string>
 
 #include <Eigen/Core>
+
+#include <mambosim/schema/archive.h>
 
 namespace mambosim {
 
@@ -47,10 +50,20 @@ class Reference {
   }
 };
 
+/// The `hover` reference: a point and a heading.
+struct HoverParams {
+  Vector3d position_I = Vector3d(0.0, 0.0, -1.0);  // m
+  double yaw = 0.0;                                // rad
+};
+
+/// HoverParams' keys: name, bounds, unit and doc line, once.
+void VisitHoverParams(Archive& a, HoverParams& p);
+
 /// A fixed point with fixed yaw.
 class HoverReference final : public Reference {
  public:
   HoverReference(const Vector3d& p_I, double yaw);
+  explicit HoverReference(const HoverParams& p) : HoverReference(p.position_I, p.yaw) {}
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "hover"; }
 
@@ -59,11 +72,25 @@ class HoverReference final : public Reference {
   double yaw_;
 };
 
+/// The `step` reference: a hover, then a step in position and heading.
+struct StepParams {
+  Vector3d position_I = Vector3d(0.0, 0.0, -1.0);  // m, the start
+  double yaw = 0.0;                                // rad, at the start
+  Vector3d step_I = Vector3d::Zero();              // m, added at step_time
+  double step_yaw = 0.0;                           // rad, added at step_time
+  double step_time = 1.0;                          // s
+};
+
+/// StepParams' keys, once.
+void VisitStepParams(Archive& a, StepParams& p);
+
 /// Hover at `from`, then jump to `from + delta` (and yaw + yaw_delta) at t ≥ step_time.
 class StepReference final : public Reference {
  public:
   StepReference(const Vector3d& p_I, double yaw, const Vector3d& delta_p_I, double delta_yaw,
                 double step_time);
+  explicit StepReference(const StepParams& p)
+      : StepReference(p.position_I, p.yaw, p.step_I, p.step_yaw, p.step_time) {}
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "step"; }
 
@@ -72,42 +99,52 @@ class StepReference final : public Reference {
   double yaw_, delta_yaw_, step_time_;
 };
 
+/// The `lemniscate` reference (the paper's benchmark figure eight).
+struct LemniscateParams {
+  Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m; center_I.z() is z0
+  double amplitude = 1.5;         // A, m
+  double frequency = 0.5;         // ω, rad/s
+  double z_amplitude = 0.3;       // Az, m
+  double z_frequency = 0.6;       // ωz, rad/s
+  double yaw = 0.0;               // rad, constant heading
+};
+
+/// LemniscateParams' keys, once.
+void VisitLemniscateParams(Archive& a, LemniscateParams& p);
+
 /// The paper's benchmark: x = cx + A sin(ωt), y = cy + A sin(ωt) cos(ωt), z = z0 + Az sin(ωz t).
 class LemniscateReference final : public Reference {
  public:
-  struct Params {
-    Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m; center_I.z() is z0
-    double amplitude = 1.5;         // A, m
-    double frequency = 0.5;         // ω, rad/s
-    double z_amplitude = 0.3;       // Az, m
-    double z_frequency = 0.6;       // ωz, rad/s
-    double yaw = 0.0;               // rad, constant heading
-  };
-  explicit LemniscateReference(const Params& p) : p_(p) {}
+  explicit LemniscateReference(const LemniscateParams& p) : p_(p) {}
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "lemniscate"; }
 
  private:
-  Params p_;
+  LemniscateParams p_;
 };
+
+/// The `circle` reference: a horizontal circle with a constant yaw rate.
+struct CircleParams {
+  Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m
+  double radius = 1.0;            // m
+  double frequency = 0.5;         // rad/s (positive: clockwise seen from above in NED)
+  double phase = 0.0;             // rad
+  double yaw = 0.0;               // rad, initial heading
+  double yaw_rate = 0.0;          // rad/s, constant yaw rate
+};
+
+/// CircleParams' keys, once.
+void VisitCircleParams(Archive& a, CircleParams& p);
 
 /// A horizontal circle x = cx + R cos(ωt+φ), y = cy + R sin(ωt+φ), with yaw = ψ0 + ψ̇ t.
 class CircleReference final : public Reference {
  public:
-  struct Params {
-    Vector3d center_I = Vector3d(0.0, 0.0, -1.0);  // m
-    double radius = 1.0;            // m
-    double frequency = 0.5;         // rad/s (positive: clockwise seen from above in NED)
-    double phase = 0.0;             // rad
-    double yaw = 0.0;               // rad, initial heading
-    double yaw_rate = 0.0;          // rad/s, constant yaw rate
-  };
-  explicit CircleReference(const Params& p) : p_(p) {}
+  explicit CircleReference(const CircleParams& p) : p_(p) {}
   FlatOutput Evaluate(double t) const override;
   std::string Name() const override { return "circle"; }
 
  private:
-  Params p_;
+  CircleParams p_;
 };
 
 }  // namespace mambosim

@@ -98,7 +98,7 @@ ReplayResult Replay(const Reference& ref, AttitudeMode mode, bool zero_yaw_rate)
 
 // The paper's benchmark lemniscate (docs/design.md §4).
 LemniscateReference PaperLemniscate(double yaw = 0.0) {
-  LemniscateReference::Params p;
+  LemniscateParams p;
   p.center_I = Vector3d(0.0, 0.0, -1.0);
   p.amplitude = 1.5;
   p.frequency = 0.5;
@@ -133,7 +133,7 @@ TEST(FlatnessReplay, ZeroYawRateOfPaperEq7Drifts) {
               r.max_position_error, r.max_attitude_error);
 
   // AND on a yawing circle (ψ̇ = 0.4 rad/s) the same mistake loses the trajectory by metres
-  CircleReference::Params p;
+  CircleParams p;
   p.frequency = 1.0;
   p.yaw_rate = 0.4;
   const ReplayResult rc = Replay(CircleReference(p), AttitudeMode::kHeading, true);
@@ -144,7 +144,7 @@ TEST(FlatnessReplay, ZeroYawRateOfPaperEq7Drifts) {
 
 TEST(FlatnessReplay, CircleWithYawRateReproducesPosition) {
   // GIVEN a circle flown while yawing at a constant rate (nonzero ψ and ψ̇)
-  CircleReference::Params p;
+  CircleParams p;
   p.center_I = Vector3d(0.5, -0.5, -1.2);
   p.radius = 1.0;
   p.frequency = 1.0;
@@ -161,7 +161,7 @@ TEST(FlatnessReplay, CircleWithYawRateReproducesPosition) {
 
 TEST(FlatnessReplay, AggressiveLemniscateWithHeadingReproducesPosition) {
   // GIVEN the aggressive lemniscate (ω = 1 rad/s, ~18° tilt) with a constant heading of 1.2 rad
-  LemniscateReference::Params p;
+  LemniscateParams p;
   p.frequency = 1.0;
   p.yaw = 1.2;
   const LemniscateReference ref(p);
@@ -196,7 +196,7 @@ TEST(Flatness, MinimumTiltAttitudeHasNoTwistAboutE3) {
 
 TEST(Flatness, HeadingAttitudeHasReferenceYawAndRatesMatchAttitudeDerivative) {
   // GIVEN a yawing circle
-  CircleReference::Params p;
+  CircleParams p;
   p.frequency = 1.2;
   p.yaw = -2.5;
   p.yaw_rate = 0.8;
@@ -243,12 +243,12 @@ TEST(Flatness, HoverGivesLevelAttitudeWeightAndZeroRates) {
 TEST(Flatness, AngularAccelerationAtTheStartIsTheRightSidedDerivative) {
   // GIVEN two yawing circles where the second is the first shifted by t1: ref2(t) = ref1(t + t1)
   // for t ≥ 0, but ref2 holds its t = 0 value for t < 0 (reference.h)
-  CircleReference::Params p1;
+  CircleParams p1;
   p1.frequency = 1.0;
   p1.yaw = 0.2;
   p1.yaw_rate = 0.5;
   const double t1 = 0.7;
-  CircleReference::Params p2 = p1;
+  CircleParams p2 = p1;
   p2.phase = p1.phase + p1.frequency * t1;
   p2.yaw = p1.yaw + p1.yaw_rate * t1;
   const CircleReference ref1(p1), ref2(p2);

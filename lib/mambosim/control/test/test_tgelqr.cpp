@@ -257,7 +257,7 @@ State StateOnReference(const FlatState& s) {
 TEST(TgElqrController, OnTheReferenceTheCommandIsTheFeedForward) {
   const VehicleParams v = MamboParams();
   const Allocator allocator(v, v);
-  LemniscateReference::Params lp;
+  LemniscateParams lp;
   lp.frequency = 1.0;  // aggressive variant: tilt and rates well away from hover
   lp.yaw = 0.6;
   const LemniscateReference ref(lp);
@@ -318,7 +318,7 @@ TEST(TgElqrController, ReferenceModeResolvesEveryNSteps) {
   params.linearisation = Linearisation::kReference;
   params.relinearise_every = 4;
   TgElqrController c(params, v);
-  const LemniscateReference ref(LemniscateReference::Params{});
+  const LemniscateReference ref(LemniscateParams{});
   std::vector<bool> updated;
   for (int k = 0; k < 9; ++k) {
     const double t = k * kTs;
@@ -415,7 +415,7 @@ TEST(TgElqrIntegral, ConditionalIntegrationFreezesWhileSaturated) {
 
 TEST(TgElqrAttitudeTarget, IntegratedTargetStartsAtTheReferenceAndFollowsTheRateCommand) {
   const VehicleParams v = MamboParams();
-  const LemniscateReference ref(LemniscateReference::Params{});
+  const LemniscateReference ref(LemniscateParams{});
   for (const IntegratedTargetStart start :
        {IntegratedTargetStart::kReference, IntegratedTargetStart::kMeasured}) {
     TgElqrParams params;
@@ -450,7 +450,7 @@ TEST(TgElqrAttitudeTarget, IntegratedTargetTracksTheReferenceOnTheReference) {
   // per-step error of holding w over Ts: over 5 s of the lemniscate (|ẇ_ref| ≲ 0.2 rad/s²) that
   // is ≲ 1000 · ½ · 0.2 · Ts² = 2.5e-3 rad.
   const VehicleParams v = MamboParams();
-  const LemniscateReference ref(LemniscateReference::Params{});
+  const LemniscateReference ref(LemniscateParams{});
   TgElqrParams params;
   params.attitude_target = AttitudeTarget::kIntegrated;
   TgElqrController c(params, v);

@@ -15,15 +15,10 @@ void VisitScenario(Writer& a, ScenarioConfig& c);
 void VisitScenario(Documenter& a, ScenarioConfig& c);
 /// The vehicle section alone (controller.model: nominal reads the nominal vehicle with it).
 void VisitVehicle(Reader& a, VehicleConfig& c);
-/// The reference section alone: written for a reference's key, documented type by type.
-void VisitReference(Writer& a, ReferenceConfig& c);
-void VisitReference(Documenter& a, ReferenceConfig& c);
 /// The controller section alone, documented type by type.
 void VisitController(Documenter& a, ControllerConfig& c);
 /// The text each key of a default ScenarioConfig is written with (the resolved.yaml writer leaves
 /// a key declared omit_default out where it holds this).
 const Writer::Defaults& ScenarioDefaults();
-/// Each reference type's YAML name.
-const std::vector<std::pair<const char*, ReferenceType>>& ReferenceTypeNames();
 
 }  // namespace mambosim::detail

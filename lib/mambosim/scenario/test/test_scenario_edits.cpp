@@ -96,7 +96,7 @@ TEST(ScenarioEdits, EveryConfigSectionEditedInCodeFliesAsTheSameSet) {
       {"controller.model", "paper_lemniscate", "tgelqr", kShort, "controller.model.mass=0.07",
        [](ScenarioConfig& c) { c.controller.model.mass = 0.07; }},
       {"reference", "paper_lemniscate", "pid", kShort, "reference.amplitude=1",
-       [](ScenarioConfig& c) { c.reference.lemniscate.amplitude = 1.0; }},
+       [](ScenarioConfig& c) { std::get<LemniscateParams>(c.reference).amplitude = 1.0; }},
       {"reference_attitude", "paper_lemniscate", "tgelqr", kShort, "reference_attitude=minimum_tilt",
        [](ScenarioConfig& c) { c.sim.reference_attitude = AttitudeMode::kMinimumTilt; }},
       {"initial_state", "paper_lemniscate", "pid", kShort, "initial_state.position_offset=[0.1, 0, 0]",
