@@ -109,7 +109,7 @@ void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
     PackDerivative(CalcTimeDerivatives(v, UnpackState(y, with_rotors), held), with_rotors, ydot);
   };
   Eigen::VectorXd y = PackState(x0, with_rotors);
-  CvodeIntegrator integrator(static_cast<int>(y.size()), rhs, c.sim.cvode);
+  CvodeIntegrator integrator(static_cast<int>(y.size()), rhs, c.sim.integration.cvode);
   const long periods = std::lround(c.sim.duration / c.sim.ts);
   long k = 0;
   auto restart = [&] {
@@ -132,9 +132,9 @@ void BM_EnginePeriod(benchmark::State& st, const std::string& controller) {
     held = a.motor_cmd;
     bool modified = false;
     const double q_norm = y.segment<4>(layout::kQ).norm();
-    if (c.sim.cvode.restart == CvodeRestart::kReinit || std::abs(q_norm - 1.0) > c.sim.quaternion_tolerance) {
+    if (c.sim.integration.cvode.restart == CvodeRestart::kReinit || std::abs(q_norm - 1.0) > c.sim.integration.quaternion_tolerance) {
       y.segment<4>(layout::kQ) /= q_norm;
-      modified = c.sim.cvode.restart != CvodeRestart::kReinit;
+      modified = c.sim.integration.cvode.restart != CvodeRestart::kReinit;
     }
     const CvodeOutcome out = integrator.Advance(static_cast<double>(k + 1) * c.sim.ts, y, modified);
     if (!out.ok) st.SkipWithError(out.message.c_str());

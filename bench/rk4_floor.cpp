@@ -95,12 +95,12 @@ State Rk4Step(const VehicleParams& plant, const State& x, const Vector4d& cmd, d
 int Fly(const Args& a) {
   const ScenarioConfig c = LoadScenarioConfig(a.scenario, a.load);
   const SimOptions& o = c.sim;
-  const SensorOptions quiet;
+  const TruthPathParams quiet;
   const DisturbanceOptions calm;
-  if (o.sensor.delay_steps != quiet.delay_steps || o.sensor.position_noise != 0.0 || o.sensor.velocity_noise != 0.0 ||
-      o.sensor.attitude_noise != 0.0 || o.sensor.rate_noise != 0.0 || o.disturbance.force_I != calm.force_I ||
-      o.disturbance.torque_B != calm.torque_B || o.disturbance.drag_coefficient != 0.0 ||
-      o.actuator.delay_steps != 0 || c.vehicle.motor_time_constant <= 0.0) {
+  if (o.sensing.truth.delay_steps != quiet.delay_steps || o.sensing.truth.position_noise != 0.0 || o.sensing.truth.velocity_noise != 0.0 ||
+      o.sensing.truth.attitude_noise != 0.0 || o.sensing.truth.rate_noise != 0.0 || o.effects.disturbance.force_I != calm.force_I ||
+      o.effects.disturbance.torque_B != calm.torque_B || o.effects.disturbance.drag_coefficient != 0.0 ||
+      o.effects.actuator.delay_steps != 0 || c.vehicle.motor_time_constant <= 0.0) {
     std::fprintf(stderr, "rk4_floor: %s uses sensor noise or delay, actuator delay, disturbances or no motor lag; "
                          "the floor flies only the plain benchmark\n", a.scenario.c_str());
     return 2;

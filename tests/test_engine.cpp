@@ -17,11 +17,11 @@ using testing::ConstantCommand;
 SimOptions TightOptions(double duration) {
   SimOptions o;
   o.duration = duration;
-  o.cvode.rtol = 1e-12;
-  o.cvode.atol = 1e-12;
-  o.bounds.ground_z.reset();
-  o.bounds.max_position = 1e6;  // open-loop falls are long
-  o.bounds.max_speed = 1e6;
+  o.integration.cvode.rtol = 1e-12;
+  o.integration.cvode.atol = 1e-12;
+  o.termination.ground_z.reset();
+  o.termination.max_position = 1e6;  // open-loop falls are long
+  o.termination.max_speed = 1e6;
   return o;
 }
 
@@ -65,7 +65,7 @@ TEST(Engine, TorqueFreeTumblingConservesMomentumAndEnergy) {
   for (const Matrix3d& J_body : {J_principal, Matrix3d(R_tilt * J_principal * R_tilt.transpose())})
   for (CvodeRestart restart : {CvodeRestart::kReinit, CvodeRestart::kContinue}) {
     v.inertia = J_body;
-    o.cvode.restart = restart;
+    o.integration.cvode.restart = restart;
     const SimResult r = Simulate(v, ctrl, ref, x0, o);
     ASSERT_EQ(r.status, RunStatus::kCompleted);
     const Matrix3d& J = v.inertia;
@@ -118,9 +118,9 @@ double MaxPositionGap(const SimResult& a, const SimResult& b) {
 // The same run as a reference: re-initialised every period (each period then a smooth
 // initial-value problem) at rtol = atol = 1e-11.
 ScenarioConfig TightReference(ScenarioConfig c) {
-  c.sim.cvode.rtol = 1e-11;
-  c.sim.cvode.atol = 1e-11;
-  c.sim.cvode.restart = CvodeRestart::kReinit;
+  c.sim.integration.cvode.rtol = 1e-11;
+  c.sim.integration.cvode.atol = 1e-11;
+  c.sim.integration.cvode.restart = CvodeRestart::kReinit;
   return c;
 }
 
@@ -134,13 +134,13 @@ TEST_P(EngineAccuracy, DefaultTolerancesAgreeWithTightReference) {
   const RunResult nominal = RunScenario(c);
   ScenarioConfig tight = TightReference(c);
   const RunResult tight_adams = RunScenario(tight);
-  tight.sim.cvode.method = CvodeMethod::kBdf;
+  tight.sim.integration.cvode.method = CvodeMethod::kBdf;
   const RunResult tight_bdf = RunScenario(tight);
   ScenarioConfig bdf = c;
-  bdf.sim.cvode.method = CvodeMethod::kBdf;
+  bdf.sim.integration.cvode.method = CvodeMethod::kBdf;
   const RunResult nominal_bdf = RunScenario(bdf);
   ScenarioConfig reinit = c;
-  reinit.sim.cvode.restart = CvodeRestart::kReinit;
+  reinit.sim.integration.cvode.restart = CvodeRestart::kReinit;
   const RunResult nominal_reinit = RunScenario(reinit);
   for (const RunResult* r : {&nominal, &tight_adams, &tight_bdf, &nominal_bdf, &nominal_reinit}) {
     ASSERT_EQ(r->report.status, RunStatus::kCompleted);
@@ -185,7 +185,7 @@ TEST(Engine, TheSmallestShippedMetricIsIntegrationAccurate) {
 
 TEST(Engine, DeterministicBitForBit) {
   ScenarioConfig c = LoadShipped("paper_lemniscate");
-  c.sim.sensor.position_noise = 0.01;  // seeded noise: still deterministic
+  c.sim.sensing.truth.position_noise = 0.01;  // seeded noise: still deterministic
   const RunResult a = RunScenario(c);
   const RunResult b = RunScenario(c);
   EXPECT_EQ(TimeseriesCsv(a.sim.log, 1), TimeseriesCsv(b.sim.log, 1));
@@ -201,7 +201,7 @@ TEST(Engine, DivergenceAndCrashAreStatuses) {
   x0.p_I = Vector3d(0, 0, -1);
   SimOptions o;
   o.duration = 5.0;
-  o.bounds.max_rate = 20.0;
+  o.termination.max_rate = 20.0;
   const SimResult r = Simulate(v, flip, ref, x0, o);
   EXPECT_EQ(r.status, RunStatus::kDiverged);
   EXPECT_NE(r.message.find("|w|"), std::string::npos);
@@ -209,7 +209,7 @@ TEST(Engine, DivergenceAndCrashAreStatuses) {
   EXPECT_GT(r.log.back().x.w_B.norm(), 20.0);
 
   ConstantCommand idle(v, Vector4d::Constant(v.command_min));
-  o.bounds.max_rate = 200.0;
+  o.termination.max_rate = 200.0;
   const SimResult fall = Simulate(v, idle, ref, x0, o);
   EXPECT_EQ(fall.status, RunStatus::kCrashed);
   EXPECT_GT(fall.log.back().x.p_I.z(), 0.0);
@@ -255,8 +255,8 @@ TEST(Engine, StaticMotorMapLogsTheInitialRotorSpeeds) {
 TEST(Engine, IntegratorFailureIsAStatus) {
   // A step budget of 1 per period cannot reach the stop time: CV_TOO_MUCH_WORK → integrator_failed.
   ScenarioConfig c = LoadShipped("paper_lemniscate");
-  c.sim.cvode.max_steps = 1;
-  c.sim.cvode.initial_step_hint = false;
+  c.sim.integration.cvode.max_steps = 1;
+  c.sim.integration.cvode.initial_step_hint = false;
   const RunResult r = RunScenario(c);
   EXPECT_EQ(r.report.status, RunStatus::kIntegratorFailed);
   EXPECT_NE(r.report.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.report.message;

@@ -388,7 +388,7 @@ TEST_F(FlightLogErrors, CsvLogs) {
 TEST(Replay, MambosimsEstimatorFollowsTheOnboardOne) {
   const FlightLog log = LoadFlightLog(kLog, kMapping);
   const ScenarioConfig c = testing::LoadShipped("rolling_spider_flight");
-  const ReplayResult r = ReplayEstimator(log, c.sim.estimator, c.sim.sensors);
+  const ReplayResult r = ReplayEstimator(log, c.sim.sensing.estimator, c.sim.sensing.suite);
   EXPECT_NEAR(r.t[r.compare_from], 1.495, 1e-9);  // 0.5 s after the take-off phase
   EXPECT_LT(r.Signal("roll").rmse, 0.0015);
   EXPECT_LT(r.Signal("pitch").rmse, 0.0015);
@@ -403,7 +403,7 @@ TEST(Replay, MambosimsEstimatorFollowsTheOnboardOne) {
   // Without the calibration the gyro bias is integrated: the attitude drifts away.
   FlightLog uncalibrated = log;
   uncalibrated.channels["calibration.gyro"].setZero();
-  EXPECT_GT(ReplayEstimator(uncalibrated, c.sim.estimator, c.sim.sensors).Signal("roll").max_abs, 0.1);
+  EXPECT_GT(ReplayEstimator(uncalibrated, c.sim.sensing.estimator, c.sim.sensing.suite).Signal("roll").max_abs, 0.1);
 }
 
 // The hover vibration of the log (one window, 2.49–6.5 s: 4 s after the first set point settles)
@@ -420,7 +420,7 @@ TEST(Vibration, TheFittedModelReproducesTheHoverBand) {
   EXPECT_NEAR(measured.accel[2].sigma, 2.24, 0.1);  // m/s², ~170 times the at-rest 1σ
   EXPECT_NEAR(measured.accel[2].centre, 72.5, 3.0);
   EXPECT_NEAR(measured.rotor_speed, 1896.0, 5.0);
-  SensorSuiteParams sensors = c.sim.sensors;
+  SensorSuiteParams sensors = c.sim.sensing.suite;
   sensors.accelerometer.vibration = FitVibration(measured.accel, measured.rotor_speed, log.rate);
   sensors.gyro.vibration = FitVibration(measured.gyro, measured.rotor_speed, log.rate);
   const VibrationStats sim = SimulatedHoverVibration(sensors, c.sim.ts, c.vehicle.gravity, 60.0, measured.rotor_speed);
@@ -430,7 +430,7 @@ TEST(Vibration, TheFittedModelReproducesTheHoverBand) {
     EXPECT_NEAR(sim.accel[a].centre, measured.accel[a].centre, 5.0) << a;
   }
   // The shipped estimator file carries this fit (configs/estimators/rolling_spider.yaml).
-  EXPECT_NEAR(c.sim.sensors.accelerometer.vibration.sigma.z(), sensors.accelerometer.vibration.sigma.z(), 1e-3);
+  EXPECT_NEAR(c.sim.sensing.suite.accelerometer.vibration.sigma.z(), sensors.accelerometer.vibration.sigma.z(), 1e-3);
   // Vibration grows with ω²: at half the rotor speed a quarter of the σ.
   const VibrationStats slow = SimulatedHoverVibration(sensors, c.sim.ts, c.vehicle.gravity, 60.0, 0.5 * measured.rotor_speed);
   EXPECT_NEAR(slow.accel[2].sigma / sim.accel[2].sigma, 0.25, 0.03);
@@ -448,9 +448,9 @@ TEST(Vibration, HardwareLikeSensorsCarryTheLogsHoverBand) {
   const VibrationStats measured = LogVibration(log, hover, rs.vehicle.command_to_speed_sq);
   for (const char* scenario : {"hardware_like", "hardware_like_indoor", "hardware_like_takeoff"}) {
     const ScenarioConfig c = testing::LoadShipped(scenario);
-    ASSERT_TRUE(c.sim.sensors.accelerometer.vibration.enabled()) << scenario;
+    ASSERT_TRUE(c.sim.sensing.suite.accelerometer.vibration.enabled()) << scenario;
     const VibrationStats sim =
-        SimulatedHoverVibration(c.sim.sensors, c.sim.ts, c.vehicle.gravity, 60.0, measured.rotor_speed);
+        SimulatedHoverVibration(c.sim.sensing.suite, c.sim.ts, c.vehicle.gravity, 60.0, measured.rotor_speed);
     for (int a = 0; a < 3; ++a) {
       EXPECT_NEAR(sim.accel[a].sigma / measured.accel[a].sigma, 1.0, 0.1) << scenario << " " << a;
       EXPECT_NEAR(sim.gyro[a].sigma / measured.gyro[a].sigma, 1.0, 0.1) << scenario << " " << a;
@@ -475,7 +475,7 @@ TEST(Calibration, TheLogsHoverResidualIsAFloorTiltHardwareLikeCarries) {
   EXPECT_NEAR(r.floor_tilt.x() * 180.0 / M_PI, -0.19, 0.01);
   for (const char* scenario : {"hardware_like", "hardware_like_indoor", "hardware_like_takeoff"}) {
     const ScenarioConfig c = testing::LoadShipped(scenario);
-    SensorSuiteParams p = c.sim.sensors;
+    SensorSuiteParams p = c.sim.sensing.suite;
     ASSERT_TRUE(p.calibration.enabled) << scenario;
     EXPECT_NEAR(p.calibration.floor_tilt.x(), r.floor_tilt.x(), 0.005 * M_PI / 180.0) << scenario;
     EXPECT_NEAR(p.calibration.floor_tilt.y(), r.floor_tilt.y(), 0.005 * M_PI / 180.0) << scenario;

@@ -168,7 +168,7 @@ TEST(Engine, SensorDelayLineDeliversTheStateOfNPeriodsBefore) {
   const VehicleParams plant = BuildPlant(c);
   for (const int delay : {0, 1, 3, 7}) {
     SimOptions o = c.sim;
-    o.sensor.delay_steps = delay;
+    o.sensing.truth.delay_steps = delay;
     Recorder recorder(plant);
     const SimResult r = Simulate(plant, recorder, *ref, BuildInitialState(c, plant, *ref), o);
     ASSERT_EQ(recorder.seen.size(), r.log.size());

@@ -33,12 +33,12 @@ void Replay(const ReplayArgs& a) {
   // scenario writes nothing.
   const FlightLog log = LoadFlightLog(a.log, a.mapping);
   const ScenarioConfig config = LoadScenarioConfig(a.scenario, MakeLoadOptions(a.common));
-  if (config.sim.estimator.type == EstimatorType::kTruth)
+  if (config.sim.sensing.estimator.type == EstimatorType::kTruth)
     throw ConfigError(a.scenario, 0, "estimator", "replay needs an estimator (estimator.type simulink or mocap), not truth");
   ReplayOptions o;
   o.gravity = config.vehicle.gravity;
   o.compare_from = a.from;
-  const ReplayResult r = ReplayEstimator(log, config.sim.estimator, config.sim.sensors, o);
+  const ReplayResult r = ReplayEstimator(log, config.sim.sensing.estimator, config.sim.sensing.suite, o);
   const std::string csv = ReplayCsv(r), json = ReplayJson(r, log);
   const DirectoryLock lock(a.out);
   WriteFileAtomic((fs::path(a.out) / "replay.csv").string(), csv);
@@ -77,7 +77,7 @@ void Vibration(const VibrationArgs& a) {
   const ScenarioConfig config = LoadScenarioConfig(a.scenario, MakeLoadOptions(a.common));
   const std::vector<TimeWindow> windows = HoverWindows(log);
   const VibrationStats measured = LogVibration(log, windows, config.vehicle.command_to_speed_sq);
-  SensorSuiteParams sensors = config.sim.sensors;
+  SensorSuiteParams sensors = config.sim.sensing.suite;
   sensors.accelerometer.vibration = FitVibration(measured.accel, measured.rotor_speed, log.rate);
   sensors.gyro.vibration = FitVibration(measured.gyro, measured.rotor_speed, log.rate);
   const VibrationStats simulated =

@@ -49,10 +49,10 @@ VehicleParams BuildControllerModel(const VehicleParams& vehicle, const ModelOver
 
 GroundPlane BuildGround(const ScenarioConfig& c) {
   if (!c.ground) throw std::invalid_argument("BuildGround: no ground section");
-  if (!c.sim.bounds.ground_z) throw std::invalid_argument("ground contact needs the plane: termination.ground_z is null");
+  if (!c.sim.termination.ground_z) throw std::invalid_argument("ground contact needs the plane: termination.ground_z is null");
   GroundPlane p;
   static_cast<GroundParams&>(p) = *c.ground;
-  p.z = *c.sim.bounds.ground_z;
+  p.z = *c.sim.termination.ground_z;
   const double xy = c.vehicle.arm_length * std::sqrt(0.5);
   const double h = c.ground->foot_height;
   p.feet_B = {Vector3d(xy, -xy, h), Vector3d(xy, xy, h), Vector3d(-xy, xy, h), Vector3d(-xy, -xy, h)};
@@ -62,8 +62,8 @@ GroundPlane BuildGround(const ScenarioConfig& c) {
 
 SimOptions BuildSimOptions(const ScenarioConfig& c) {
   SimOptions o = c.sim;
-  o.wind = c.wind;
-  if (c.ground) o.ground = BuildGround(c);
+  o.environment.wind = c.wind;
+  if (c.ground) o.environment.ground = BuildGround(c);
   return o;
 }
 

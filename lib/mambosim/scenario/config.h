@@ -125,9 +125,8 @@ struct ScenarioConfig {
   std::optional<WindParams> wind;      // the `wind` section (model/wind.h)
   std::optional<GroundParams> ground;  // the `ground` section (model/ground.h)
   std::optional<TakeoffConfig> takeoff;
-  /// The engine's options as configured. sim.wind and sim.ground stay empty: they are `wind` and
-  /// the ground built from `ground` (BuildSimOptions), and a Scenario refuses a configuration that
-  /// sets them.
+  /// The engine's options as configured. sim.environment stays empty: it is `wind` and the ground
+  /// built from `ground` (BuildSimOptions), and a Scenario refuses a configuration that sets it.
   SimOptions sim;
   MetricsWindow metrics;
   OutputConfig output;

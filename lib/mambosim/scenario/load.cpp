@@ -290,9 +290,9 @@ std::string ErrorMessage(const ConfigError& e) {
 /// back through the one reader, validated and built like a file. Errors name the key path.
 Scenario ResolveInCode(const ScenarioConfig& config) {
   const std::string origin = "configuration '" + Printable(config.name) + "' (built in code)";
-  if (config.sim.wind || config.sim.ground)
-    throw ConfigError(origin, 0, config.sim.wind ? "sim.wind" : "sim.ground",
-                      config.sim.wind ? "is built from the wind section: set config.wind instead"
+  if (config.sim.environment.wind || config.sim.environment.ground)
+    throw ConfigError(origin, 0, config.sim.environment.wind ? "sim.environment.wind" : "sim.environment.ground",
+                      config.sim.environment.wind ? "is built from the wind section: set config.wind instead"
                                       : "is built from the ground section: set config.ground instead");
   try {
     Provenance prov;

@@ -73,7 +73,7 @@ RunResult Fly(const Scenario& scenario, Controller& controller, const SampleOutp
   r.report.window = config.metrics;
   r.report.metrics = metrics.Result();
   r.report.cvode = r.sim.cvode;
-  r.report.estimation = config.sim.estimator.type != EstimatorType::kTruth;
+  r.report.estimation = config.sim.sensing.estimator.type != EstimatorType::kTruth;
   return r;
 }
 
@@ -121,7 +121,7 @@ void CompleteOutputs(const std::string& dir, const std::function<void()>& commit
 ColumnGroups OutputColumns(const ScenarioConfig& config) {
   ColumnGroups g;
   g.wind = config.wind.has_value();
-  g.estimation = config.sim.estimator.type != EstimatorType::kTruth;
+  g.estimation = config.sim.sensing.estimator.type != EstimatorType::kTruth;
   return g;
 }
 

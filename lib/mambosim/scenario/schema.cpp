@@ -143,34 +143,32 @@ void VisitScenario(A& a, ScenarioConfig& c) {
          {"", "the reference attitude the metrics and the initial state use"});
   a.Section("initial_state", c.initial_state, [](auto& s, InitialStateConfig& v) { VisitInitialState(s, v); }, false,
             {"", "where the run starts"});
-  a.Section("integrator", c.sim.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false,
+  a.Section("integrator", c.sim.integration.cvode, [](auto& s, CvodeOptions& v) { VisitIntegrator(s, v); }, false,
             {"", "CVODE's options"});
-  a.Num("quaternion_tolerance", c.sim.quaternion_tolerance, kPositive, false,
+  a.Num("quaternion_tolerance", c.sim.integration.quaternion_tolerance, kPositive, false,
         {"", "renormalise (and restart CVODE) when |1 − |q|| exceeds it"});
-  a.Section("termination", [&](Archive& s) { VisitTerminationBounds(s, c.sim.bounds); }, false,
+  a.Section("termination", [&](Archive& s) { VisitTerminationBounds(s, c.sim.termination); }, false,
             {"", "a run ends diverged or crashed beyond these"});
-  a.Section("sensor", [&](Archive& s) { VisitSensorOptions(s, c.sim.sensor); }, false,
+  a.Section("sensor", [&](Archive& s) { VisitTruthPathParams(s, c.sim.sensing.truth); }, false,
             {"", "what the controller sees with estimator.type: truth"});
-  a.Section("estimator", [&](Archive& s) { VisitEstimator(s, c.sim.estimator, c.sim.sensors); }, false,
+  a.Section("estimator", [&](Archive& s) { VisitEstimator(s, c.sim.sensing.estimator, c.sim.sensing.suite); }, false,
             {"", "onboard sensors and estimator in the loop (docs/design.md §11.1–11.2; a file name or a mapping)",
              kOmitDefault});
-  a.Section("disturbance", [&](Archive& s) { VisitDisturbanceOptions(s, c.sim.disturbance); }, false,
+  a.Section("disturbance", [&](Archive& s) { VisitDisturbanceOptions(s, c.sim.effects.disturbance); }, false,
             {"", "constant external loads"});
   // Hardware-like effects (docs/design.md §11), omitted while off: the resolved configuration of a
   // nominal scenario is what it was before they existed.
   a.Section("plant_mismatch", [&](Archive& s) { VisitPlantMismatch(s, c.plant_mismatch); }, false,
             {"", "the flown plant as factors on the vehicle, which is what the controller believes", kOmitDefault});
-  a.Section("actuator", c.sim.actuator, [](auto& s, ActuatorOptions& o) {
-    s.Int("delay_steps", o.delay_steps, 0, 1000, false,
-          {"", "control periods from a command to the motors (they hold the initial speeds until the first)"});
-  }, false, {"", "the actuators", kOmitDefault});
+  a.Section("actuator", [&](Archive& s) { VisitActuatorOptions(s, c.sim.effects.actuator); }, false,
+            {"", "the actuators", kOmitDefault});
   a.OptionalSection("wind", c.wind, VisitWindParams, {"", "a wind model (docs/design.md §11.3); absent = none"});
   a.OptionalSection("ground", c.ground, VisitGroundParams,
                     {"", "contact with the plane termination.ground_z (docs/design.md §11.5); absent = none"});
   OptionalSection(a, "takeoff", c.takeoff, [](auto& s, TakeoffConfig& t) {
     s.Num("duration", t.duration, kPositive, true, {"s", "from rest on the ground to the reference's start"});
   }, {"", "a vertical take-off segment before the reference (needs initial_state.mode: on_ground); absent = none"});
-  a.OptionalSection("aerodynamics", c.sim.aerodynamics, VisitAeroParams,
+  a.OptionalSection("aerodynamics", c.sim.effects.aerodynamics, VisitAeroParams,
                     {"", "rotor drag, flapping and body drag (docs/design.md §11.4); absent = none"});
   a.Section("metrics", c.metrics, [](auto& s, MetricsWindow& w) {
     s.Num("start", w.start, kNonNegative, false, {"s", "the evaluation window's start"});
@@ -199,7 +197,7 @@ const Writer::Defaults& ScenarioDefaults() {
     VisitScenario(record, c);
     // With estimator.type: truth only the type is written; the estimator's other keys are
     // recorded from the same defaults with an estimator on (the type recorded first is kept).
-    c.sim.estimator.type = EstimatorType::kSimulink;
+    c.sim.sensing.estimator.type = EstimatorType::kSimulink;
     Writer record_estimator(ignored, nullptr, &d);
     VisitScenario(record_estimator, c);
     return d;

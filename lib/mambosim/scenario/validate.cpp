@@ -61,7 +61,7 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
                         fmt::format("vehicle.command_max ({}) must exceed vehicle.command_min ({})", c.vehicle.command_max,
                                     c.vehicle.command_min));
   // Relations between sensor values: each value alone is in range, together they must make sense.
-  if (const std::string why = RangeSensorProblem(c.sim.sensors.sonar); !why.empty())
+  if (const std::string why = RangeSensorProblem(c.sim.sensing.suite.sonar); !why.empty())
     reader.FailRelation({"estimator.sonar.min_range", "estimator.sonar.max_range"}, root["estimator"]["sonar"]["min_range"],
                         "estimator.sonar." + why);
   if (c.metrics.end < c.metrics.start)
@@ -82,15 +82,15 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
     reader.FailRelation({"duration", "control_period"}, root["duration"],
                         fmt::format("duration must be a whole number (≥ 1) of control periods ({} s), got {} s = {} "
                                     "periods", c.sim.ts, c.sim.duration, periods));
-  if (c.sim.estimator.type != EstimatorType::kTruth) {
-    const SensorOptions& so = c.sim.sensor;
+  if (c.sim.sensing.estimator.type != EstimatorType::kTruth) {
+    const TruthPathParams& so = c.sim.sensing.truth;
     if (so.delay_steps != 0 || so.position_noise > 0 || so.velocity_noise > 0 || so.attitude_noise > 0 ||
         so.rate_noise > 0)
       reader.FailRelation({"sensor", "estimator.type"}, root["sensor"],
                           "noise and delay of the sensor: section act on the true state only (estimator.type: "
                           "truth); with an estimator, configure its sensors under estimator:");
     // Sensors are sampled on the control grid: at most one reading per control period.
-    const SensorSuiteParams& s = c.sim.sensors;
+    const SensorSuiteParams& s = c.sim.sensing.suite;
     for (const auto& [name, sensor] : {std::pair<const char*, const InertialSensorParams*>{"gyro", &s.gyro},
                                        {"accelerometer", &s.accelerometer}}) {
       if (const std::string why = InertialSensorProblem(*sensor); !why.empty())
@@ -107,13 +107,13 @@ void ValidateConfiguration(const ScenarioConfig& c, const Reader& reader, const 
                                         name, rate, 1.0 / c.sim.ts, c.sim.ts));
       }
     }
-    if (const std::string why = EstimatorProblem(c.sim.estimator, s); !why.empty())
+    if (const std::string why = EstimatorProblem(c.sim.sensing.estimator, s); !why.empty())
       reader.FailRelation({"estimator.mocap.enabled", "estimator.type"}, root["estimator"], why);
   }
   // Build the reference now so bad waypoint data is reported as a configuration error, and
   // check that the vehicle can fly it: F = m ‖g e3 − a‖ within its rotor thrust range.
   if (c.ground) {
-    if (!c.sim.bounds.ground_z)
+    if (!c.sim.termination.ground_z)
       reader.FailRelation({"ground", "termination.ground_z"}, root["ground"],
                           "ground contact needs the plane: termination.ground_z is null");
   }
@@ -136,13 +136,13 @@ void ValidatePlant(const ScenarioConfig& c, const Reader& reader, const yaml::No
     if (w.dryden)
       if (const std::string why = DrydenProblem(*w.dryden); !why.empty())
         reader.FailRelation({"wind.dryden"}, root["wind"]["dryden"], why);
-    if (w.mean_I != Vector3d::Zero() && c.sim.disturbance.wind_I != Vector3d::Zero())
+    if (w.mean_I != Vector3d::Zero() && c.sim.effects.disturbance.wind_I != Vector3d::Zero())
       reader.FailRelation({"wind.mean", "disturbance.wind"}, root["wind"]["mean"],
                           "wind.mean and disturbance.wind are both set: give the constant wind once");
   }
   // Wind acts only through the air-relative velocity; a wind nothing feels is a mistake.
-  const bool has_wind = c.wind || c.sim.disturbance.wind_I != Vector3d::Zero();
-  const bool wind_coupled = c.sim.disturbance.drag_coefficient > 0.0 || (c.sim.aerodynamics && c.sim.aerodynamics->any());
+  const bool has_wind = c.wind || c.sim.effects.disturbance.wind_I != Vector3d::Zero();
+  const bool wind_coupled = c.sim.effects.disturbance.drag_coefficient > 0.0 || (c.sim.effects.aerodynamics && c.sim.effects.aerodynamics->any());
   if (has_wind && !wind_coupled) {
     const char* key = c.wind ? "wind" : "disturbance.wind";
     reader.FailRelation({key, "disturbance.drag_coefficient", "aerodynamics"},

@@ -280,7 +280,7 @@ const State& OnboardEstimator::Estimate(long k, const State& truth, PlantProbe& 
   return estimator_.Update(readings_);
 }
 
-std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const SensorOptions& truth,
+std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const TruthPathParams& truth,
                                          const SensorSuiteParams& sensors, double ts, double gravity, double ground_z) {
   if (params.type == EstimatorType::kTruth) return std::make_unique<TruthEstimator>(truth);
   return std::make_unique<OnboardEstimator>(params, sensors, ts, gravity, ground_z);

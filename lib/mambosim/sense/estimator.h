@@ -137,7 +137,7 @@ class OnboardEstimator final : public Estimator {
 
 /// The estimator `params` selects: the truth path (with `truth`'s delay and noise) for
 /// EstimatorType::kTruth, the onboard path otherwise.
-std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const SensorOptions& truth,
+std::unique_ptr<Estimator> MakeEstimator(const EstimatorParams& params, const TruthPathParams& truth,
                                          const SensorSuiteParams& sensors, double ts, double gravity,
                                          double ground_z);
 

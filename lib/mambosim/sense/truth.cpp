@@ -6,7 +6,7 @@
 
 namespace mambosim {
 
-void VisitSensorOptions(Archive& a, SensorOptions& o) {
+void VisitTruthPathParams(Archive& a, TruthPathParams& o) {
   a.Integer("delay_steps", o.delay_steps, 0, 1000, false,
             {"", "control periods the true state reaches the controller late"});
   a.Number("position_noise", o.position_noise, kNonNegative, false, {"m", "1σ white noise on the position"});
@@ -16,7 +16,7 @@ void VisitSensorOptions(Archive& a, SensorOptions& o) {
   a.UInt64("seed", o.seed, false, {"", "seed of the noise"});
 }
 
-TruthEstimator::TruthEstimator(const SensorOptions& o)
+TruthEstimator::TruthEstimator(const TruthPathParams& o)
     : o_(o),
       noisy_(o.position_noise > 0 || o.velocity_noise > 0 || o.attitude_noise > 0 || o.rate_noise > 0),
       noise_(o.seed),

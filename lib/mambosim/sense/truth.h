@@ -41,7 +41,7 @@ class Estimator {
 
 /// The truth path's options: the true state, delayed and with white Gaussian noise (seeded; the
 /// same seed gives the same run).
-struct SensorOptions {
+struct TruthPathParams {
   int delay_steps = 0;           // control periods (Simulink's model has one)
   double position_noise = 0.0;   // m, 1σ per axis
   double velocity_noise = 0.0;   // m/s
@@ -50,18 +50,18 @@ struct SensorOptions {
   std::uint64_t seed = 1;
 };
 
-/// SensorOptions' keys (the scenario's `sensor` section), once.
-void VisitSensorOptions(Archive& a, SensorOptions& o);
+/// TruthPathParams' keys (the scenario's `sensor` section), once.
+void VisitTruthPathParams(Archive& a, TruthPathParams& o);
 
 /// The true state through a delay line, plus seeded Gaussian noise.
 class TruthEstimator final : public Estimator {
  public:
-  explicit TruthEstimator(const SensorOptions& options);
+  explicit TruthEstimator(const TruthPathParams& options);
   void Reset(const State& x0) override;
   const State& Estimate(long k, const State& truth, PlantProbe& plant) override;
 
  private:
-  SensorOptions o_;
+  TruthPathParams o_;
   bool noisy_;                  // some noise is on
   State measured_;
   NormalRandom noise_;

@@ -1,1 +1,1 @@
-mambosim_add_library(sim SOURCES engine.cpp simulator.cpp status.cpp termination.cpp timeseries.cpp vec_simulator.cpp DEPS mambosim::integrate mambosim::control mambosim::sense mambosim::io PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS} Threads::Threads)
+mambosim_add_library(sim SOURCES engine.cpp options.cpp simulator.cpp status.cpp termination.cpp timeseries.cpp vec_simulator.cpp DEPS mambosim::integrate mambosim::control mambosim::sense mambosim::io PRIVATE_DEPS ${MAMBOSIM_FMT_LIBS} Threads::Threads)

@@ -6,13 +6,6 @@
 
 namespace mambosim {
 
-void VisitDisturbanceOptions(Archive& a, DisturbanceOptions& d) {
-  a.Vec3("force", d.force_I, kAnyNumber, false, {"N", "constant force, in I"});
-  a.Vec3("torque", d.torque_B, kAnyNumber, false, {"N·m", "constant torque, in B"});
-  a.Vec3("wind", d.wind_I, kAnyNumber, false, {"m/s", "constant wind for drag_coefficient, in I"});
-  a.Number("drag_coefficient", d.drag_coefficient, kNonNegative, false, {"N/(m/s)", "f = −c (v − wind)"});
-}
-
 Eigen::VectorXd PackState(const State& x, bool with_rotors) {
   Eigen::VectorXd y(with_rotors ? layout::kFullSize : layout::kRigidSize);
   y.segment<3>(layout::kP) = x.p_I;
@@ -42,9 +35,9 @@ void PackDerivative(const StateDerivative& d, bool with_rotors, double* ydot) {
 }
 
 std::optional<SensorSuiteInfo> OnboardSensors(const SimOptions& options) {
-  if (options.estimator.type == EstimatorType::kTruth) return std::nullopt;
+  if (options.sensing.estimator.type == EstimatorType::kTruth) return std::nullopt;
   // The floor the onboard estimator measures altitude from (Simulator::Reset, OnboardEstimator).
-  return DescribeSensors(options.sensors, options.estimator.ground_z.value_or(options.bounds.ground_z.value_or(0.0)));
+  return DescribeSensors(options.sensing.suite, options.sensing.estimator.ground_z.value_or(options.termination.ground_z.value_or(0.0)));
 }
 
 State InitialStateOnReference(const VehicleParams& plant, const Reference& ref, double t,

@@ -20,54 +20,13 @@
 #include <mambosim/sense/estimator.h>
 #include <mambosim/sense/sensors.h>
 #include <mambosim/sense/truth.h>
+#include <mambosim/sim/options.h>
 #include <mambosim/sim/sample.h>
 #include <mambosim/sim/status.h>
 #include <mambosim/sim/termination.h>
 #include <mambosim/trajectory/reference.h>
 
 namespace mambosim {
-
-/// External loads: constant force and torque, and linear body drag relative to a constant wind.
-struct DisturbanceOptions {
-  Vector3d force_I = Vector3d::Zero();    // N
-  Vector3d torque_B = Vector3d::Zero();   // N·m
-  Vector3d wind_I = Vector3d::Zero();     // m/s
-  double drag_coefficient = 0.0;          // N/(m/s), f = −c (v_I − wind_I)
-};
-
-/// DisturbanceOptions' keys (the scenario's `disturbance` section), once.
-void VisitDisturbanceOptions(Archive& a, DisturbanceOptions& d);
-
-/// The actuators: motor commands reach the motors whole control periods late.
-struct ActuatorOptions {
-  int delay_steps = 0;  // control periods between a command and its zero-order hold on the motors
-};
-
-struct SimOptions {
-  double ts = 0.005;          // s, control period (200 Hz)
-  double duration = 10.0;     // s
-  CvodeOptions cvode;
-  // |q| drift beyond which the quaternion is renormalised, which restarts CVODE (always
-  // renormalised on kReinit). The plant uses q/|q|, so drift below it has no physical effect.
-  double quaternion_tolerance = 1e-6;
-  TerminationBounds bounds;
-  SensorOptions sensor;        // with estimator.type truth only
-  EstimatorParams estimator;   // truth: the controller sees the (sensor-option) true state
-  SensorSuiteParams sensors;   // what a non-truth estimator reads
-  DisturbanceOptions disturbance;
-  ActuatorOptions actuator;
-  // Wind field (mean, gust, Dryden turbulence); none = only disturbance.wind. It acts through the
-  // air-relative velocity: disturbance.drag_coefficient and the rotor aerodynamics.
-  std::optional<WindParams> wind;
-  // Rotor drag, induced inflow, blade flapping and quadratic body drag; none = off.
-  std::optional<AeroParams> aerodynamics;
-  // Ground contact at bounds.ground_z (which then no longer ends a run at first touch); none = off.
-  std::optional<GroundPlane> ground;
-  AttitudeMode reference_attitude = AttitudeMode::kHeading;  // for the logged q_ref
-  // The gains of the inner loops that fly command levels above the wrench (control/inner_loops.h):
-  // the Simulink FCS's (configs/controllers/pid.yaml); ts is the control period above.
-  PidParams inner_loops;
-};
 
 struct SimResult {
   RunStatus status = RunStatus::kCompleted;

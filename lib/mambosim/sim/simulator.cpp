@@ -45,8 +45,8 @@ Simulator::Simulator(const VehicleParams& plant, const VehicleParams& model, con
       // The controller's wrench → motor commands: mixed with the controller's model (the flight
       // software's), clamped to the plant's command range (the hardware's), docs/design.md §3.
       allocator_(model, plant),
-      loads_(MakeLoadElements(plant, options.aerodynamics ? &*options.aerodynamics : nullptr,
-                              options.ground ? &*options.ground : nullptr)),
+      loads_(MakeLoadElements(plant, options.effects.aerodynamics ? &*options.effects.aerodynamics : nullptr,
+                              options.environment.ground ? &*options.environment.ground : nullptr)),
       inner_loops_(InnerLoopGains(options), model) {
   // The reference and its flat state at t_k = k·ts: from the shared samples, or evaluated here.
   if (samples_ && !samples_->Covers(options_.ts, n_steps_, plant_.gravity, options_.reference_attitude)) samples_ = nullptr;
@@ -59,7 +59,7 @@ Simulator::Simulator(const VehicleParams& plant, const VehicleParams& model, con
   for (const auto& e : loads_) loads_use_attitude_ = loads_use_attitude_ || e->uses_attitude();
   const int n = with_rotors_ ? layout::kFullSize : layout::kRigidSize;
   integrator_ = std::make_unique<CvodeIntegrator>(
-      n, [this](double t, const double* y, double* ydot) { Rhs(t, y, ydot); }, options_.cvode);
+      n, [this](double t, const double* y, double* ydot) { Rhs(t, y, ydot); }, options_.integration.cvode);
   y_dot_.resize(n);
 }
 
@@ -80,7 +80,7 @@ Quaterniond Simulator::ReferenceAttitude(const FlatReference& r) const {
 
 void Simulator::Rhs(double t, const double* y, double* ydot) {
   const State x = UnpackState(y, with_rotors_);
-  const DisturbanceOptions& dist = options_.disturbance;
+  const DisturbanceOptions& dist = options_.effects.disturbance;
   Disturbance d;
   d.torque_B = dist.torque_B;
   const Vector3d wind_I = wind_ ? wind_->VelocityAt(t, x.p_I) : dist.wind_I;
@@ -145,22 +145,22 @@ bool Simulator::Reset(const State& x0) {
   held_cmd_ = Vector4d::Zero();
   // The wind field (mean, gust, Dryden turbulence); none = only disturbance.wind_I.
   wind_.reset();
-  if (options_.wind) wind_ = std::make_unique<MilSpecWind>(*options_.wind, options_.disturbance.wind_I, options_.ts);
+  if (options_.environment.wind) wind_ = std::make_unique<MilSpecWind>(*options_.environment.wind, options_.effects.disturbance.wind_I, options_.ts);
   y_ = PackState(x0, with_rotors_);
   integrator_->Reset(0.0, y_);
   // What the controller sees: the (delayed, noisy) truth, or onboard sensing and estimation
   // (docs/design.md §11) from the sensors' view of the ground plane.
-  const double sensed_ground_z = options_.bounds.ground_z.value_or(0.0);
-  estimator_ = MakeEstimator(options_.estimator, options_.sensor, options_.sensors, options_.ts, plant_.gravity,
+  const double sensed_ground_z = options_.termination.ground_z.value_or(0.0);
+  estimator_ = MakeEstimator(options_.sensing.estimator, options_.sensing.truth, options_.sensing.suite, options_.ts, plant_.gravity,
                              sensed_ground_z);
   estimator_->Reset(x0);
   readings_ = estimator_->readings();
   // Actuation delay: the command computed at t_k is held over [t_{k+n}, t_{k+n+1}). Until the
   // first one arrives the motors hold the command of the initial rotor speeds (ω² / (ω²/cmd)).
-  pending_cmds_.assign(static_cast<std::size_t>(options_.actuator.delay_steps),
+  pending_cmds_.assign(static_cast<std::size_t>(options_.effects.actuator.delay_steps),
                        allocator_.Clamp(allocator_.CommandForRotorSpeed(x0.rotor_speed)));
   inner_loops_.Reset();
-  monitor_.emplace(options_.bounds, options_.ground ? &*options_.ground : nullptr);
+  monitor_.emplace(options_.termination, options_.environment.ground ? &*options_.environment.ground : nullptr);
   if (const auto end = monitor_->Check(x0, 0.0)) {
     // The run cannot start: log the initial state and say why.
     sample_.x = x0;
@@ -284,9 +284,9 @@ bool Simulator::Advance() {
   const double t_next = static_cast<double>(k_ + 1) * options_.ts;
   bool modified = false;
   const double q_norm = y_.segment<4>(layout::kQ).norm();
-  if (options_.cvode.restart == CvodeRestart::kReinit || std::abs(q_norm - 1.0) > options_.quaternion_tolerance) {
+  if (options_.integration.cvode.restart == CvodeRestart::kReinit || std::abs(q_norm - 1.0) > options_.integration.quaternion_tolerance) {
     y_.segment<4>(layout::kQ) /= q_norm;
-    modified = options_.cvode.restart != CvodeRestart::kReinit;  // kReinit restarts anyway
+    modified = options_.integration.cvode.restart != CvodeRestart::kReinit;  // kReinit restarts anyway
   }
   const CvodeOutcome outcome = integrator_->Advance(t_next, y_, modified);
   if (!outcome.ok) {

@@ -52,9 +52,9 @@ void WriteObservation(const Simulator& sim, double* o) {
 
 SimOptions Reseeded(const SimOptions& o, std::uint64_t seed) {
   SimOptions r = o;
-  r.sensor.seed = SplitMix64(seed);
-  r.sensors.seed = SplitMix64(seed + 1);
-  if (r.wind && r.wind->dryden) r.wind->dryden->seed = SplitMix64(seed + 2);
+  r.sensing.truth.seed = SplitMix64(seed);
+  r.sensing.suite.seed = SplitMix64(seed + 1);
+  if (r.environment.wind && r.environment.wind->dryden) r.environment.wind->dryden->seed = SplitMix64(seed + 2);
   return r;
 }
 
@@ -130,14 +130,14 @@ std::optional<VecIntegrator> ParseVecIntegrator(std::string_view name) {
 
 std::string BatchUnsupported(const VehicleParams& plant, const SimOptions& o) {
   std::vector<std::string> what;
-  if (o.estimator.type != EstimatorType::kTruth) what.emplace_back("an onboard estimator (estimator.type)");
-  const SensorOptions& s = o.sensor;
+  if (o.sensing.estimator.type != EstimatorType::kTruth) what.emplace_back("an onboard estimator (estimator.type)");
+  const TruthPathParams& s = o.sensing.truth;
   if (s.delay_steps != 0 || s.position_noise != 0.0 || s.velocity_noise != 0.0 || s.attitude_noise != 0.0 ||
       s.rate_noise != 0.0)
     what.emplace_back("sensor noise or delay (sensor)");
-  if (o.wind) what.emplace_back("a wind field (wind)");
-  if (o.aerodynamics) what.emplace_back("rotor aerodynamics (aerodynamics)");
-  if (o.ground) what.emplace_back("ground contact (ground)");
+  if (o.environment.wind) what.emplace_back("a wind field (wind)");
+  if (o.effects.aerodynamics) what.emplace_back("rotor aerodynamics (aerodynamics)");
+  if (o.environment.ground) what.emplace_back("ground contact (ground)");
   const Matrix3d& J = plant.inertia;
   if (J(0, 1) != 0.0 || J(0, 2) != 0.0 || J(1, 2) != 0.0 || J(1, 0) != 0.0 || J(2, 0) != 0.0 || J(2, 1) != 0.0)
     what.emplace_back("a non-diagonal inertia");
@@ -167,15 +167,15 @@ struct VecSimulator::Batch {
         substeps(substeps_in),
         n_steps(static_cast<long>(std::llround(options.duration / options.ts))),
         allocator(model, plant_in),
-        dist{options.disturbance.force_I, options.disturbance.torque_B, options.disturbance.wind_I,
-             options.disturbance.drag_coefficient},
+        dist{options.effects.disturbance.force_I, options.effects.disturbance.torque_B, options.effects.disturbance.wind_I,
+             options.effects.disturbance.drag_coefficient},
         bp(plant_in, dist, n),
         no_loops(InnerLoopGains(options), model),
         done(n, 1),
         active(n, 0),
         status(n, RunStatus::kCompleted),
         ref_k(n, 0),
-        delay(static_cast<std::size_t>(options.actuator.delay_steps) * 4 * n, 0.0) {
+        delay(static_cast<std::size_t>(options.effects.actuator.delay_steps) * 4 * n, 0.0) {
     if (level > CommandLevel::kWrench) loops.assign(n, InnerLoops(InnerLoopGains(options), model));
   }
 
@@ -224,7 +224,7 @@ struct VecSimulator::Batch {
     k = 0;
     head = 0;
     const Instant& first = At(0);
-    TerminationMonitor monitor(o.bounds, nullptr);
+    TerminationMonitor monitor(o.termination, nullptr);
     const std::optional<RunEnd> end = monitor.Check(x0, 0.0);
     // Until the first command arrives the delay line holds the command of the initial rotor
     // speeds (Simulator::Reset).
@@ -251,7 +251,7 @@ struct VecSimulator::Batch {
     const double t_next = static_cast<double>(k + 1) * o.ts;
     const std::size_t per_vehicle_delay = delay.size() / std::max<std::size_t>(1, bp.size());
     pool.Run(bp.size(), [&](std::size_t b, std::size_t e) {
-      TerminationMonitor monitor(o.bounds, nullptr);  // without ground contact: the bounds alone
+      TerminationMonitor monitor(o.termination, nullptr);  // without ground contact: the bounds alone
       for (std::size_t i = b; i < e; ++i) {
         active[i] = 0;
         if (done[i]) continue;

@@ -379,7 +379,7 @@ std::string CheckSweepParameters(const SweepSpec& spec, const std::vector<std::s
   auto column = [&cols](const std::string& key) {
     return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), key) - cols.begin());
   };
-  auto estimated = [](const ScenarioConfig& c) { return c.sim.estimator.type != EstimatorType::kTruth; };
+  auto estimated = [](const ScenarioConfig& c) { return c.sim.sensing.estimator.type != EstimatorType::kTruth; };
   if (flies_estimator) *flies_estimator = false;
   std::string resolved;
   std::vector<GridBlock> blocks = spec.grid;

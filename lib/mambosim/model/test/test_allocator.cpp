@@ -121,7 +121,7 @@ TEST(Allocator, MixesWithTheControllersModelAndClampsWithTheHardware) {
 SimOptions Short(double duration) {
   SimOptions o;
   o.duration = duration;
-  o.bounds.ground_z.reset();
+  o.termination.ground_z.reset();
   return o;
 }
 

@@ -102,23 +102,23 @@ TEST(ScenarioEdits, EveryConfigSectionEditedInCodeFliesAsTheSameSet) {
       {"initial_state", "paper_lemniscate", "pid", kShort, "initial_state.position_offset=[0.1, 0, 0]",
        [](ScenarioConfig& c) { c.initial_state.position_offset = Vector3d(0.1, 0, 0); }},
       {"integrator", "paper_lemniscate", "pid", kShort, "integrator.rtol=1e-7",
-       [](ScenarioConfig& c) { c.sim.cvode.rtol = 1e-7; }},
+       [](ScenarioConfig& c) { c.sim.integration.cvode.rtol = 1e-7; }},
       {"quaternion_tolerance", "paper_lemniscate", "pid", kShort, "quaternion_tolerance=1e-9",
-       [](ScenarioConfig& c) { c.sim.quaternion_tolerance = 1e-9; }},
+       [](ScenarioConfig& c) { c.sim.integration.quaternion_tolerance = 1e-9; }},
       {"termination", "paper_lemniscate", "pid", kShort, "termination.max_speed=1",
-       [](ScenarioConfig& c) { c.sim.bounds.max_speed = 1.0; }},
+       [](ScenarioConfig& c) { c.sim.termination.max_speed = 1.0; }},
       {"sensor", "paper_lemniscate", "pid", kShort, "sensor.position_noise=0.01",
-       [](ScenarioConfig& c) { c.sim.sensor.position_noise = 0.01; }},
+       [](ScenarioConfig& c) { c.sim.sensing.truth.position_noise = 0.01; }},
       {"estimator", "hardware_like", "pid", kShort, "estimator.attitude_time_constant=0.5",
-       [](ScenarioConfig& c) { c.sim.estimator.attitude_time_constant = 0.5; }},
+       [](ScenarioConfig& c) { c.sim.sensing.estimator.attitude_time_constant = 0.5; }},
       {"estimator sensors", "hardware_like", "pid", kShort, "estimator.gyro.noise_density=0.01",
-       [](ScenarioConfig& c) { c.sim.sensors.gyro.noise_density = 0.01; }},
+       [](ScenarioConfig& c) { c.sim.sensing.suite.gyro.noise_density = 0.01; }},
       {"disturbance", "paper_lemniscate", "pid", kShort, "disturbance.force=[0.01, 0, 0]",
-       [](ScenarioConfig& c) { c.sim.disturbance.force_I = Vector3d(0.01, 0, 0); }},
+       [](ScenarioConfig& c) { c.sim.effects.disturbance.force_I = Vector3d(0.01, 0, 0); }},
       {"plant_mismatch", "paper_lemniscate", "pid", kShort, "plant_mismatch.mass=1.2",
        [](ScenarioConfig& c) { c.plant_mismatch.mass = 1.2; }},
       {"actuator", "paper_lemniscate", "pid", kShort, "actuator.delay_steps=2",
-       [](ScenarioConfig& c) { c.sim.actuator.delay_steps = 2; }},
+       [](ScenarioConfig& c) { c.sim.effects.actuator.delay_steps = 2; }},
       {"wind (gust)", "hardware_like", "pid", kShort, "wind.gust={start_time: 0.5, length: 1, amplitude: [1, 0, 0]}",
        [](ScenarioConfig& c) {
          DiscreteGust g;
@@ -129,7 +129,7 @@ TEST(ScenarioEdits, EveryConfigSectionEditedInCodeFliesAsTheSameSet) {
        }},
       {"wind (dryden)", "hardware_like", "pid", kShort, "wind.dryden.seed=7", [](ScenarioConfig& c) { c.wind->dryden->seed = 7; }},
       {"aerodynamics", "hardware_like", "pid", kShort, "aerodynamics.body_drag=0.003",
-       [](ScenarioConfig& c) { c.sim.aerodynamics->body_drag = 0.003; }},
+       [](ScenarioConfig& c) { c.sim.effects.aerodynamics->body_drag = 0.003; }},
       {"ground", "hardware_like_takeoff", "pid", {"duration=4", "metrics.start=0"}, "ground.stiffness=49",
        [](ScenarioConfig& c) { c.ground->stiffness = 49.0; }},
       {"ground effect", "hardware_like_takeoff", "pid", {"duration=4", "metrics.start=0"}, "ground.ground_effect=true",
@@ -192,8 +192,8 @@ TEST(ScenarioEdits, AnInvalidEditIsRefusedWithItsKey) {
   c.controller.Params<PidParams>().thrust_limit_fraction = 1.5;
   EXPECT_EQ(ErrorOf(c).key(), "controller.gains.altitude.thrust_limit_fraction");
   c = good;
-  c.sim.wind = WindParams{};  // built from `wind`, not configured
-  EXPECT_EQ(ErrorOf(c).key(), "sim.wind");
+  c.sim.environment.wind = WindParams{};  // built from `wind`, not configured
+  EXPECT_EQ(ErrorOf(c).key(), "sim.environment.wind");
   c = good;
   c.initial_state.mode = InitialMode::kOnGround;  // needs `ground`
   EXPECT_EQ(ErrorOf(c).key(), "initial_state.mode");

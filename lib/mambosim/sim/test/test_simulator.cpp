@@ -363,9 +363,9 @@ TEST(VecSimulatorRk4, ConvergesAtFourthOrderToATightCvode) {
   // and every RK4 flight is closer to it than CVODE at the shipped tolerances is.
   const Scenario s = LoadShipped("lemniscate_aggressive", "pid", {"duration=10"});
   SimOptions tight = s.sim();
-  tight.cvode.rtol = 1e-12;
-  tight.cvode.atol = 1e-14;
-  tight.cvode.restart = CvodeRestart::kReinit;
+  tight.integration.cvode.rtol = 1e-12;
+  tight.integration.cvode.atol = 1e-14;
+  tight.integration.cvode.restart = CvodeRestart::kReinit;
   for (const CommandLevel level : {CommandLevel::kMotors, CommandLevel::kThrustRates, CommandLevel::kVelocity}) {
     SCOPED_TRACE(ToString(level));
     const VecFlight ref = FlyVec(s, tight, level, Cvode());
@@ -518,7 +518,7 @@ TEST(VecSimulatorRk4, RefusesWhatItDoesNotFly) {
                             Rk4(0)),
                std::invalid_argument);
   SimOptions windy = s.sim();
-  windy.wind = WindParams{};
+  windy.environment.wind = WindParams{};
   EXPECT_NE(BatchUnsupported(s.plant(), windy).find("wind"), std::string::npos);
   EXPECT_EQ(BatchUnsupported(s.plant(), s.sim()), "");
 }
