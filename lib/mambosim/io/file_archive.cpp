@@ -6,35 +6,12 @@
 
 #include <fmt/format.h>
 
+#include <mambosim/io/bounds_text.h>
 #include <mambosim/io/config_error.h>
 #include <mambosim/io/number_format.h>
 
 namespace mambosim {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// How a number's bounds read in errors: "a number ≥ 0", "a number in (0, 0.5]".
-std::string Describe(const Bounds& b) {
-  if (b.lo == -kInf && b.hi == kInf) return "a finite number";
-  if (b.hi == kInf) return fmt::format("a number {} {}", b.lo_open ? ">" : "≥", b.lo);
-  if (b.lo == -kInf) return fmt::format("a number {} {}", b.hi_open ? "<" : "≤", b.hi);
-  return fmt::format("a number in {}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
-}
-
-/// How they read in the reference's "allowed" column.
-std::string Allowed(const Bounds& b) {
-  if (b.lo == -kInf && b.hi == kInf) return "any";
-  if (b.hi == kInf) return fmt::format("{} {}", b.lo_open ? ">" : "≥", b.lo);
-  if (b.lo == -kInf) return fmt::format("{} {}", b.hi_open ? "<" : "≤", b.hi);
-  return fmt::format("{}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
-}
-
-std::string FlowList(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatShortestString(v[i]);
-  return s + "]";
-}
 
 std::string Names(const std::vector<const char*>& names) {
   std::string all;
@@ -66,7 +43,7 @@ void FileReader::Number(const char* key, double& v, const Bounds& b, bool requir
   const yaml::Node* n = Take(key, required, doc);
   if (!n) return;
   const double x = reader_.Number(*n, Join(key));
-  if (!b.Contains(x)) reader_.Fail(*n, Join(key), fmt::format("expected {}, got {}", Describe(b), n->Scalar()));
+  if (!b.Contains(x)) reader_.Fail(*n, Join(key), fmt::format("expected {}, got {}", DescribeBounds(b), n->Scalar()));
   v = x;
 }
 
@@ -99,7 +76,7 @@ void FileReader::Numbers(const char* key, std::vector<double>& v, const std::vec
     const std::string path = fmt::format("{}[{}]", Join(key), i);
     const double x = reader_.Number((*n)[i], path);
     if (!items[i].Contains(x))
-      reader_.Fail((*n)[i], path, fmt::format("expected {}, got {}", Describe(items[i]), (*n)[i].Scalar()));
+      reader_.Fail((*n)[i], path, fmt::format("expected {}, got {}", DescribeBounds(items[i]), (*n)[i].Scalar()));
     v.push_back(x);
   }
 }
@@ -319,7 +296,7 @@ void FileDocumenter::AddSection(const char* key, bool required, const Doc& doc) 
 }
 
 void FileDocumenter::Number(const char* key, double& v, const Bounds& b, bool required, const Doc& doc) {
-  Add(key, "number", required ? "required" : FormatShortestString(v), Allowed(b), doc);
+  Add(key, "number", required ? "required" : FormatShortestString(v), AllowedBounds(b), doc);
 }
 void FileDocumenter::Integer(const char* key, int& v, int lo, int hi, bool required, const Doc& doc) {
   long long x = v;
@@ -336,7 +313,7 @@ void FileDocumenter::Bool(const char* key, bool& v, bool required, const Doc& do
 void FileDocumenter::Numbers(const char* key, std::vector<double>&, const std::vector<Bounds>& items, bool required,
                              const Doc& doc) {
   std::string allowed;
-  for (const Bounds& b : items) allowed += (allowed.empty() ? "" : "; ") + Allowed(b);
+  for (const Bounds& b : items) allowed += (allowed.empty() ? "" : "; ") + AllowedBounds(b);
   Add(key, fmt::format("{} numbers", items.size()), required ? "required" : "", allowed, doc);
 }
 void FileDocumenter::Integers(const char* key, std::vector<long long>&, std::size_t count, long long lo, long long hi,
@@ -351,10 +328,10 @@ void FileDocumenter::Strings(const char* key, std::vector<std::string>&, std::si
 void FileDocumenter::NumberOrNumbers(const char* key, std::vector<double>&, std::size_t count, const Bounds& b,
                                      bool required, const Doc& doc) {
   Add(key, count ? fmt::format("number or {} numbers", count) : "number or list of numbers", required ? "required" : "",
-      Allowed(b), doc);
+      AllowedBounds(b), doc);
 }
 void FileDocumenter::Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc& doc) {
-  Add(key, "[x, y, z]", required ? "required" : FlowList({v.x(), v.y(), v.z()}), Allowed(b), doc);
+  Add(key, "[x, y, z]", required ? "required" : FlowList({v.x(), v.y(), v.z()}), AllowedBounds(b), doc);
 }
 void FileDocumenter::String(const char* key, std::string& v, bool required, const Doc& doc) {
   Add(key, "string", required ? "required" : (v.empty() ? "" : "\"" + v + "\""), "non-empty", doc);
@@ -368,29 +345,29 @@ void FileDocumenter::Path(const char* key, std::string&, bool required, const Do
 }
 void FileDocumenter::NumberMap(const char* key, std::map<std::string, double>&, const Bounds& b, bool required,
                                const Doc& doc) {
-  Add(key, "name: number, …", required ? "required" : "{}", Allowed(b), doc);
+  Add(key, "name: number, …", required ? "required" : "{}", AllowedBounds(b), doc);
 }
 void FileDocumenter::OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b, const Doc& doc) {
-  Add(key, "number or ~", v ? FormatShortestString(*v) : "~", Allowed(b), doc);
+  Add(key, "number or ~", v ? FormatShortestString(*v) : "~", AllowedBounds(b), doc);
 }
 void FileDocumenter::OptionalVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b, const Doc& doc) {
-  Add(key, "[x, y, z] or ~", v ? FlowList({v->x(), v->y(), v->z()}) : "~", Allowed(b), doc);
+  Add(key, "[x, y, z] or ~", v ? FlowList({v->x(), v->y(), v->z()}) : "~", AllowedBounds(b), doc);
 }
 void FileDocumenter::UInt64(const char* key, std::uint64_t& v, bool required, const Doc& doc) {
   Add(key, "integer", required ? "required" : std::to_string(v), "[0, 2⁶⁴ − 1]", doc);
 }
 void FileDocumenter::Angle(const char* key, double& radians, const Bounds& b, bool required, const Doc& doc) {
-  Add(key, "number", required ? "required" : FormatShortestString(DegreesOf(radians)), Allowed(b), doc);
+  Add(key, "number", required ? "required" : FormatShortestString(DegreesOf(radians)), AllowedBounds(b), doc);
 }
 void FileDocumenter::NumberList(const char* key, std::vector<double>& v, const Bounds& b, bool required,
                                 const Doc& doc) {
-  Add(key, "list of numbers", required ? "required" : FlowList(v), Allowed(b), doc);
+  Add(key, "list of numbers", required ? "required" : FlowList(v), AllowedBounds(b), doc);
 }
 void FileDocumenter::AngleList(const char* key, std::vector<double>& radians, const Bounds& b, bool required,
                                const Doc& doc) {
   std::vector<double> degrees;
   for (const double r : radians) degrees.push_back(DegreesOf(r));
-  Add(key, "list of numbers", required ? "required" : FlowList(degrees), Allowed(b), doc);
+  Add(key, "list of numbers", required ? "required" : FlowList(degrees), AllowedBounds(b), doc);
 }
 void FileDocumenter::Vec3List(const char* key, std::vector<Vector3d>& v, bool required, const Doc& doc) {
   std::string points;

@@ -22,6 +22,7 @@
 
 #include <mambosim/control/registry.h>
 #include <mambosim/io/config_error.h>
+#include <mambosim/io/bounds_text.h>
 #include <mambosim/io/number_format.h>
 #include <mambosim/io/text_file.h>
 #include <mambosim/io/yaml.h>
@@ -33,13 +34,6 @@ namespace fs = std::filesystem;
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kDeg = kRadiansPerDegree;
 
-/// How a number's bounds read in errors.
-inline std::string Describe(const Bounds& b) {
-  if (b.lo == -kInf && b.hi == kInf) return "a finite number";
-  if (b.hi == kInf) return fmt::format("a number {} {}", b.lo_open ? ">" : "≥", b.lo);
-  if (b.lo == -kInf) return fmt::format("a number {} {}", b.hi_open ? "<" : "≤", b.hi);
-  return fmt::format("a number in {}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
-}
 inline const Bounds kAny{};
 
 /// Where each part of the composed tree came from (longest key-path prefix wins), and which key
@@ -435,8 +429,8 @@ class Reader final : public Archive {
   template <class P>
   double ParseNumber(const yaml::Node& n, const P& p, const Bounds& b) const {
     double v = 0.0;
-    if (!yaml::ParseNumberText(n, v)) Fail(p(), n, fmt::format("expected {}, got {}", Describe(b), yaml::Show(n)));
-    if (!b.Contains(v)) Fail(p(), n, fmt::format("expected {}, got {}", Describe(b), n.Scalar()));
+    if (!yaml::ParseNumberText(n, v)) Fail(p(), n, fmt::format("expected {}, got {}", DescribeBounds(b), yaml::Show(n)));
+    if (!b.Contains(v)) Fail(p(), n, fmt::format("expected {}, got {}", DescribeBounds(b), n.Scalar()));
     return v;
   }
   template <class P>
@@ -604,11 +598,6 @@ class Writer final : public Archive {
     }
     return q + "\"";
   }
-  static std::string FlowList(const std::vector<double>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Fmt(v[i]);
-    return s + "]";
-  }
   void PutDegList(const char* key, const std::vector<double>& v, const Doc& doc) {
     std::vector<double> deg;
     for (double x : v) deg.push_back(ToDegrees(x));
@@ -705,7 +694,7 @@ class Documenter final : public Archive {
     Add(key, "bool", required ? "required" : (v ? "true" : "false"), "true, false", doc);
   }
   void Vec3(const char* key, Vector3d& v, const Bounds& b, bool required, const Doc& doc) override {
-    Add(key, "[x, y, z]", required ? "required" : Writer::FlowList({v.x(), v.y(), v.z()}), Allowed(b), doc);
+    Add(key, "[x, y, z]", required ? "required" : FlowList({v.x(), v.y(), v.z()}), AllowedBounds(b), doc);
   }
   void String(const char* key, std::string& v, bool required, const Doc& doc) override { Str(key, v, required, doc); }
   void Choice(const char* key, std::size_t& index, const std::vector<const char*>& names, bool required,
@@ -719,7 +708,7 @@ class Documenter final : public Archive {
   }
   void NumberMap(const char* key, std::map<std::string, double>&, const Bounds& b, bool required,
                  const Doc& doc) override {
-    Add(key, "name: number, …", required ? "required" : "{}", Allowed(b), doc);
+    Add(key, "name: number, …", required ? "required" : "{}", AllowedBounds(b), doc);
   }
   void OptionalNumber(const char* key, std::optional<double>& v, const Bounds& b, const Doc& doc) override {
     OptNum(key, v, b, doc);
@@ -757,7 +746,7 @@ class Documenter final : public Archive {
     (void)v;
   }
   void Num(const char* key, double& v, const Bounds& b = kAny, bool required = true, const Doc& doc = {}) {
-    Add(key, "number", required ? "required" : Writer::Fmt(v), Allowed(b), doc);
+    Add(key, "number", required ? "required" : Writer::Fmt(v), AllowedBounds(b), doc);
   }
   void Int(const char* key, int& v, int lo, int hi, bool required = true, const Doc& doc = {}) {
     Add(key, "integer", required ? "required" : fmt::format("{}", v), fmt::format("[{}, {}]", lo, hi), doc);
@@ -769,7 +758,7 @@ class Documenter final : public Archive {
     Add(key, "integer", required ? "required" : fmt::format("{}", v), "[0, 2⁶⁴ − 1]", doc);
   }
   void Deg(const char* key, double& v_rad, const Bounds& b_deg = kAny, bool required = true, const Doc& doc = {}) {
-    Add(key, "number", required ? "required" : Writer::Fmt(Writer::ToDegrees(v_rad)), Allowed(b_deg), doc);
+    Add(key, "number", required ? "required" : Writer::Fmt(Writer::ToDegrees(v_rad)), AllowedBounds(b_deg), doc);
   }
   void Bool(const char* key, bool& v, bool required = true) { Bool(key, v, required, Doc{}); }
   void Str(const char* key, std::string& v, bool required = true, const Doc& doc = {}) {
@@ -788,28 +777,28 @@ class Documenter final : public Archive {
   }
   void Vec3(const char* key, Vector3d& v, const Bounds& b = kAny, bool required = true) { Vec3(key, v, b, required, Doc{}); }
   void Vec3Deg(const char* key, Vector3d& v, const Bounds& b = kAny, bool required = true, const Doc& doc = {}) {
-    Add(key, "[x, y, z]", required ? "required" : DegList({v.x(), v.y(), v.z()}), Allowed(b), doc);
+    Add(key, "[x, y, z]", required ? "required" : DegList({v.x(), v.y(), v.z()}), AllowedBounds(b), doc);
   }
   void Array4(const char* key, std::array<double, 4>& v, const Bounds& b = kAny, bool required = true,
               const Doc& doc = {}) {
-    Add(key, "4 numbers", required ? "required" : Writer::FlowList(std::vector<double>(v.begin(), v.end())), Allowed(b),
+    Add(key, "4 numbers", required ? "required" : FlowList(std::vector<double>(v.begin(), v.end())), AllowedBounds(b),
         doc);
   }
   void List(const char* key, std::vector<double>& v, const Bounds& b = kAny, bool required = true, double scale = 1.0,
             const Doc& doc = {}) {
     std::vector<double> shown;
     for (double x : v) shown.push_back(x / scale);
-    Add(key, "list of numbers", required ? "required" : (scale == kDeg ? DegList(v) : Writer::FlowList(shown)),
-        Allowed(b), doc);
+    Add(key, "list of numbers", required ? "required" : (scale == kDeg ? DegList(v) : FlowList(shown)),
+        AllowedBounds(b), doc);
   }
   void Vec3List(const char* key, std::vector<Vector3d>&, bool required, const Doc& doc) override {
     Add(key, "list of [x, y, z]", required ? "required" : "[]", "any numbers", doc);
   }
   void OptNum(const char* key, std::optional<double>& v, const Bounds& b = kAny, const Doc& doc = {}) {
-    Add(key, "number or ~", v ? Writer::Fmt(*v) : "~", Allowed(b), doc);
+    Add(key, "number or ~", v ? Writer::Fmt(*v) : "~", AllowedBounds(b), doc);
   }
   void OptVec3(const char* key, std::optional<Vector3d>& v, const Bounds& b = kAny, const Doc& doc = {}) {
-    Add(key, "[x, y, z] or ~", v ? Writer::FlowList({v->x(), v->y(), v->z()}) : "~", Allowed(b), doc);
+    Add(key, "[x, y, z] or ~", v ? FlowList({v->x(), v->y(), v->z()}) : "~", AllowedBounds(b), doc);
   }
   template <class T, class F>
   void Section(const char* key, T& value, F&& visit, bool required = true, const Doc& doc = {}) {
@@ -819,16 +808,10 @@ class Documenter final : public Archive {
   }
 
  private:
-  static std::string Allowed(const Bounds& b) {
-    if (b.lo == -kInf && b.hi == kInf) return "any";
-    if (b.hi == kInf) return fmt::format("{} {}", b.lo_open ? ">" : "≥", b.lo);
-    if (b.lo == -kInf) return fmt::format("{} {}", b.hi_open ? "<" : "≤", b.hi);
-    return fmt::format("{}{}, {}{}", b.lo_open ? "(" : "[", b.lo, b.hi, b.hi_open ? ")" : "]");
-  }
   static std::string DegList(const std::vector<double>& rad) {
     std::vector<double> deg;
     for (double x : rad) deg.push_back(Writer::ToDegrees(x));
-    return Writer::FlowList(deg);
+    return FlowList(deg);
   }
   void Add(const char* key, std::string kind, std::string default_value, std::string allowed, const Doc& doc) {
     rows_.push_back({Join(path_, key), std::move(kind), std::move(default_value), std::move(allowed), doc.unit, doc.text});
